@@ -1,0 +1,95 @@
+//! Initial shapes of the tissue substrate and their sampling on a periodic grid.
+//!
+//! A shape is a periodic function `r(s)` of the interface parameter `s`:
+//! the height `h(x)` of a trench (`s = x`) or the radius `R(θ)` of a pore (`s = θ`).
+//! Corners are kept sharp: the grid samples `r` at cell centres and takes the slope
+//! `σ = r_s` as the exact cell average `(r(s+) - r(s-)) / Δs`, which is what a
+//! finite-volume scheme evolves and never smooths a vertex away.
+
+mod pore;
+mod trench;
+
+pub use pore::{PoreShape, StarShapeError};
+pub use trench::TrenchProfile;
+
+/// Which parameterisation a shape uses (see `model`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// `y = h(x)`, periodic in `x`.
+    Trench,
+    /// `r = R(θ)` about a centre, periodic in `θ`.
+    Pore,
+}
+
+/// A closed or periodic substrate shape, `r(s)` on `[0, period)`.
+pub trait Shape {
+    fn kind(&self) -> Kind;
+    fn period(&self) -> f64;
+    /// The thickness function: `h(x)` or `R(θ)`.
+    fn r(&self, s: f64) -> f64;
+    /// Centre of the polar parameterisation (pores); the origin for trenches.
+    fn centre(&self) -> [f64; 2] {
+        [0.0, 0.0]
+    }
+}
+
+/// Cell-centred periodic grid on `[0, period)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid {
+    pub cells: usize,
+    pub period: f64,
+    /// Cell width `Δs`.
+    pub ds: f64,
+}
+
+impl Grid {
+    pub fn new(cells: usize, period: f64) -> Self {
+        Grid {
+            cells,
+            period,
+            ds: period / cells as f64,
+        }
+    }
+    /// Cell centre `s_i = (i + 1/2) Δs`: symmetric under `s -> period - s` for any
+    /// cell count, and under `s -> period/2 - s` for an even one, so that mirror
+    /// symmetric shapes are sampled mirror symmetrically.
+    pub fn centre(&self, i: usize) -> f64 {
+        (i as f64 + 0.5) * self.ds
+    }
+    pub fn centres(&self) -> Vec<f64> {
+        (0..self.cells).map(|i| self.centre(i)).collect()
+    }
+}
+
+/// A shape sampled on a grid: `r` at cell centres, `sigma = r_s` as exact cell averages.
+#[derive(Clone, Debug)]
+pub struct Sampled {
+    pub r: Vec<f64>,
+    pub sigma: Vec<f64>,
+}
+
+pub fn sample(shape: &dyn Shape, grid: &Grid) -> Sampled {
+    let n = grid.cells;
+    let faces: Vec<f64> = (0..=n).map(|i| shape.r(i as f64 * grid.ds)).collect();
+    let r = (0..n).map(|i| shape.r(grid.centre(i))).collect();
+    let sigma = (0..n)
+        .map(|i| (faces[i + 1] - faces[i]) / grid.ds)
+        .collect();
+    Sampled { r, sigma }
+}
+
+/// The substrate of one run: a trench profile or a pore shape.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Substrate {
+    Trench(TrenchProfile),
+    Pore(PoreShape),
+}
+
+impl Substrate {
+    pub fn shape(&self) -> &dyn Shape {
+        match self {
+            Substrate::Trench(t) => t,
+            Substrate::Pore(p) => p,
+        }
+    }
+}

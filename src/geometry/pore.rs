@@ -1,0 +1,365 @@
+//! Pore substrates: star-shaped closed curves `R(θ)` about a centre.
+//!
+//! Every pore is a chain of straight segments and circular arcs, ordered
+//! counter-clockwise about the centre, so `R(θ)` is exact (a ray intersection) and
+//! polygon corners are true corners.
+
+use super::{Kind, Shape};
+use std::f64::consts::{PI, TAU};
+
+#[derive(Clone, Debug, PartialEq)]
+enum Piece {
+    /// Straight edge from `a` to `b` (relative to the centre).
+    Segment { a: [f64; 2], b: [f64; 2] },
+    /// Arc of the circle of centre `c` (relative to the pore centre) and radius `radius`.
+    Arc { c: [f64; 2], radius: f64 },
+}
+
+impl Piece {
+    /// Distance from the centre to this piece along the ray at angle `theta`.
+    fn r(&self, theta: f64) -> f64 {
+        let u = [theta.cos(), theta.sin()];
+        match self {
+            Piece::Segment { a, b } => {
+                // Ray t·u meets the line a + λ(b − a): t = cross(a, b − a) / cross(u, b − a).
+                let e = [b[0] - a[0], b[1] - a[1]];
+                (a[0] * e[1] - a[1] * e[0]) / (u[0] * e[1] - u[1] * e[0])
+            }
+            Piece::Arc { c, radius } => {
+                let p = c[0] * u[0] + c[1] * u[1];
+                let q = c[0] * c[0] + c[1] * c[1] - radius * radius;
+                p + (p * p - q).max(0.0).sqrt()
+            }
+        }
+    }
+}
+
+/// Why a vertex list is not a pore this tool can parameterise by `R(θ)`.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum StarShapeError {
+    #[error("a polygon needs at least 3 vertices, got {0}")]
+    TooFewVertices(usize),
+    #[error("vertex {0} is not a finite number")]
+    NonFinite(usize),
+    #[error("the polygon has zero area")]
+    Degenerate,
+    #[error("the edges wind {0:.3} times around the centre: the vertex list intersects itself")]
+    SelfIntersecting(f64),
+    #[error("edge {0} is not visible from the centre: the polygon is not star-shaped about ({1:.6}, {2:.6}), so r = R(θ) cannot describe it")]
+    NotStarShaped(usize, f64, f64),
+}
+
+/// A star-shaped pore: pieces in counter-clockwise order with the angle each one starts at.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PoreShape {
+    centre: [f64; 2],
+    /// Start angle of each piece, increasing, all within one turn of `starts[0]`.
+    starts: Vec<f64>,
+    pieces: Vec<Piece>,
+    /// Vertices of the shape (absolute coordinates), for reporting.
+    pub corners: Vec<[f64; 2]>,
+}
+
+impl PoreShape {
+    /// Circle of radius `radius` centred at the origin.
+    pub fn circle(radius: f64) -> Self {
+        PoreShape {
+            centre: [0.0, 0.0],
+            starts: vec![0.0],
+            pieces: vec![Piece::Arc {
+                c: [0.0, 0.0],
+                radius,
+            }],
+            corners: vec![],
+        }
+    }
+
+    /// Half disk of radius `radius`, flat side down, parameterised about its centroid
+    /// (which is placed at the origin): the diameter lies at `y = −4r/(3π)`.
+    pub fn semicircle(radius: f64) -> Self {
+        let yc = 4.0 * radius / (3.0 * PI);
+        let left = [-radius, -yc];
+        let right = [radius, -yc];
+        let a0 = left[1].atan2(left[0]);
+        let a1 = right[1].atan2(right[0]);
+        PoreShape {
+            centre: [0.0, 0.0],
+            starts: vec![a0, a1],
+            pieces: vec![
+                Piece::Segment { a: left, b: right },
+                Piece::Arc {
+                    c: [0.0, -yc],
+                    radius,
+                },
+            ],
+            corners: vec![left, right],
+        }
+    }
+
+    /// Regular polygon with `sides` sides of length `side`, centred at the origin, with
+    /// its bottom side horizontal, then turned by `rotation` radians counter-clockwise.
+    pub fn regular_polygon(sides: usize, side: f64, rotation: f64) -> Self {
+        let n = sides as f64;
+        let circumradius = side / (2.0 * (PI / n).sin());
+        let start = -PI / 2.0 - PI / n + rotation;
+        let vertices: Vec<[f64; 2]> = (0..sides)
+            .map(|k| {
+                let a = start + TAU * k as f64 / n;
+                [circumradius * a.cos(), circumradius * a.sin()]
+            })
+            .collect();
+        Self::polygon_about(&vertices, [0.0, 0.0]).expect("a regular polygon is star-shaped")
+    }
+
+    /// Plus-shaped pore centred at the origin: two perpendicular rectangular arms of
+    /// width `width`, each reaching `arm_length` from the centre (total span `2 arm_length`).
+    pub fn cross(arm_length: f64, width: f64) -> Self {
+        let (a, w) = (arm_length, width / 2.0);
+        let vertices = [
+            [a, -w],
+            [a, w],
+            [w, w],
+            [w, a],
+            [-w, a],
+            [-w, w],
+            [-a, w],
+            [-a, -w],
+            [-w, -w],
+            [-w, -a],
+            [w, -a],
+            [w, -w],
+        ];
+        Self::polygon_about(&vertices, [0.0, 0.0])
+            .expect("a cross with arm_length > width/2 is star-shaped")
+    }
+
+    /// Any polygon that is star-shaped about `centre` (default: its area centroid).
+    /// Vertices may be given clockwise or counter-clockwise.
+    pub fn star_polygon(
+        vertices: &[[f64; 2]],
+        centre: Option<[f64; 2]>,
+    ) -> Result<Self, StarShapeError> {
+        if vertices.len() < 3 {
+            return Err(StarShapeError::TooFewVertices(vertices.len()));
+        }
+        if let Some(i) = vertices
+            .iter()
+            .position(|v| !v[0].is_finite() || !v[1].is_finite())
+        {
+            return Err(StarShapeError::NonFinite(i));
+        }
+        let area2 = signed_area2(vertices);
+        let scale = vertices
+            .iter()
+            .flat_map(|v| [v[0].abs(), v[1].abs()])
+            .fold(0.0, f64::max);
+        if area2.abs() <= 1e-12 * scale * scale {
+            return Err(StarShapeError::Degenerate);
+        }
+        let mut v = vertices.to_vec();
+        if area2 < 0.0 {
+            v.reverse();
+        }
+        let centre = centre.unwrap_or_else(|| centroid(&v));
+        Self::polygon_about(&v, centre)
+    }
+
+    fn polygon_about(vertices: &[[f64; 2]], centre: [f64; 2]) -> Result<Self, StarShapeError> {
+        let rel: Vec<[f64; 2]> = vertices
+            .iter()
+            .map(|v| [v[0] - centre[0], v[1] - centre[1]])
+            .collect();
+        let n = rel.len();
+        let scale = rel.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
+        let mut winding = 0.0;
+        for k in 0..n {
+            let (a, b) = (rel[k], rel[(k + 1) % n]);
+            // Each edge must be seen from the centre turning counter-clockwise, at a
+            // positive distance: otherwise some ray meets the boundary twice or tangentially.
+            let cross = a[0] * b[1] - a[1] * b[0];
+            let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+            if cross <= 1e-12 * scale * len.max(f64::MIN_POSITIVE) {
+                return Err(StarShapeError::NotStarShaped(k, centre[0], centre[1]));
+            }
+            winding += cross.atan2(a[0] * b[0] + a[1] * b[1]);
+        }
+        let turns = winding / TAU;
+        if (turns - 1.0).abs() > 1e-9 {
+            return Err(StarShapeError::SelfIntersecting(turns));
+        }
+        let a0 = rel[0][1].atan2(rel[0][0]);
+        let mut starts = Vec::with_capacity(n);
+        let mut pieces = Vec::with_capacity(n);
+        let mut angle = a0;
+        for k in 0..n {
+            let (a, b) = (rel[k], rel[(k + 1) % n]);
+            starts.push(angle);
+            angle += (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1]);
+            pieces.push(Piece::Segment { a, b });
+        }
+        Ok(PoreShape {
+            centre,
+            starts,
+            pieces,
+            corners: vertices.to_vec(),
+        })
+    }
+
+    /// Perimeter of the initial shape.
+    pub fn perimeter(&self) -> f64 {
+        match self.pieces.as_slice() {
+            [Piece::Arc { radius, .. }] => TAU * radius,
+            _ => {
+                let n = self.pieces.len();
+                (0..n)
+                    .map(|k| {
+                        let end = if k + 1 < n {
+                            self.starts[k + 1]
+                        } else {
+                            self.starts[0] + TAU
+                        };
+                        match &self.pieces[k] {
+                            Piece::Segment { a, b } => (b[0] - a[0]).hypot(b[1] - a[1]),
+                            Piece::Arc { c, radius } => {
+                                let p0 = polar(self.pieces[k].r(self.starts[k]), self.starts[k]);
+                                let p1 = polar(self.pieces[k].r(end), end);
+                                let a0 = (p0[1] - c[1]).atan2(p0[0] - c[0]);
+                                let a1 = (p1[1] - c[1]).atan2(p1[0] - c[0]);
+                                radius * (a1 - a0).rem_euclid(TAU)
+                            }
+                        }
+                    })
+                    .sum()
+            }
+        }
+    }
+
+    /// Area enclosed by the initial shape.
+    pub fn area(&self) -> f64 {
+        // ½∮R² dθ by composite Gauss–Legendre on each piece: exact enough for any piece.
+        let n = self.pieces.len();
+        let mut total = 0.0;
+        for k in 0..n {
+            let end = if k + 1 < n {
+                self.starts[k + 1]
+            } else {
+                self.starts[0] + TAU
+            };
+            let m = 64;
+            let h = (end - self.starts[k]) / m as f64;
+            for j in 0..m {
+                let (a, b) = (
+                    self.starts[k] + j as f64 * h,
+                    self.starts[k] + (j + 1) as f64 * h,
+                );
+                total += crate::numerics::quadrature::gauss_legendre(
+                    |t| 0.5 * self.pieces[k].r(t).powi(2),
+                    a,
+                    b,
+                );
+            }
+        }
+        total
+    }
+}
+
+fn polar(r: f64, theta: f64) -> [f64; 2] {
+    [r * theta.cos(), r * theta.sin()]
+}
+
+fn signed_area2(v: &[[f64; 2]]) -> f64 {
+    let n = v.len();
+    (0..n)
+        .map(|k| {
+            let (a, b) = (v[k], v[(k + 1) % n]);
+            a[0] * b[1] - a[1] * b[0]
+        })
+        .sum()
+}
+
+fn centroid(v: &[[f64; 2]]) -> [f64; 2] {
+    let n = v.len();
+    let (mut cx, mut cy, mut a2) = (0.0, 0.0, 0.0);
+    for k in 0..n {
+        let (a, b) = (v[k], v[(k + 1) % n]);
+        let cr = a[0] * b[1] - a[1] * b[0];
+        a2 += cr;
+        cx += (a[0] + b[0]) * cr;
+        cy += (a[1] + b[1]) * cr;
+    }
+    [cx / (3.0 * a2), cy / (3.0 * a2)]
+}
+
+impl Shape for PoreShape {
+    fn kind(&self) -> Kind {
+        Kind::Pore
+    }
+    fn period(&self) -> f64 {
+        TAU
+    }
+    fn r(&self, theta: f64) -> f64 {
+        let t = self.starts[0] + (theta - self.starts[0]).rem_euclid(TAU);
+        let k = self.starts.partition_point(|&s| s <= t).saturating_sub(1);
+        self.pieces[k].r(t)
+    }
+    fn centre(&self) -> [f64; 2] {
+        self.centre
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn square_radius_at_side_midpoint_and_corner() {
+        let sq = PoreShape::regular_polygon(4, 2.0, 0.0);
+        assert!((sq.r(0.0) - 1.0).abs() < 1e-14);
+        assert!((sq.r(PI / 4.0) - 2f64.sqrt()).abs() < 1e-14);
+        assert!((sq.r(-PI / 2.0) - 1.0).abs() < 1e-14);
+        assert!((sq.perimeter() - 8.0).abs() < 1e-12);
+        assert!((sq.area() - 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn semicircle_area_and_perimeter() {
+        let s = PoreShape::semicircle(1.0);
+        assert!((s.area() - PI / 2.0).abs() < 1e-10, "{}", s.area());
+        assert!((s.perimeter() - (PI + 2.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn cross_area() {
+        let c = PoreShape::cross(1.0, 0.5);
+        // Two 2 x 0.5 rectangles overlapping in a 0.5 x 0.5 square.
+        assert!(
+            (c.area() - (2.0 * 1.0 - 0.25)).abs() < 1e-12,
+            "{}",
+            c.area()
+        );
+    }
+
+    #[test]
+    fn star_polygon_rejects_bowtie_and_non_star() {
+        let bowtie = [[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]];
+        assert!(PoreShape::star_polygon(&bowtie, None).is_err());
+        // A C-shape: not star-shaped about its centroid.
+        let c = [
+            [0.0, 0.0],
+            [3.0, 0.0],
+            [3.0, 0.5],
+            [0.5, 0.5],
+            [0.5, 2.5],
+            [3.0, 2.5],
+            [3.0, 3.0],
+            [0.0, 3.0],
+        ];
+        assert!(matches!(
+            PoreShape::star_polygon(&c, None),
+            Err(StarShapeError::NotStarShaped(..))
+        ));
+        let cw = [[1.0, 1.0], [1.0, -1.0], [-1.0, -1.0], [-1.0, 1.0]];
+        let sq = PoreShape::star_polygon(&cw, None).unwrap();
+        assert!((sq.area() - 4.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,13 @@
+//! `tissuegrowth`: the curvature-crowding model of tissue growth of Alias & Buenzli,
+//! "Modelling the effect of curvature on the collective behaviour of cells growing new
+//! tissue", Biophysical Journal 112 (2017) 193–204.
+//!
+//! Rooms, one concept each: [`geometry`] (initial shapes), [`model`] (the paper's
+//! equations), [`numerics`] (schemes and their building blocks), [`simulation`] (one
+//! run, its diagnostics and outcome), [`experiment`] (YAML scenes and their validation).
+
+pub mod experiment;
+pub mod geometry;
+pub mod model;
+pub mod numerics;
+pub mod simulation;

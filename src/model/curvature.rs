@@ -1,0 +1,66 @@
+//! Signed curvature of a sampled interface.
+
+/// Signed curvature at each point of a closed (or periodic) polyline, by the circle
+/// through each point and its two neighbours (Menger curvature): exact for points on a
+/// circle, exactly zero (to round-off) for collinear points, second order on smooth
+/// curves sampled smoothly. Sign convention of the paper: traversing in the direction of
+/// increasing `s`, a left turn (tissue concave, cells crowd) is negative.
+///
+/// `shift` is added to the first neighbour's coordinates when wrapping from the last
+/// point to the first (a trench's period along x; zero for a closed pore).
+pub fn menger_curvature(x: &[f64], y: &[f64], shift: [f64; 2], out: &mut [f64]) {
+    let n = x.len();
+    debug_assert!(n >= 3 && y.len() == n && out.len() == n);
+    let at = |i: isize| -> [f64; 2] {
+        if i < 0 {
+            [x[n - 1] - shift[0], y[n - 1] - shift[1]]
+        } else if i as usize >= n {
+            [x[0] + shift[0], y[0] + shift[1]]
+        } else {
+            [x[i as usize], y[i as usize]]
+        }
+    };
+    for (i, k) in out.iter_mut().enumerate() {
+        let (p, q, r) = (at(i as isize - 1), at(i as isize), at(i as isize + 1));
+        let (ax, ay) = (q[0] - p[0], q[1] - p[1]);
+        let (bx, by) = (r[0] - q[0], r[1] - q[1]);
+        let (cx, cy) = (r[0] - p[0], r[1] - p[1]);
+        let cross = ax * by - ay * bx;
+        let denom = (ax.hypot(ay) * bx.hypot(by) * cx.hypot(cy)).max(f64::MIN_POSITIVE);
+        *k = -2.0 * cross / denom;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+
+    #[test]
+    fn circle_traversed_counter_clockwise_is_concave_minus_one_over_r() {
+        let n = 37;
+        let r = 2.5;
+        let x: Vec<f64> = (0..n)
+            .map(|i| r * (TAU * i as f64 / n as f64).cos())
+            .collect();
+        let y: Vec<f64> = (0..n)
+            .map(|i| r * (TAU * i as f64 / n as f64).sin())
+            .collect();
+        let mut k = vec![0.0; n];
+        menger_curvature(&x, &y, [0.0, 0.0], &mut k);
+        for v in k {
+            assert!((v + 1.0 / r).abs() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn straight_line_is_flat_and_valley_is_concave() {
+        let x = [0.0, 1.0, 2.0, 3.0];
+        let mut k = [0.0; 4];
+        menger_curvature(&x, &[1.0, 1.5, 2.0, 2.5], [4.0, 2.0], &mut k);
+        assert!(k.iter().all(|v| v.abs() < 1e-15));
+        // h = x^2-like valley around x = 1: concave for the tissue below it.
+        menger_curvature(&x, &[1.0, 0.0, 1.0, 4.0], [4.0, 0.0], &mut k);
+        assert!(k[1] < 0.0);
+    }
+}

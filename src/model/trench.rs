@@ -1,0 +1,79 @@
+//! Cartesian parameterisation `γ(x) = (x, h(x))` (appendix `appx:cartesian`).
+
+use super::parameterisation::{ParabolicFlux, Parameterisation};
+
+#[derive(Clone, Copy, Debug)]
+pub struct Cartesian {
+    pub period: f64,
+}
+
+impl Parameterisation for Cartesian {
+    fn period(&self) -> f64 {
+        self.period
+    }
+    fn growth_sign(&self) -> f64 {
+        1.0
+    }
+    #[inline]
+    fn metric(&self, _r: f64, sigma: f64) -> f64 {
+        (1.0 + sigma * sigma).sqrt()
+    }
+    fn point(&self, s: f64, r: f64) -> [f64; 2] {
+        [s, r]
+    }
+    fn period_shift(&self) -> [f64; 2] {
+        [self.period, 0.0]
+    }
+
+    /// `sigma_t + [−kf eta]_x = 0`, `eta_t + [−kf sigma eta²/(1+sigma²)]_x + … = 0`.
+    #[inline]
+    fn flux(&self, _r: f64, sigma: f64, eta: f64, kf: f64) -> (f64, f64) {
+        (-kf * eta, -kf * sigma * eta * eta / (1.0 + sigma * sigma))
+    }
+    /// Eigenvalues `kf eta (−sigma ± 1)/(1+sigma²)`.
+    #[inline]
+    fn spectral_radius(&self, _r: f64, sigma: f64, eta: f64, kf: f64) -> f64 {
+        kf * eta.abs() * (1.0 + sigma.abs()) / (1.0 + sigma * sigma)
+    }
+    /// `q_eta = D [eta_x/(1+sigma²) − sigma sigma_x eta/(1+sigma²)²]`.
+    #[inline]
+    fn parabolic_flux(
+        &self,
+        d: f64,
+        _r: f64,
+        sigma: f64,
+        sigma_s: f64,
+        eta: f64,
+        eta_s: f64,
+    ) -> ParabolicFlux {
+        let inv = 1.0 / (1.0 + sigma * sigma);
+        let diffusion = d * inv;
+        let drift = diffusion * inv * sigma * sigma_s;
+        ParabolicFlux {
+            flux: diffusion * eta_s - drift * eta,
+            diffusion,
+            drift,
+        }
+    }
+    /// `h_t = kf eta`.
+    #[inline]
+    fn source(&self, _r: f64, eta: f64, kf: f64) -> f64 {
+        kf * eta
+    }
+
+    /// `h_t = v sqrt(1 + h_x²)`.
+    fn front_rate(&self, v: f64, _r: f64, r_s: f64) -> f64 {
+        v * (1.0 + r_s * r_s).sqrt()
+    }
+    /// `γ_t·τ/g = v h_x / g`.
+    fn tangential(&self, v: f64, _r: f64, r_s: f64) -> f64 {
+        v * r_s / (1.0 + r_s * r_s).sqrt()
+    }
+    /// `g_x = h_x h_xx / g`.
+    fn metric_derivative(&self, _r: f64, r_s: f64, r_ss: f64) -> f64 {
+        r_s * r_ss / (1.0 + r_s * r_s).sqrt()
+    }
+    fn area_density(&self, r0: f64, r: f64) -> f64 {
+        r - r0
+    }
+}

@@ -1,0 +1,125 @@
+//! Explicit strong-stability-preserving Runge–Kutta methods (Shu–Osher form).
+//!
+//! Each stage is a convex combination of forward-Euler steps, so any property a forward
+//! Euler step keeps under its step limit (positivity, TVD, and the exact telescoping of
+//! conservative fluxes) every stage keeps under the same limit.
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Integrator {
+    /// Forward Euler, first order (the paper's choice).
+    Euler,
+    /// Two-stage SSP-RK2 (Heun), second order.
+    SspRk2,
+    /// Three-stage SSP-RK3 (Shu–Osher), third order.
+    SspRk3,
+}
+
+impl Integrator {
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::Euler => "euler",
+            Integrator::SspRk2 => "ssp-rk2",
+            Integrator::SspRk3 => "ssp-rk3",
+        }
+    }
+    pub fn stages(self) -> usize {
+        match self {
+            Integrator::Euler => 1,
+            Integrator::SspRk2 => 2,
+            Integrator::SspRk3 => 3,
+        }
+    }
+    pub fn order(self) -> usize {
+        self.stages()
+    }
+}
+
+/// Buffers for the intermediate stages.
+#[derive(Clone, Debug, Default)]
+pub struct Stages {
+    stage: Vec<f64>,
+    k1: Vec<f64>,
+    k2: Vec<f64>,
+}
+
+/// Advance `u` from `t` by `dt`, given `k0 = L(t, u)` already evaluated (the caller
+/// needed it to choose `dt`). `rhs(t, u, du)` evaluates `L`.
+///
+/// The update is applied as one increment `u += dt Σ b_j k_j` (the Butcher form of the
+/// same methods) rather than as the Shu–Osher convex combinations: every `k_j` of a
+/// conservative scheme sums to zero over the cells, so the increment does too, whereas
+/// products like `u/3 + 2u/3` round with a bias that drifts the conserved total.
+pub fn advance(
+    method: Integrator,
+    t: f64,
+    dt: f64,
+    u: &mut [f64],
+    k0: &[f64],
+    st: &mut Stages,
+    mut rhs: impl FnMut(f64, &[f64], &mut [f64]),
+) {
+    let n = u.len();
+    if method == Integrator::Euler {
+        u.iter_mut().zip(k0).for_each(|(u, k)| *u += dt * k);
+        return;
+    }
+    st.stage.resize(n, 0.0);
+    st.k1.resize(n, 0.0);
+    for i in 0..n {
+        st.stage[i] = u[i] + dt * k0[i];
+    }
+    rhs(t + dt, &st.stage, &mut st.k1);
+    match method {
+        Integrator::SspRk2 => {
+            for i in 0..n {
+                u[i] += 0.5 * dt * (k0[i] + st.k1[i]);
+            }
+        }
+        Integrator::SspRk3 => {
+            st.k2.resize(n, 0.0);
+            for i in 0..n {
+                st.stage[i] = u[i] + 0.25 * dt * (k0[i] + st.k1[i]);
+            }
+            rhs(t + 0.5 * dt, &st.stage, &mut st.k2);
+            for i in 0..n {
+                u[i] += (dt / 6.0) * (k0[i] + st.k1[i] + 4.0 * st.k2[i]);
+            }
+        }
+        Integrator::Euler => unreachable!(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// u' = −u: the error at t = 1 shrinks as dt^order.
+    #[test]
+    fn observed_orders_on_linear_decay() {
+        for method in [Integrator::Euler, Integrator::SspRk2, Integrator::SspRk3] {
+            let err = |steps: usize| {
+                let dt = 1.0 / steps as f64;
+                let mut u = vec![1.0];
+                let mut st = Stages::default();
+                for s in 0..steps {
+                    let du0 = vec![-u[0]];
+                    advance(
+                        method,
+                        s as f64 * dt,
+                        dt,
+                        &mut u,
+                        &du0,
+                        &mut st,
+                        |_, u, du| du[0] = -u[0],
+                    );
+                }
+                (u[0] - (-1.0f64).exp()).abs()
+            };
+            let order = (err(40) / err(80)).log2();
+            assert!(
+                (order - method.order() as f64).abs() < 0.1,
+                "{method:?}: {order}"
+            );
+        }
+    }
+}

@@ -1,0 +1,284 @@
+//! Kurganov–Tadmor semi-discrete central finite volumes on the conservative system
+//! (appendix `appx:num`, Eq. `kt-semi-discrete`, with the paper's slip corrected: flux
+//! differences are divided by the cell width Δs, not by Δt).
+//!
+//! State per cell: thickness `r` (h or R), slope `sigma`, and `zeta = e^{A t} eta`.
+//! Depletion `−A eta` is uniform, so it is integrated exactly by this integrating
+//! factor: the fluxes telescope, `Σ zeta Δs` is constant to round-off in every
+//! Runge–Kutta stage, and `N(t) = e^{−A t} Σ zeta Δs = N0 e^{−A t}` to round-off.
+
+use super::integrators::{advance, Integrator, Stages};
+use super::reconstruction::{limited_slopes, pad_periodic};
+use super::{health_of, Health, InterfaceView, Solver, StepInfo, StepPolicy};
+use crate::geometry::{Grid, Sampled};
+use crate::model::{menger_curvature, Parameterisation, Physics};
+
+/// Largest step, as a fraction of `r / |r_t|`, so a closing pore is resolved in time
+/// rather than stepped through zero radius.
+const SOURCE_FRACTION: f64 = 0.1;
+
+/// Speeds that bound the stable step, gathered while evaluating the right-hand side.
+#[derive(Clone, Copy, Debug, Default)]
+struct Speeds {
+    /// Largest local wave speed at a face, `max(spectral radius) + |drift|`.
+    wave: f64,
+    /// Largest `D/g²` at a face.
+    diffusion: f64,
+    /// Largest `|r_t| / |r|`.
+    source: f64,
+}
+
+pub struct Kt<P: Parameterisation> {
+    p: P,
+    phys: Physics,
+    grid: Grid,
+    integrator: Integrator,
+    flat: f64,
+    /// `[r | sigma | zeta]`, each of `grid.cells`.
+    u: Vec<f64>,
+    prev: Vec<f64>,
+    du: Vec<f64>,
+    stages: Stages,
+    ws: Workspace,
+}
+
+#[derive(Clone, Debug)]
+struct Workspace {
+    s: Vec<f64>,
+    eta: Vec<f64>,
+    /// `kf` per cell, padded like the state (`kf[i + 2]` is cell i's).
+    kf: Vec<f64>,
+    kappa: Vec<f64>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    pad_r: Vec<f64>,
+    pad_s: Vec<f64>,
+    pad_e: Vec<f64>,
+    slope_r: Vec<f64>,
+    slope_s: Vec<f64>,
+    slope_e: Vec<f64>,
+    flux_s: Vec<f64>,
+    flux_e: Vec<f64>,
+}
+
+impl<P: Parameterisation> Kt<P> {
+    /// Cells start with uniform density `rho0` on the discrete interface: `eta = rho0 g`.
+    pub fn new(p: P, phys: Physics, grid: Grid, init: &Sampled, integrator: Integrator) -> Self {
+        let n = grid.cells;
+        let mut u = Vec::with_capacity(3 * n);
+        u.extend_from_slice(&init.r);
+        u.extend_from_slice(&init.sigma);
+        u.extend((0..n).map(|i| phys.rho0 * p.metric(init.r[i], init.sigma[i])));
+        let length: f64 = (0..n)
+            .map(|i| p.metric(init.r[i], init.sigma[i]))
+            .sum::<f64>()
+            * grid.ds;
+        let z = vec![0.0; n];
+        let ws = Workspace {
+            s: grid.centres(),
+            eta: z.clone(),
+            kf: vec![phys.kf0; n + 3],
+            kappa: z.clone(),
+            x: z.clone(),
+            y: z.clone(),
+            pad_r: vec![0.0; n + 3],
+            pad_s: vec![0.0; n + 3],
+            pad_e: vec![0.0; n + 3],
+            slope_r: vec![0.0; n + 1],
+            slope_s: vec![0.0; n + 1],
+            slope_e: vec![0.0; n + 1],
+            flux_s: vec![0.0; n + 1],
+            flux_e: vec![0.0; n + 1],
+        };
+        Kt {
+            p,
+            flat: crate::model::secretion::FLAT_CURVATURE / length,
+            phys,
+            grid,
+            integrator,
+            prev: u.clone(),
+            du: vec![0.0; 3 * n],
+            u,
+            stages: Stages::default(),
+            ws,
+        }
+    }
+
+    fn limit(&self, sp: Speeds) -> (f64, f64) {
+        let ds = self.grid.ds;
+        // Forward Euler on the minmod KT scheme is TVD up to a Courant number of 1/2;
+        // central explicit diffusion is stable up to D dt/Δs² = 1/2. The sum of rates
+        // bounds the combined operator.
+        let stability = 1.0 / (2.0 * sp.wave / ds + 2.0 * sp.diffusion / (ds * ds));
+        let accuracy = if sp.source > 0.0 {
+            SOURCE_FRACTION / sp.source
+        } else {
+            f64::INFINITY
+        };
+        (stability, accuracy)
+    }
+}
+
+/// Right-hand side of the semi-discrete system at time `t`.
+#[allow(clippy::too_many_arguments)]
+fn rhs<P: Parameterisation>(
+    p: &P,
+    phys: &Physics,
+    grid: &Grid,
+    flat: f64,
+    t: f64,
+    u: &[f64],
+    du: &mut [f64],
+    ws: &mut Workspace,
+) -> Speeds {
+    let n = grid.cells;
+    let ds = grid.ds;
+    let inv_ds = 1.0 / ds;
+    let (r, rest) = u.split_at(n);
+    let (sigma, zeta) = rest.split_at(n);
+    let decay = (-phys.depletion_rate * t).exp();
+    for (e, z) in ws.eta.iter_mut().zip(zeta) {
+        *e = decay * z;
+    }
+    let variable_kf = phys.secretion_law.needs_curvature();
+    if variable_kf {
+        for i in 0..n {
+            let [x, y] = p.point(ws.s[i], r[i]);
+            ws.x[i] = x;
+            ws.y[i] = y;
+        }
+        menger_curvature(&ws.x, &ws.y, p.period_shift(), &mut ws.kappa);
+        for (k, kappa) in ws.kf[2..n + 2].iter_mut().zip(&ws.kappa) {
+            *k = phys.secretion_law.kf(phys.kf0, *kappa, flat);
+        }
+        ws.kf[0] = ws.kf[n];
+        ws.kf[1] = ws.kf[n + 1];
+        ws.kf[n + 2] = ws.kf[2];
+    }
+    pad_periodic(r, &mut ws.pad_r);
+    pad_periodic(sigma, &mut ws.pad_s);
+    pad_periodic(&ws.eta, &mut ws.pad_e);
+    limited_slopes(&ws.pad_r, &mut ws.slope_r);
+    limited_slopes(&ws.pad_s, &mut ws.slope_s);
+    limited_slopes(&ws.pad_e, &mut ws.slope_e);
+
+    let d = phys.diffusivity;
+    let mut sp = Speeds::default();
+    // Face k lies between cells k − 1 and k (padded indices k + 1 and k + 2).
+    for k in 0..n {
+        let (il, ir) = (k + 1, k + 2);
+        let rl = ws.pad_r[il] + 0.5 * ws.slope_r[k];
+        let rr = ws.pad_r[ir] - 0.5 * ws.slope_r[k + 1];
+        let sl = ws.pad_s[il] + 0.5 * ws.slope_s[k];
+        let sr = ws.pad_s[ir] - 0.5 * ws.slope_s[k + 1];
+        let el = ws.pad_e[il] + 0.5 * ws.slope_e[k];
+        let er = ws.pad_e[ir] - 0.5 * ws.slope_e[k + 1];
+        let (kl, kr) = (ws.kf[il], ws.kf[ir]);
+        let (fsl, fel) = p.flux(rl, sl, el, kl);
+        let (fsr, fer) = p.flux(rr, sr, er, kr);
+        let a = p
+            .spectral_radius(rl, sl, el, kl)
+            .max(p.spectral_radius(rr, sr, er, kr));
+        // Rusanov (local Lax–Friedrichs) flux: the KT flux with the one local speed.
+        let h_s = 0.5 * (fsl + fsr) - 0.5 * a * (sr - sl);
+        let h_e = 0.5 * (fel + fer) - 0.5 * a * (er - el);
+        let q = p.parabolic_flux(
+            d,
+            0.5 * (ws.pad_r[il] + ws.pad_r[ir]),
+            0.5 * (ws.pad_s[il] + ws.pad_s[ir]),
+            (ws.pad_s[ir] - ws.pad_s[il]) * inv_ds,
+            0.5 * (ws.pad_e[il] + ws.pad_e[ir]),
+            (ws.pad_e[ir] - ws.pad_e[il]) * inv_ds,
+        );
+        ws.flux_s[k] = h_s;
+        ws.flux_e[k] = h_e - q.flux;
+        sp.wave = sp.wave.max(a + q.drift.abs());
+        sp.diffusion = sp.diffusion.max(q.diffusion);
+    }
+    ws.flux_s[n] = ws.flux_s[0];
+    ws.flux_e[n] = ws.flux_e[0];
+
+    let (dr, rest) = du.split_at_mut(n);
+    let (dsig, dzeta) = rest.split_at_mut(n);
+    let grow = 1.0 / decay;
+    for i in 0..n {
+        let kf = ws.kf[i + 2];
+        let rate = p.source(r[i], ws.eta[i], kf);
+        dr[i] = rate;
+        sp.source = sp.source.max((rate / r[i]).abs());
+        dsig[i] = -(ws.flux_s[i + 1] - ws.flux_s[i]) * inv_ds;
+        dzeta[i] = -(ws.flux_e[i + 1] - ws.flux_e[i]) * inv_ds * grow;
+    }
+    sp
+}
+
+impl<P: Parameterisation> Solver for Kt<P> {
+    fn scheme(&self) -> &'static str {
+        "kt"
+    }
+
+    fn step(&mut self, t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo {
+        self.prev.copy_from_slice(&self.u);
+        let sp = rhs(
+            &self.p,
+            &self.phys,
+            &self.grid,
+            self.flat,
+            t,
+            &self.u,
+            &mut self.du,
+            &mut self.ws,
+        );
+        let (stability, accuracy) = self.limit(sp);
+        let dt = match policy {
+            StepPolicy::Adaptive { safety } => (safety * stability).min(accuracy),
+            StepPolicy::Fixed { dt } => dt,
+        }
+        .min(max_dt);
+        let (p, phys, grid, flat, ws) = (&self.p, &self.phys, &self.grid, self.flat, &mut self.ws);
+        advance(
+            self.integrator,
+            t,
+            dt,
+            &mut self.u,
+            &self.du,
+            &mut self.stages,
+            |t, u, du| {
+                rhs(p, phys, grid, flat, t, u, du, ws);
+            },
+        );
+        StepInfo {
+            dt,
+            dt_limit: stability,
+        }
+    }
+
+    fn rollback(&mut self) {
+        self.u.copy_from_slice(&self.prev);
+    }
+
+    fn view(&self, t: f64) -> InterfaceView {
+        let n = self.grid.cells;
+        let decay = (-self.phys.depletion_rate * t).exp();
+        let r = self.u[..n].to_vec();
+        let r_s = self.u[n..2 * n].to_vec();
+        let eta: Vec<f64> = self.u[2 * n..].iter().map(|z| decay * z).collect();
+        let rho = (0..n)
+            .map(|i| eta[i] / self.p.metric(r[i], r_s[i]))
+            .collect();
+        InterfaceView { r, r_s, eta, rho }
+    }
+
+    fn health(&self, t: f64) -> Health {
+        let v = self.view(t);
+        let polar = self.p.growth_sign() < 0.0;
+        health_of(
+            &v.r,
+            &v.r_s,
+            &v.rho,
+            &v.eta,
+            |i| self.p.metric(v.r[i], v.r_s[i]),
+            polar,
+        )
+    }
+}

@@ -1,0 +1,100 @@
+//! Discretisations of the model: finite volumes (`kt`), finite differences (`fd`), and
+//! the pieces they are built from. Nothing here reads files or knows about threads.
+
+pub mod fd;
+pub mod integrators;
+pub mod kt;
+pub mod quadrature;
+pub mod reconstruction;
+pub mod tridiagonal;
+
+pub use integrators::Integrator;
+
+/// How the time step is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepPolicy {
+    /// `dt = safety × (stability limit)`, recomputed every step from the current state.
+    Adaptive { safety: f64 },
+    /// A forced step; the solver still computes its stability limit so a run that
+    /// exceeds it can say so.
+    Fixed { dt: f64 },
+}
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepInfo {
+    pub dt: f64,
+    /// The step the scheme's stability analysis allows at the start of this step.
+    pub dt_limit: f64,
+}
+
+/// The interface as every scheme can report it: thickness `r`, slope `r_s` and the
+/// projected density `eta` at the cell centres.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct InterfaceView {
+    pub r: Vec<f64>,
+    pub r_s: Vec<f64>,
+    pub eta: Vec<f64>,
+    pub rho: Vec<f64>,
+}
+
+/// Cheap checks on the state after a step, for outcome detection.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Health {
+    pub finite: bool,
+    pub min_rho: f64,
+    pub max_rho: f64,
+    pub min_r: f64,
+    pub max_abs_slope: f64,
+    /// `max |r_s| / r`: how close the polar parameterisation is to a radial tangent.
+    pub max_slope_ratio: f64,
+    /// `N / L`, the mean cell density.
+    pub mean_rho: f64,
+}
+
+/// A time-stepping scheme bound to one run's state.
+pub trait Solver: Send {
+    fn scheme(&self) -> &'static str;
+    /// Advance from `t` by one step no longer than `max_dt`.
+    fn step(&mut self, t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo;
+    /// Undo the last step (its result failed a check).
+    fn rollback(&mut self);
+    fn view(&self, t: f64) -> InterfaceView;
+    fn health(&self, t: f64) -> Health;
+}
+
+/// Accumulates `Health` over cells.
+pub(crate) fn health_of(
+    view_r: &[f64],
+    r_s: &[f64],
+    rho: &[f64],
+    eta: &[f64],
+    g: impl Fn(usize) -> f64,
+    polar: bool,
+) -> Health {
+    let mut h = Health {
+        finite: true,
+        min_rho: f64::INFINITY,
+        max_rho: f64::NEG_INFINITY,
+        min_r: f64::INFINITY,
+        max_abs_slope: 0.0,
+        max_slope_ratio: 0.0,
+        mean_rho: 0.0,
+    };
+    let (mut n, mut l) = (0.0, 0.0);
+    for i in 0..view_r.len() {
+        let (r, s, p) = (view_r[i], r_s[i], rho[i]);
+        h.finite &= r.is_finite() && s.is_finite() && p.is_finite() && eta[i].is_finite();
+        h.min_rho = h.min_rho.min(p);
+        h.max_rho = h.max_rho.max(p);
+        h.min_r = h.min_r.min(r);
+        h.max_abs_slope = h.max_abs_slope.max(s.abs());
+        if polar {
+            h.max_slope_ratio = h.max_slope_ratio.max(s.abs() / r.abs());
+        }
+        n += eta[i];
+        l += g(i);
+    }
+    h.mean_rho = n / l;
+    h
+}

@@ -1,0 +1,50 @@
+//! Slope limiters for piecewise-linear reconstruction.
+
+/// minmod(a, b): the smaller slope when both agree in sign, else zero; keeps the
+/// reconstruction free of new extrema (TVD), so corners and cusps stay sharp without
+/// overshoot.
+#[inline(always)]
+pub fn minmod(a: f64, b: f64) -> f64 {
+    if a * b <= 0.0 {
+        0.0
+    } else if a.abs() < b.abs() {
+        a
+    } else {
+        b
+    }
+}
+
+/// Limited slopes (as differences per cell) of a periodic array padded with two ghost
+/// cells on the left and one on the right: `padded[i + 2] = u[i]`.
+/// Writes `slope[k]` for cells `k − 1`, `k = 0..=n`, i.e. `slope[0]` is the last cell's.
+pub fn limited_slopes(padded: &[f64], slope: &mut [f64]) {
+    let n = padded.len() - 3;
+    debug_assert_eq!(slope.len(), n + 1);
+    for (k, s) in slope.iter_mut().enumerate() {
+        // Cell k − 1 sits at padded[k + 1].
+        let (l, c, r) = (padded[k], padded[k + 1], padded[k + 2]);
+        *s = minmod(c - l, r - c);
+    }
+}
+
+/// Copy a periodic array into `padded` (`padded[i + 2] = u[i mod n]`).
+pub fn pad_periodic(u: &[f64], padded: &mut [f64]) {
+    let n = u.len();
+    debug_assert_eq!(padded.len(), n + 3);
+    padded[0] = u[n - 2];
+    padded[1] = u[n - 1];
+    padded[2..n + 2].copy_from_slice(u);
+    padded[n + 2] = u[0];
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn minmod_picks_smaller_or_zero() {
+        assert_eq!(minmod(1.0, 2.0), 1.0);
+        assert_eq!(minmod(-3.0, -2.0), -2.0);
+        assert_eq!(minmod(1.0, -2.0), 0.0);
+        assert_eq!(minmod(0.0, 5.0), 0.0);
+    }
+}

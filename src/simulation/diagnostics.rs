@@ -1,0 +1,92 @@
+//! Quantities recorded at each output time.
+
+use crate::model::menger_curvature;
+use crate::numerics::InterfaceView;
+
+/// The interface at one output time.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Snapshot {
+    pub t: f64,
+    /// Interface points γ = (x, y) in mm.
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    /// Cell density rho (mm/day with kf0 = 1).
+    pub rho: Vec<f64>,
+    /// Projected density eta = rho g.
+    pub eta: Vec<f64>,
+    /// Signed curvature (1/mm), negative where concave.
+    pub kappa: Vec<f64>,
+    /// Thickness h or R (mm).
+    pub r: Vec<f64>,
+}
+
+/// Scalars over the output times.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Series {
+    pub time: Vec<f64>,
+    /// Total cells `N = ∫ eta ds`.
+    pub n: Vec<f64>,
+    /// Interface length `L = ∫ g ds`.
+    pub length: Vec<f64>,
+    /// Tissue area produced `A_T`.
+    pub tissue_area: Vec<f64>,
+    /// `|N − N0 e^{−A t}| / (N0 e^{−A t})`.
+    pub cell_error: Vec<f64>,
+}
+
+impl Series {
+    pub fn push(&mut self, t: f64, n: f64, l: f64, a: f64, err: f64) {
+        self.time.push(t);
+        self.n.push(n);
+        self.length.push(l);
+        self.tissue_area.push(a);
+        self.cell_error.push(err);
+    }
+}
+
+/// Snapshot plus `(N, L, A_T)` of an interface.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn measure(
+    v: &InterfaceView,
+    t: f64,
+    s: &[f64],
+    r0: &[f64],
+    ds: f64,
+    shift: [f64; 2],
+    points: &dyn Fn(&[f64], &[f64]) -> Vec<[f64; 2]>,
+    metric: &dyn Fn(f64, f64) -> f64,
+    area_density: &dyn Fn(f64, f64) -> f64,
+) -> (Snapshot, f64, f64, f64) {
+    let pts = points(s, &v.r);
+    let x: Vec<f64> = pts.iter().map(|p| p[0]).collect();
+    let y: Vec<f64> = pts.iter().map(|p| p[1]).collect();
+    let mut kappa = vec![0.0; x.len()];
+    menger_curvature(&x, &y, shift, &mut kappa);
+    let n: f64 = v.eta.iter().sum::<f64>() * ds;
+    let l: f64 =
+        v.r.iter()
+            .zip(&v.r_s)
+            .map(|(&r, &rs)| metric(r, rs))
+            .sum::<f64>()
+            * ds;
+    let a: f64 = r0
+        .iter()
+        .zip(&v.r)
+        .map(|(&r0, &r)| area_density(r0, r))
+        .sum::<f64>()
+        * ds;
+    (
+        Snapshot {
+            t,
+            x,
+            y,
+            rho: v.rho.clone(),
+            eta: v.eta.clone(),
+            kappa,
+            r: v.r.clone(),
+        },
+        n,
+        l,
+        a,
+    )
+}

@@ -1,0 +1,352 @@
+//! One run: build the scheme for a spec, step it to the output times, record
+//! diagnostics, and stop at the first event with a named outcome.
+
+mod diagnostics;
+mod outcome;
+
+pub use diagnostics::{Series, Snapshot};
+pub use outcome::Outcome;
+
+use crate::geometry::{sample, Grid, Substrate};
+use crate::model::{Cartesian, Parameterisation, Physics, Polar};
+use crate::numerics::fd::Fd;
+use crate::numerics::kt::Kt;
+use crate::numerics::{Integrator, Solver, StepPolicy};
+use std::time::Instant;
+
+/// Which discretisation a run uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scheme {
+    /// Kurganov–Tadmor finite volumes on the conservative system.
+    Kt,
+    /// Semi-implicit finite differences on the non-conservative system.
+    Fd,
+}
+
+impl Scheme {
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::Kt => "kt",
+            Scheme::Fd => "fd",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Numerics {
+    pub scheme: Scheme,
+    /// Time integrator of `kt` (the semi-implicit `fd` scheme has its own).
+    pub integrator: Integrator,
+    /// Number of grid cells along the interface.
+    pub cells: usize,
+    /// Fraction of the stability limit used by the adaptive step.
+    pub safety: f64,
+    /// Forced time step; `None` for the adaptive step.
+    pub dt: Option<f64>,
+    pub max_steps: u64,
+    /// A pore counts as closed when its smallest radius falls below this fraction of
+    /// its initial mean radius.
+    pub closure_fraction: f64,
+}
+
+impl Numerics {
+    pub fn new(scheme: Scheme, cells: usize) -> Self {
+        Numerics {
+            scheme,
+            integrator: Integrator::SspRk3,
+            cells,
+            safety: DEFAULT_SAFETY,
+            dt: None,
+            max_steps: DEFAULT_MAX_STEPS,
+            closure_fraction: DEFAULT_CLOSURE_FRACTION,
+        }
+    }
+}
+
+pub const DEFAULT_SAFETY: f64 = 0.8;
+pub const DEFAULT_MAX_STEPS: u64 = 20_000_000;
+pub const DEFAULT_CLOSURE_FRACTION: f64 = 1e-3;
+/// `max rho / mean rho` beyond which a run is declared to have blown up.
+pub const BLOWUP_RATIO: f64 = 1e6;
+/// `|r_s| / R` beyond which the polar parameterisation is no longer usable (the tangent
+/// is within 0.06° of a ray from the centre).
+pub const RADIAL_TANGENT: f64 = 1e3;
+
+/// Output times: always `0`, then the requested times up to `end`, then `end`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimeSpec {
+    pub end: f64,
+    pub outputs: Vec<f64>,
+}
+
+impl TimeSpec {
+    /// `0, every, 2·every, …, end`.
+    pub fn every(end: f64, every: f64) -> Self {
+        let count = (end / every - 1e-9).floor() as usize;
+        let mut outputs: Vec<f64> = (1..=count).map(|k| k as f64 * every).collect();
+        outputs.push(end);
+        TimeSpec { end, outputs }
+    }
+    pub fn at(end: f64, times: &[f64]) -> Self {
+        let mut outputs: Vec<f64> = times
+            .iter()
+            .copied()
+            .filter(|&t| t > 0.0 && t < end)
+            .collect();
+        outputs.sort_by(f64::total_cmp);
+        outputs.dedup();
+        outputs.push(end);
+        TimeSpec { end, outputs }
+    }
+}
+
+/// Everything one run needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSpec {
+    pub substrate: Substrate,
+    pub physics: Physics,
+    pub numerics: Numerics,
+    pub time: TimeSpec,
+}
+
+/// Counters of the time stepping, as Clawpack reports them per solve.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SolverStatus {
+    pub steps: u64,
+    pub dt_min: f64,
+    pub dt_max: f64,
+    /// Largest `dt / (stability limit)` taken.
+    pub stability_ratio_max: f64,
+    /// Steps whose forced `dt` exceeded the stability limit.
+    pub stability_violations: u64,
+    pub first_violation_time: Option<f64>,
+}
+
+/// What a run produced.
+#[derive(Clone, Debug)]
+pub struct RunRecord {
+    pub snapshots: Vec<Snapshot>,
+    pub series: Series,
+    pub outcome: Outcome,
+    /// Time the outcome was detected (the end time when completed).
+    pub outcome_time: f64,
+    pub detail: String,
+    pub status: SolverStatus,
+    pub wall_seconds: f64,
+    pub n0: f64,
+}
+
+impl RunRecord {
+    /// Largest relative cell-number error over the recorded times.
+    pub fn max_cell_error(&self) -> f64 {
+        self.series.cell_error.iter().copied().fold(0.0, f64::max)
+    }
+    pub fn final_cell_error(&self) -> f64 {
+        self.series.cell_error.last().copied().unwrap_or(0.0)
+    }
+}
+
+/// Build the scheme a spec asks for, on its sampled initial shape.
+fn build(
+    spec: &RunSpec,
+) -> (
+    Box<dyn Solver>,
+    Box<dyn Fn(&[f64], &[f64]) -> Vec<[f64; 2]>>,
+    Layout,
+) {
+    let shape = spec.substrate.shape();
+    let grid = Grid::new(spec.numerics.cells, shape.period());
+    let init = sample(shape, &grid);
+    let centre = shape.centre();
+    match &spec.substrate {
+        Substrate::Trench(_) => {
+            let p = Cartesian {
+                period: shape.period(),
+            };
+            (
+                make(p, spec, &grid, &init),
+                points(p, centre),
+                Layout::new(p, grid, init.r),
+            )
+        }
+        Substrate::Pore(_) => {
+            let p = Polar;
+            (
+                make(p, spec, &grid, &init),
+                points(p, centre),
+                Layout::new(p, grid, init.r),
+            )
+        }
+    }
+}
+
+fn make<P: Parameterisation>(
+    p: P,
+    spec: &RunSpec,
+    grid: &Grid,
+    init: &crate::geometry::Sampled,
+) -> Box<dyn Solver> {
+    match spec.numerics.scheme {
+        Scheme::Kt => Box::new(Kt::new(
+            p,
+            spec.physics.clone(),
+            grid.clone(),
+            init,
+            spec.numerics.integrator,
+        )),
+        Scheme::Fd => Box::new(Fd::new(p, spec.physics.clone(), grid.clone(), init)),
+    }
+}
+
+fn points<P: Parameterisation>(
+    p: P,
+    centre: [f64; 2],
+) -> Box<dyn Fn(&[f64], &[f64]) -> Vec<[f64; 2]>> {
+    Box::new(move |s: &[f64], r: &[f64]| {
+        s.iter()
+            .zip(r)
+            .map(|(&s, &r)| {
+                let [x, y] = p.point(s, r);
+                [x + centre[0], y + centre[1]]
+            })
+            .collect()
+    })
+}
+
+/// The grid and parameterisation facts diagnostics need, without the scheme.
+struct Layout {
+    grid: Grid,
+    r0: Vec<f64>,
+    metric: Box<dyn Fn(f64, f64) -> f64>,
+    area_density: Box<dyn Fn(f64, f64) -> f64>,
+    shift: [f64; 2],
+    polar: bool,
+}
+
+impl Layout {
+    fn new<P: Parameterisation>(p: P, grid: Grid, r0: Vec<f64>) -> Self {
+        Layout {
+            grid,
+            r0,
+            metric: Box::new(move |r, s| p.metric(r, s)),
+            area_density: Box::new(move |r0, r| p.area_density(r0, r)),
+            shift: p.period_shift(),
+            polar: p.growth_sign() < 0.0,
+        }
+    }
+}
+
+/// Run one simulation to its end time or its first event.
+pub fn run(spec: &RunSpec) -> RunRecord {
+    let start = Instant::now();
+    let (mut solver, points, layout) = build(spec);
+    let policy = match spec.numerics.dt {
+        Some(dt) => StepPolicy::Fixed { dt },
+        None => StepPolicy::Adaptive {
+            safety: spec.numerics.safety,
+        },
+    };
+    let decay_rate = spec.physics.depletion_rate;
+    let s = layout.grid.centres();
+    let record = |solver: &dyn Solver, t: f64| -> (Snapshot, f64, f64, f64) {
+        let v = solver.view(t);
+        diagnostics::measure(
+            &v,
+            t,
+            &s,
+            &layout.r0,
+            layout.grid.ds,
+            layout.shift,
+            &*points,
+            &*layout.metric,
+            &*layout.area_density,
+        )
+    };
+    let mut snapshots = Vec::new();
+    let mut series = Series::default();
+    // N0 is the discrete initial cell number, so the error measures the scheme alone.
+    let (snap0, n0, l0, a0) = record(&*solver, 0.0);
+    series.push(0.0, n0, l0, a0, 0.0);
+    snapshots.push(snap0);
+    let r_mean0 = layout.r0.iter().sum::<f64>() / layout.r0.len() as f64;
+    let slope0 = solver.health(0.0).max_abs_slope;
+
+    let mut status = SolverStatus {
+        dt_min: f64::INFINITY,
+        ..Default::default()
+    };
+    let mut t = 0.0;
+    let mut outcome = Outcome::Completed;
+    let mut outcome_time = spec.time.end;
+    let mut detail = String::new();
+    'outputs: for &target in &spec.time.outputs {
+        while t < target {
+            if status.steps >= spec.numerics.max_steps {
+                outcome = Outcome::StepLimit;
+                outcome_time = t;
+                detail = format!(
+                    "reached max_steps = {} at t = {t:.6}",
+                    spec.numerics.max_steps
+                );
+                break 'outputs;
+            }
+            let info = solver.step(t, policy, target - t);
+            let t_new = if info.dt >= target - t {
+                target
+            } else {
+                t + info.dt
+            };
+            status.steps += 1;
+            status.dt_min = status.dt_min.min(info.dt);
+            status.dt_max = status.dt_max.max(info.dt);
+            let ratio = info.dt / info.dt_limit;
+            status.stability_ratio_max = status.stability_ratio_max.max(ratio);
+            if matches!(policy, StepPolicy::Fixed { .. }) && ratio > 1.0 {
+                status.stability_violations += 1;
+                status.first_violation_time.get_or_insert(t);
+            }
+            let h = solver.health(t_new);
+            if let Some((o, why)) = outcome::judge(
+                &h,
+                layout.polar,
+                r_mean0 * spec.numerics.closure_fraction,
+                slope0,
+            ) {
+                solver.rollback();
+                outcome = o;
+                outcome_time = t_new;
+                detail = why;
+                break 'outputs;
+            }
+            t = t_new;
+        }
+        let (snap, n, l, a) = record(&*solver, t);
+        series.push(t, n, l, a, cell_error(n, n0, decay_rate, t));
+        snapshots.push(snap);
+    }
+    if outcome != Outcome::Completed && series.time.last() != Some(&t) {
+        // Keep the last state that passed every check.
+        let (snap, n, l, a) = record(&*solver, t);
+        series.push(t, n, l, a, cell_error(n, n0, decay_rate, t));
+        snapshots.push(snap);
+    }
+    if status.steps == 0 {
+        status.dt_min = 0.0;
+    }
+    RunRecord {
+        snapshots,
+        series,
+        outcome,
+        outcome_time,
+        detail,
+        status,
+        wall_seconds: start.elapsed().as_secs_f64(),
+        n0,
+    }
+}
+
+/// `|N − N0 e^{−A t}| / (N0 e^{−A t})`.
+pub fn cell_error(n: f64, n0: f64, a: f64, t: f64) -> f64 {
+    let exact = n0 * (-a * t).exp();
+    (n - exact).abs() / exact
+}

@@ -1,0 +1,87 @@
+//! How a run ended.
+
+use super::{BLOWUP_RATIO, RADIAL_TANGENT};
+use crate::numerics::Health;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    Completed,
+    /// The pore radius reached (near) zero, or the polar parameterisation broke down.
+    PoreClosed,
+    /// A NaN or infinity appeared in the state.
+    NonFinite,
+    /// Cell density went negative.
+    NegativeDensity,
+    /// Density or slope grew without bound.
+    Unstable,
+    /// The run used its step budget before the end time.
+    StepLimit,
+}
+
+impl Outcome {
+    pub fn name(self) -> &'static str {
+        match self {
+            Outcome::Completed => "completed",
+            Outcome::PoreClosed => "pore_closed",
+            Outcome::NonFinite => "non_finite",
+            Outcome::NegativeDensity => "negative_density",
+            Outcome::Unstable => "unstable",
+            Outcome::StepLimit => "step_limit",
+        }
+    }
+}
+
+/// Relative size of a negative density that is more than round-off.
+const NEGATIVE_TOLERANCE: f64 = 1e-12;
+
+/// The first check the state fails, in order of severity, with the reason in words.
+pub(super) fn judge(
+    h: &Health,
+    polar: bool,
+    closure_radius: f64,
+    slope0: f64,
+) -> Option<(Outcome, String)> {
+    if !h.finite || !h.mean_rho.is_finite() {
+        return Some((
+            Outcome::NonFinite,
+            "the state holds a NaN or an infinity".into(),
+        ));
+    }
+    if h.min_rho < -NEGATIVE_TOLERANCE * h.mean_rho.abs() {
+        return Some((
+            Outcome::NegativeDensity,
+            format!("cell density fell to {:.3e}", h.min_rho),
+        ));
+    }
+    if polar && h.min_r <= closure_radius {
+        return Some((
+            Outcome::PoreClosed,
+            format!("the pore radius fell to {:.3e} mm", h.min_r),
+        ));
+    }
+    if polar && h.max_slope_ratio > RADIAL_TANGENT {
+        return Some((
+            Outcome::PoreClosed,
+            format!(
+                "|R_θ|/R reached {:.3e}: the interface is no longer a graph over θ",
+                h.max_slope_ratio
+            ),
+        ));
+    }
+    if h.max_rho > BLOWUP_RATIO * h.mean_rho {
+        return Some((
+            Outcome::Unstable,
+            format!(
+                "max density is {:.3e} times the mean",
+                h.max_rho / h.mean_rho
+            ),
+        ));
+    }
+    if h.max_abs_slope > BLOWUP_RATIO * (1.0 + slope0) {
+        return Some((
+            Outcome::Unstable,
+            format!("the interface slope grew to {:.3e}", h.max_abs_slope),
+        ));
+    }
+    None
+}

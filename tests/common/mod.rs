@@ -1,0 +1,74 @@
+//! Shared builders for the physics tests.
+#![allow(dead_code)]
+
+use tissuegrowth::geometry::{PoreShape, Substrate, TrenchProfile};
+use tissuegrowth::model::{Physics, SecretionLaw};
+use tissuegrowth::numerics::Integrator;
+use tissuegrowth::simulation::{Numerics, RunSpec, Scheme, TimeSpec};
+
+pub const TAU: f64 = std::f64::consts::TAU;
+
+pub fn physics(d: f64, a: f64) -> Physics {
+    Physics {
+        diffusivity: d,
+        depletion_rate: a,
+        ..Physics::default()
+    }
+}
+
+pub fn spec(
+    substrate: Substrate,
+    physics: Physics,
+    scheme: Scheme,
+    cells: usize,
+    end: f64,
+    every: f64,
+) -> RunSpec {
+    RunSpec {
+        substrate,
+        physics,
+        numerics: Numerics::new(scheme, cells),
+        time: TimeSpec::every(end, every),
+    }
+}
+
+pub fn with_integrator(mut s: RunSpec, integrator: Integrator) -> RunSpec {
+    s.numerics.integrator = integrator;
+    s
+}
+
+pub fn cosine() -> Substrate {
+    Substrate::Trench(TrenchProfile::Cosine {
+        mean: 2.0,
+        amplitude: 0.5,
+        wavenumber: 3,
+        period: TAU,
+    })
+}
+
+pub fn circle(r: f64) -> Substrate {
+    Substrate::Pore(PoreShape::circle(r))
+}
+
+/// Regular n-gon of perimeter 9 mm (the paper's `figVariousShapes`).
+pub fn polygon9(n: usize) -> Substrate {
+    Substrate::Pore(PoreShape::regular_polygon(n, 9.0 / n as f64, 0.0))
+}
+
+/// The four bioscaffold pores with this project's documented default sizes.
+pub fn bioscaffolds() -> Vec<(&'static str, Substrate)> {
+    vec![
+        ("circle", Substrate::Pore(PoreShape::circle(0.5))),
+        ("semicircle", Substrate::Pore(PoreShape::semicircle(0.75))),
+        (
+            "square",
+            Substrate::Pore(PoreShape::regular_polygon(4, 1.0, 0.0)),
+        ),
+        ("cross", Substrate::Pore(PoreShape::cross(0.75, 0.5))),
+    ]
+}
+
+pub fn concave_only(mut p: Physics) -> Physics {
+    p.secretion_law = SecretionLaw::ConcaveOnly;
+    p
+}
