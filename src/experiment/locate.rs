@@ -1,0 +1,70 @@
+//! Find where a key sits in YAML text, so that errors found after parsing (a negative
+//! diffusivity, a polygon that is not star-shaped) can still name a line and column.
+//!
+//! The typed parser reports positions for syntax, type and unknown-key errors itself;
+//! this covers value checks. It understands block mappings, list items (`- key:`) and
+//! one-line flow mappings (`{key: value}`), which is what manifests use.
+
+/// 1-based `(line, column)` of the last key of `path`, nested as given.
+pub fn locate(text: &str, path: &[&str]) -> Option<(usize, usize)> {
+    let lines: Vec<&str> = text.lines().collect();
+    let (mut line, mut from) = (0usize, 0usize);
+    let mut parent: Option<(usize, usize)> = None; // (line, indent of the parent key)
+    for key in path {
+        let mut hit = None;
+        'scan: for (i, text_line) in lines.iter().enumerate().skip(line) {
+            let start = if i == line { from } else { 0 };
+            let body = strip_comment(text_line);
+            let trimmed = body.trim_start();
+            if trimmed.is_empty() {
+                continue;
+            }
+            let indent = body.len() - trimmed.len();
+            if let Some((pl, pi)) = parent {
+                if i > pl && indent <= pi && !trimmed.starts_with('-') {
+                    break 'scan; // left the parent's block
+                }
+            }
+            let mut search = start;
+            while let Some(pos) = body.get(search..).and_then(|s| s.find(key)) {
+                let at = search + pos;
+                let before = body[..at].trim_end();
+                let after = body[at + key.len()..].trim_start();
+                let boundary = before.is_empty() || before.ends_with('{') || before.ends_with(',') || before.ends_with('-');
+                if boundary && after.starts_with(':') {
+                    hit = Some((i, at));
+                    break 'scan;
+                }
+                search = at + key.len();
+            }
+        }
+        let (i, col) = hit?;
+        parent = Some((i, col));
+        line = i;
+        from = col + key.len();
+    }
+    parent.map(|(i, c)| (i + 1, c + 1))
+}
+
+fn strip_comment(line: &str) -> &str {
+    match line.find(" #") {
+        Some(p) => &line[..p],
+        None if line.trim_start().starts_with('#') => "",
+        None => line,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::locate;
+
+    #[test]
+    fn finds_nested_block_and_flow_keys() {
+        let text = "name: x\ngeometry:\n  shape: circle\n  radius: 1\nphysics:\n  radius: 3 # not this one\n  diffusivity: -1\nnumerics: {scheme: kt, cells: 0}\n";
+        assert_eq!(locate(text, &["geometry", "radius"]), Some((4, 3)));
+        assert_eq!(locate(text, &["physics", "diffusivity"]), Some((7, 3)));
+        assert_eq!(locate(text, &["numerics", "cells"]), Some((8, 24)));
+        assert_eq!(locate(text, &["physics", "kf0"]), None);
+        assert_eq!(locate(text, &["physics"]), Some((5, 1)));
+    }
+}

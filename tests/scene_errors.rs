@@ -1,0 +1,132 @@
+//! Bad scenes fail before any stepping, with an error naming the file, the line, the key
+//! and the offending value.
+use std::process::Command;
+use tissuegrowth::experiment::{parse_scene, SceneError};
+
+const GOOD: &str = "\
+geometry:
+  shape: square
+  perimeter: 9
+physics:
+  diffusivity: 0.005
+  depletion_rate: 0.1
+numerics:
+  scheme: kt
+  cells: 64
+time:
+  end: 1
+  output_interval: 0.5
+";
+
+fn with(from: &str, to: &str) -> String {
+    assert!(GOOD.contains(from), "{from}");
+    GOOD.replacen(from, to, 1)
+}
+
+fn error(text: &str) -> SceneError {
+    match parse_scene(text, "scene.yaml") {
+        Ok(s) => panic!("accepted a bad scene: {:?}", s.spec),
+        Err(e) => e,
+    }
+}
+
+/// Asserts the error names `key`, sits on `line`, and its text contains each of `words`.
+fn check(text: &str, key: &str, line: usize, words: &[&str]) {
+    let e = error(text);
+    let shown = e.to_string();
+    assert_eq!(e.key, key, "{shown}");
+    assert_eq!(e.position.map(|p| p.0), Some(line), "{shown}");
+    assert!(shown.starts_with("scene.yaml:"), "{shown}");
+    for w in words {
+        assert!(shown.contains(w), "`{w}` missing from: {shown}");
+    }
+}
+
+#[test]
+fn the_good_scene_parses() {
+    let s = parse_scene(GOOD, "scene.yaml").unwrap();
+    assert_eq!(s.name, "scene");
+    assert_eq!(s.spec.numerics.cells, 64);
+    assert_eq!(s.spec.time.outputs, vec![0.5, 1.0]);
+}
+
+#[test]
+fn negative_diffusivity_and_depletion() {
+    check(&with("diffusivity: 0.005", "diffusivity: -0.5"), "physics.diffusivity", 5, &["-0.5", "≥ 0"]);
+    check(&with("depletion_rate: 0.1", "depletion_rate: -1"), "physics.depletion_rate", 6, &["-1"]);
+}
+
+#[test]
+fn non_finite_values() {
+    check(&with("diffusivity: 0.005", "diffusivity: .nan"), "physics.diffusivity", 5, &["NaN", "finite"]);
+    check(&with("end: 1", "end: .inf"), "time.end", 11, &["inf"]);
+}
+
+#[test]
+fn zero_cells_and_sizes() {
+    check(&with("cells: 64", "cells: 0"), "numerics.cells", 9, &["at least", "got 0"]);
+    check(&with("perimeter: 9", "perimeter: 0"), "geometry.perimeter", 3, &["> 0", "got 0"]);
+    check(&with("cells: 64", "cells: -4"), "numerics.cells", 9, &["-4"]);
+}
+
+#[test]
+fn unknown_shape_scheme_law_and_key() {
+    check(&with("shape: square", "shape: dodecahedron"), "geometry.shape", 2, &["dodecahedron", "circle"]);
+    check(&with("scheme: kt", "scheme: weno"), "numerics.scheme", 8, &["weno", "kt or fd"]);
+    check(&with("depletion_rate: 0.1", "depletion_rate: 0.1\n  secretion_law: convex"), "physics.secretion_law", 7, &["convex"]);
+    check(&with("diffusivity: 0.005", "difusivity: 0.005"), "physics.difusivity", 5, &["unknown field"]);
+    check(&with("perimeter: 9", "perimeter: 9\n  radius: 1"), "geometry.radius", 4, &["does not take"]);
+}
+
+#[test]
+fn missing_keys() {
+    let e = error(&with("  diffusivity: 0.005\n", ""));
+    assert_eq!(e.key, "physics.diffusivity", "{e}");
+    assert!(e.to_string().contains("missing field"));
+    let e = error(&with("  perimeter: 9\n", ""));
+    assert!(e.to_string().contains("`side` or `perimeter`"), "{e}");
+    let e = error("");
+    assert!(e.to_string().contains("empty"));
+}
+
+#[test]
+fn wrong_types_and_tabs() {
+    check(&with("diffusivity: 0.005", "diffusivity: fast"), "physics.diffusivity", 5, &["invalid type", "fast"]);
+    let e = error(&with("  cells: 64", "\tcells: 64"));
+    assert_eq!(e.position.map(|p| p.0), Some(9), "{e}");
+}
+
+#[test]
+fn star_polygons_that_are_not() {
+    let bowtie = with("shape: square\n  perimeter: 9", "shape: star-polygon\n  vertices: [[0, 0], [1, 1], [1, 0], [0, 1]]");
+    let e = error(&bowtie);
+    assert_eq!(e.key, "geometry.vertices", "{e}");
+    assert_eq!(e.position.map(|p| p.0), Some(3));
+    let c_shape = with(
+        "shape: square\n  perimeter: 9",
+        "shape: star-polygon\n  vertices: [[0, 0], [3, 0], [3, 0.5], [0.5, 0.5], [0.5, 2.5], [3, 2.5], [3, 3], [0, 3]]",
+    );
+    assert!(error(&c_shape).to_string().contains("not star-shaped"));
+}
+
+/// The command line: exit status 2, the message on stderr, nothing on stdout.
+#[test]
+fn cli_reports_bad_scene_with_exit_status_2() {
+    let dir = std::env::temp_dir().join(format!("tg-scene-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.yaml");
+    std::fs::write(&path, with("diffusivity: 0.005", "diffusivity: -2")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_tissuegrowth")).arg("run").arg(&path).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.yaml:5:3: key `physics.diffusivity`: must be ≥ 0, got -2"), "{err}");
+    assert!(out.stdout.is_empty());
+    let missing = Command::new(env!("CARGO_BIN_EXE_tissuegrowth")).arg("run").arg(dir.join("absent.yaml")).output().unwrap();
+    assert_eq!(missing.status.code(), Some(2));
+    std::fs::write(&path, GOOD).unwrap();
+    let ok = Command::new(env!("CARGO_BIN_EXE_tissuegrowth")).arg("run").arg(&path).output().unwrap();
+    assert_eq!(ok.status.code(), Some(0), "{}", String::from_utf8_lossy(&ok.stderr));
+    let text = String::from_utf8_lossy(&ok.stdout);
+    assert!(text.contains("outcome      completed") && text.contains("N error"), "{text}");
+    std::fs::remove_dir_all(&dir).ok();
+}
