@@ -41,7 +41,7 @@ pub enum StarShapeError {
     TooFewVertices(usize),
     #[error("vertex {0} is not a finite number")]
     NonFinite(usize),
-    #[error("the polygon has zero area")]
+    #[error("the polygon has zero signed area: degenerate, or a self-intersecting figure-eight")]
     Degenerate,
     #[error("the edges wind {0:.3} times around the centre: the vertex list intersects itself")]
     SelfIntersecting(f64),
