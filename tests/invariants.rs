@@ -34,7 +34,7 @@ fn flat_trench_advances_at_exactly_v0_and_stays_flat() {
                 assert!(spread <= 1e-14, "{scheme:?} D={d}: no longer flat, spread {spread:e}");
                 for (h, rho) in s.r.iter().zip(&s.rho) {
                     assert!((h - want).abs() < tol, "{scheme:?} D={d}: h {h} vs {want} at t={}", s.t);
-                    assert!((rho - 0.016).abs() < 1e-15 * 0.016 * (1.0 + rec.status.steps as f64), "{scheme:?}: rho {rho}");
+                    assert!((rho - 0.016).abs() < 1e-13 * 0.016, "{scheme:?}: rho {rho}");
                 }
                 assert!(s.kappa.iter().all(|k| k.abs() < 1e-12));
             }
