@@ -6,7 +6,11 @@ use tissuegrowth::experiment::load_scene;
 use tissuegrowth::simulation::{run, Outcome, RunRecord};
 
 #[derive(Parser, Debug)]
-#[command(name = "tissuegrowth", version, about = "Curvature-driven tissue growth in trenches and pores (Alias & Buenzli 2017)")]
+#[command(
+    name = "tissuegrowth",
+    version,
+    about = "Curvature-driven tissue growth in trenches and pores (Alias & Buenzli 2017)"
+)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -58,7 +62,10 @@ fn summary(name: &str, spec: &tissuegrowth::simulation::RunSpec, rec: &RunRecord
     }
     s += "\n";
     let st = &rec.status;
-    s += &format!("steps        {} (dt {:.3e} … {:.3e} day, max dt/limit {:.3})\n", st.steps, st.dt_min, st.dt_max, st.stability_ratio_max);
+    s += &format!(
+        "steps        {} (dt {:.3e} … {:.3e} day, max dt/limit {:.3})\n",
+        st.steps, st.dt_min, st.dt_max, st.stability_ratio_max
+    );
     if st.stability_violations > 0 {
         s += &format!(
             "WARNING      the forced dt exceeded the stability limit in {} steps (first at t = {:.6} day): results may be noise\n",
@@ -68,9 +75,17 @@ fn summary(name: &str, spec: &tissuegrowth::simulation::RunSpec, rec: &RunRecord
     }
     let last = |v: &[f64]| v.last().copied().unwrap_or(f64::NAN);
     s += &format!("final time   {:.6} day\n", last(&rec.series.time));
-    s += &format!("N error      {:.3e} final, {:.3e} max (relative to N0 e^(-A t), N0 = {:.6e})\n", rec.final_cell_error(), rec.max_cell_error(), rec.n0);
+    s += &format!(
+        "N error      {:.3e} final, {:.3e} max (relative to N0 e^(-A t), N0 = {:.6e})\n",
+        rec.final_cell_error(),
+        rec.max_cell_error(),
+        rec.n0
+    );
     s += &format!("L            {:.6} mm final\n", last(&rec.series.length));
-    s += &format!("A_T          {:.6} mm^2 final\n", last(&rec.series.tissue_area));
+    s += &format!(
+        "A_T          {:.6} mm^2 final\n",
+        last(&rec.series.tissue_area)
+    );
     s += &format!("wall time    {:.3} s\n", rec.wall_seconds);
     s
 }

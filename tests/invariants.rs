@@ -8,7 +8,10 @@ use tissuegrowth::numerics::Integrator;
 use tissuegrowth::simulation::{run, Outcome, RunRecord, Scheme};
 
 fn flat() -> Substrate {
-    Substrate::Trench(TrenchProfile::Flat { height: 1.5, period: TAU })
+    Substrate::Trench(TrenchProfile::Flat {
+        height: 1.5,
+        period: TAU,
+    })
 }
 
 fn schemes() -> Vec<(Scheme, Integrator)> {
@@ -24,16 +27,27 @@ fn schemes() -> Vec<(Scheme, Integrator)> {
 fn flat_trench_advances_at_exactly_v0_and_stays_flat() {
     for (scheme, integrator) in schemes() {
         for d in [0.0, 0.01, 1.0] {
-            let rec = run(&with_integrator(spec(flat(), physics(d, 0.0), scheme, 64, 20.0, 5.0), integrator));
+            let rec = run(&with_integrator(
+                spec(flat(), physics(d, 0.0), scheme, 64, 20.0, 5.0),
+                integrator,
+            ));
             assert_eq!(rec.outcome, Outcome::Completed);
             // Exact up to the round-off of adding dt·v0 once per step.
             let tol = 4.0 * f64::EPSILON * rec.status.steps as f64 * 2.0;
             for s in &rec.snapshots {
                 let want = 1.5 + 0.016 * s.t;
-                let spread = s.r.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v)) - s.r.iter().fold(f64::INFINITY, |m, v| m.min(*v));
-                assert!(spread <= 1e-14, "{scheme:?} D={d}: no longer flat, spread {spread:e}");
+                let spread = s.r.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v))
+                    - s.r.iter().fold(f64::INFINITY, |m, v| m.min(*v));
+                assert!(
+                    spread <= 1e-14,
+                    "{scheme:?} D={d}: no longer flat, spread {spread:e}"
+                );
                 for (h, rho) in s.r.iter().zip(&s.rho) {
-                    assert!((h - want).abs() < tol, "{scheme:?} D={d}: h {h} vs {want} at t={}", s.t);
+                    assert!(
+                        (h - want).abs() < tol,
+                        "{scheme:?} D={d}: h {h} vs {want} at t={}",
+                        s.t
+                    );
                     assert!((rho - 0.016).abs() < 1e-13 * 0.016, "{scheme:?}: rho {rho}");
                 }
                 assert!(s.kappa.iter().all(|k| k.abs() < 1e-12));
@@ -83,9 +97,15 @@ fn mirror_symmetric_shapes_stay_symmetric_to_round_off() {
         ("hexagonal pore", polygon9(6), &reflect),
     ];
     for (name, substrate, mirror) in cases {
-        for (scheme, integrator) in [(Scheme::Kt, Integrator::SspRk3), (Scheme::Fd, Integrator::Euler)] {
+        for (scheme, integrator) in [
+            (Scheme::Kt, Integrator::SspRk3),
+            (Scheme::Fd, Integrator::Euler),
+        ] {
             for d in [1e-4, 0.005] {
-                let rec = run(&with_integrator(spec(substrate.clone(), physics(d, 0.0), scheme, 128, 20.0, 5.0), integrator));
+                let rec = run(&with_integrator(
+                    spec(substrate.clone(), physics(d, 0.0), scheme, 128, 20.0, 5.0),
+                    integrator,
+                ));
                 let a = asymmetry(&rec, mirror);
                 assert!(a < 1e-11, "{name} {scheme:?} D={d}: asymmetry {a:.2e}");
             }
@@ -98,12 +118,26 @@ fn mirror_symmetric_shapes_stay_symmetric_to_round_off() {
 /// linear in the state, so it holds to the time-integration error.
 #[test]
 fn tissue_area_grows_at_kf_times_cell_number() {
-    for (name, substrate, tol) in [("cosine", cosine(), 1e-12), ("square", polygon9(4), 1e-6), ("circle", circle(1.0), 1e-7)] {
-        let rec = run(&spec(substrate, physics(1e-3, 0.0), Scheme::Kt, 256, 20.0, 5.0));
+    for (name, substrate, tol) in [
+        ("cosine", cosine(), 1e-12),
+        ("square", polygon9(4), 1e-6),
+        ("circle", circle(1.0), 1e-7),
+    ] {
+        let rec = run(&spec(
+            substrate,
+            physics(1e-3, 0.0),
+            Scheme::Kt,
+            256,
+            20.0,
+            5.0,
+        ));
         assert_eq!(rec.outcome, Outcome::Completed);
         for (t, a) in rec.series.time.iter().zip(&rec.series.tissue_area) {
             let want = rec.n0 * t;
-            assert!((a - want).abs() <= tol * want.max(1e-300) + 1e-15, "{name}: A_T({t}) = {a} vs kf N0 t = {want}");
+            assert!(
+                (a - want).abs() <= tol * want.max(1e-300) + 1e-15,
+                "{name}: A_T({t}) = {a} vs kf N0 t = {want}"
+            );
         }
     }
 }
@@ -118,14 +152,26 @@ fn kt_and_fd_agree_at_intermediate_diffusivity() {
             let kt = run(&spec(cosine(), physics(d, 0.0), Scheme::Kt, n, 8.33, 8.33));
             let fd = run(&spec(cosine(), physics(d, 0.0), Scheme::Fd, n, 8.33, 8.33));
             let (a, b) = (kt.snapshots.last().unwrap(), fd.snapshots.last().unwrap());
-            let dh = a.r.iter().zip(&b.r).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
-            let drho = a.rho.iter().zip(&b.rho).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+            let dh =
+                a.r.iter()
+                    .zip(&b.r)
+                    .map(|(x, y)| (x - y).abs())
+                    .fold(0.0, f64::max);
+            let drho = a
+                .rho
+                .iter()
+                .zip(&b.rho)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
             (dh, drho / 0.016)
         };
         let (coarse, fine) = (gap(256), gap(1024));
         println!("D={d}: max|h_kt − h_fd| = {:.2e} mm (256 cells), {:.2e} mm (1024); rho: {:.2e}, {:.2e} of rho0", coarse.0, fine.0, coarse.1, fine.1);
         // Stated tolerance: 3e-3 mm at 256 cells (0.6% of the cosine's amplitude), 5% in rho.
         assert!(coarse.0 < 3e-3 && coarse.1 < 5e-2, "{coarse:?}");
-        assert!(fine.0 < 0.5 * coarse.0, "the schemes converge together: {coarse:?} -> {fine:?}");
+        assert!(
+            fine.0 < 0.5 * coarse.0,
+            "the schemes converge together: {coarse:?} -> {fine:?}"
+        );
     }
 }

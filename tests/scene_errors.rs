@@ -52,30 +52,88 @@ fn the_good_scene_parses() {
 
 #[test]
 fn negative_diffusivity_and_depletion() {
-    check(&with("diffusivity: 0.005", "diffusivity: -0.5"), "physics.diffusivity", 5, &["-0.5", "≥ 0"]);
-    check(&with("depletion_rate: 0.1", "depletion_rate: -1"), "physics.depletion_rate", 6, &["-1"]);
+    check(
+        &with("diffusivity: 0.005", "diffusivity: -0.5"),
+        "physics.diffusivity",
+        5,
+        &["-0.5", "≥ 0"],
+    );
+    check(
+        &with("depletion_rate: 0.1", "depletion_rate: -1"),
+        "physics.depletion_rate",
+        6,
+        &["-1"],
+    );
 }
 
 #[test]
 fn non_finite_values() {
-    check(&with("diffusivity: 0.005", "diffusivity: .nan"), "physics.diffusivity", 5, &["NaN", "finite"]);
+    check(
+        &with("diffusivity: 0.005", "diffusivity: .nan"),
+        "physics.diffusivity",
+        5,
+        &["NaN", "finite"],
+    );
     check(&with("end: 1", "end: .inf"), "time.end", 11, &["inf"]);
 }
 
 #[test]
 fn zero_cells_and_sizes() {
-    check(&with("cells: 64", "cells: 0"), "numerics.cells", 9, &["at least", "got 0"]);
-    check(&with("perimeter: 9", "perimeter: 0"), "geometry.perimeter", 3, &["> 0", "got 0"]);
-    check(&with("cells: 64", "cells: -4"), "numerics.cells", 9, &["-4"]);
+    check(
+        &with("cells: 64", "cells: 0"),
+        "numerics.cells",
+        9,
+        &["at least", "got 0"],
+    );
+    check(
+        &with("perimeter: 9", "perimeter: 0"),
+        "geometry.perimeter",
+        3,
+        &["> 0", "got 0"],
+    );
+    check(
+        &with("cells: 64", "cells: -4"),
+        "numerics.cells",
+        9,
+        &["-4"],
+    );
 }
 
 #[test]
 fn unknown_shape_scheme_law_and_key() {
-    check(&with("shape: square", "shape: dodecahedron"), "geometry.shape", 2, &["dodecahedron", "circle"]);
-    check(&with("scheme: kt", "scheme: weno"), "numerics.scheme", 8, &["weno", "kt or fd"]);
-    check(&with("depletion_rate: 0.1", "depletion_rate: 0.1\n  secretion_law: convex"), "physics.secretion_law", 7, &["convex"]);
-    check(&with("diffusivity: 0.005", "difusivity: 0.005"), "physics.difusivity", 5, &["unknown field"]);
-    check(&with("perimeter: 9", "perimeter: 9\n  radius: 1"), "geometry.radius", 4, &["does not take"]);
+    check(
+        &with("shape: square", "shape: dodecahedron"),
+        "geometry.shape",
+        2,
+        &["dodecahedron", "circle"],
+    );
+    check(
+        &with("scheme: kt", "scheme: weno"),
+        "numerics.scheme",
+        8,
+        &["weno", "kt or fd"],
+    );
+    check(
+        &with(
+            "depletion_rate: 0.1",
+            "depletion_rate: 0.1\n  secretion_law: convex",
+        ),
+        "physics.secretion_law",
+        7,
+        &["convex"],
+    );
+    check(
+        &with("diffusivity: 0.005", "difusivity: 0.005"),
+        "physics.difusivity",
+        5,
+        &["unknown field"],
+    );
+    check(
+        &with("perimeter: 9", "perimeter: 9\n  radius: 1"),
+        "geometry.radius",
+        4,
+        &["does not take"],
+    );
 }
 
 #[test]
@@ -91,14 +149,22 @@ fn missing_keys() {
 
 #[test]
 fn wrong_types_and_tabs() {
-    check(&with("diffusivity: 0.005", "diffusivity: fast"), "physics.diffusivity", 5, &["invalid type", "fast"]);
+    check(
+        &with("diffusivity: 0.005", "diffusivity: fast"),
+        "physics.diffusivity",
+        5,
+        &["invalid type", "fast"],
+    );
     let e = error(&with("  cells: 64", "\tcells: 64"));
     assert_eq!(e.position.map(|p| p.0), Some(9), "{e}");
 }
 
 #[test]
 fn star_polygons_that_are_not() {
-    let bowtie = with("shape: square\n  perimeter: 9", "shape: star-polygon\n  vertices: [[0, 0], [1, 1], [1, 0], [0, 1]]");
+    let bowtie = with(
+        "shape: square\n  perimeter: 9",
+        "shape: star-polygon\n  vertices: [[0, 0], [1, 1], [1, 0], [0, 1]]",
+    );
     let e = error(&bowtie);
     assert_eq!(e.key, "geometry.vertices", "{e}");
     assert_eq!(e.position.map(|p| p.0), Some(3));
@@ -116,17 +182,40 @@ fn cli_reports_bad_scene_with_exit_status_2() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bad.yaml");
     std::fs::write(&path, with("diffusivity: 0.005", "diffusivity: -2")).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_tissuegrowth")).arg("run").arg(&path).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_tissuegrowth"))
+        .arg("run")
+        .arg(&path)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("bad.yaml:5:3: key `physics.diffusivity`: must be ≥ 0, got -2"), "{err}");
+    assert!(
+        err.contains("bad.yaml:5:3: key `physics.diffusivity`: must be ≥ 0, got -2"),
+        "{err}"
+    );
     assert!(out.stdout.is_empty());
-    let missing = Command::new(env!("CARGO_BIN_EXE_tissuegrowth")).arg("run").arg(dir.join("absent.yaml")).output().unwrap();
+    let missing = Command::new(env!("CARGO_BIN_EXE_tissuegrowth"))
+        .arg("run")
+        .arg(dir.join("absent.yaml"))
+        .output()
+        .unwrap();
     assert_eq!(missing.status.code(), Some(2));
     std::fs::write(&path, GOOD).unwrap();
-    let ok = Command::new(env!("CARGO_BIN_EXE_tissuegrowth")).arg("run").arg(&path).output().unwrap();
-    assert_eq!(ok.status.code(), Some(0), "{}", String::from_utf8_lossy(&ok.stderr));
+    let ok = Command::new(env!("CARGO_BIN_EXE_tissuegrowth"))
+        .arg("run")
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert_eq!(
+        ok.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
     let text = String::from_utf8_lossy(&ok.stdout);
-    assert!(text.contains("outcome      completed") && text.contains("N error"), "{text}");
+    assert!(
+        text.contains("outcome      completed") && text.contains("N error"),
+        "{text}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

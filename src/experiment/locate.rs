@@ -30,7 +30,10 @@ pub fn locate(text: &str, path: &[&str]) -> Option<(usize, usize)> {
                 let at = search + pos;
                 let before = body[..at].trim_end();
                 let after = body[at + key.len()..].trim_start();
-                let boundary = before.is_empty() || before.ends_with('{') || before.ends_with(',') || before.ends_with('-');
+                let boundary = before.is_empty()
+                    || before.ends_with('{')
+                    || before.ends_with(',')
+                    || before.ends_with('-');
                 if boundary && after.starts_with(':') {
                     hit = Some((i, at));
                     break 'scan;

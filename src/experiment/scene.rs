@@ -15,7 +15,10 @@ use super::locate::locate;
 use crate::geometry::{PoreShape, Substrate, TrenchProfile};
 use crate::model::{Physics, SecretionLaw};
 use crate::numerics::Integrator;
-use crate::simulation::{Numerics, RunSpec, Scheme, TimeSpec, DEFAULT_CLOSURE_FRACTION, DEFAULT_MAX_STEPS, DEFAULT_SAFETY};
+use crate::simulation::{
+    Numerics, RunSpec, Scheme, TimeSpec, DEFAULT_CLOSURE_FRACTION, DEFAULT_MAX_STEPS,
+    DEFAULT_SAFETY,
+};
 use serde::Deserialize;
 use std::f64::consts::TAU;
 use std::path::Path;
@@ -111,7 +114,10 @@ pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
 pub fn parse_scene(text: &str, file: &str) -> Result<Scene, SceneError> {
     let cx = Cx { text, file };
     if text.trim().is_empty() {
-        return Err(cx.err(&[], "the file is empty: a scene needs geometry, physics, numerics and time".into()));
+        return Err(cx.err(
+            &[],
+            "the file is empty: a scene needs geometry, physics, numerics and time".into(),
+        ));
     }
     let doc: SceneDoc = serde_yaml_ng::from_str(text).map_err(|e| cx.from_yaml(&e))?;
     let _ = &doc.description;
@@ -148,7 +154,11 @@ impl Cx<'_> {
     fn err(&self, path: &[&str], message: String) -> SceneError {
         SceneError {
             file: self.file.to_string(),
-            position: if path.is_empty() { None } else { locate(self.text, path) },
+            position: if path.is_empty() {
+                None
+            } else {
+                locate(self.text, path)
+            },
             key: path.join("."),
             message,
         }
@@ -201,7 +211,10 @@ impl Cx<'_> {
     }
     fn required<T: Copy>(&self, path: &[&str], shape: &str, v: Option<T>) -> Result<T, SceneError> {
         v.ok_or_else(|| {
-            let mut e = self.err(&path[..1], format!("shape `{shape}` needs the key `{}`", path[1]));
+            let mut e = self.err(
+                &path[..1],
+                format!("shape `{shape}` needs the key `{}`", path[1]),
+            );
             e.key = path.join(".");
             e
         })
@@ -245,7 +258,10 @@ impl Cx<'_> {
         if let Some((key, _)) = present.iter().find(|(k, p)| *p && !allowed.contains(k)) {
             return Err(self.err(
                 &["geometry", key],
-                format!("shape `{shape}` does not take `{key}`; it takes {}", allowed.join(", ")),
+                format!(
+                    "shape `{shape}` does not take `{key}`; it takes {}",
+                    allowed.join(", ")
+                ),
             ));
         }
         let period = match g.period {
@@ -255,11 +271,18 @@ impl Cx<'_> {
         let key = |k: &'static str| ["geometry", k];
         Ok(match shape {
             "cosine" => {
-                let mean = self.finite(&key("mean"), self.required(&key("mean"), shape, g.mean)?)?;
-                let amplitude = self.finite(&key("amplitude"), self.required(&key("amplitude"), shape, g.amplitude)?)?;
+                let mean =
+                    self.finite(&key("mean"), self.required(&key("mean"), shape, g.mean)?)?;
+                let amplitude = self.finite(
+                    &key("amplitude"),
+                    self.required(&key("amplitude"), shape, g.amplitude)?,
+                )?;
                 let wavenumber = g.wavenumber.unwrap_or(1);
                 if wavenumber == 0 {
-                    return Err(self.err(&key("wavenumber"), "must be ≥ 1 (use shape `flat` for a flat trench)".into()));
+                    return Err(self.err(
+                        &key("wavenumber"),
+                        "must be ≥ 1 (use shape `flat` for a flat trench)".into(),
+                    ));
                 }
                 Substrate::Trench(TrenchProfile::Cosine {
                     mean,
@@ -273,25 +296,51 @@ impl Cx<'_> {
                 period,
             }),
             "piecewise-linear" => {
-                let points = g.points.clone().ok_or_else(|| self.err(&["geometry"], format!("shape `{shape}` needs the key `points`")))?;
+                let points = g.points.clone().ok_or_else(|| {
+                    self.err(
+                        &["geometry"],
+                        format!("shape `{shape}` needs the key `points`"),
+                    )
+                })?;
                 if points.len() < 2 {
-                    return Err(self.err(&key("points"), format!("needs at least 2 points, got {}", points.len())));
+                    return Err(self.err(
+                        &key("points"),
+                        format!("needs at least 2 points, got {}", points.len()),
+                    ));
                 }
                 for (i, p) in points.iter().enumerate() {
                     if !p[0].is_finite() || !p[1].is_finite() {
-                        return Err(self.err(&key("points"), format!("point {i} is not finite: {p:?}")));
+                        return Err(
+                            self.err(&key("points"), format!("point {i} is not finite: {p:?}"))
+                        );
                     }
                     if p[0] < 0.0 || p[0] >= period {
-                        return Err(self.err(&key("points"), format!("point {i} has x = {} outside [0, period = {period})", p[0])));
+                        return Err(self.err(
+                            &key("points"),
+                            format!("point {i} has x = {} outside [0, period = {period})", p[0]),
+                        ));
                     }
                     if i > 0 && p[0] <= points[i - 1][0] {
-                        return Err(self.err(&key("points"), format!("x must increase strictly: point {i} has x = {} after {}", p[0], points[i - 1][0])));
+                        return Err(self.err(
+                            &key("points"),
+                            format!(
+                                "x must increase strictly: point {i} has x = {} after {}",
+                                p[0],
+                                points[i - 1][0]
+                            ),
+                        ));
                     }
                 }
                 Substrate::Trench(TrenchProfile::PiecewiseLinear { points, period })
             }
-            "circle" => Substrate::Pore(PoreShape::circle(self.positive(&key("radius"), self.required(&key("radius"), shape, g.radius)?)?)),
-            "semicircle" => Substrate::Pore(PoreShape::semicircle(self.positive(&key("radius"), self.required(&key("radius"), shape, g.radius)?)?)),
+            "circle" => Substrate::Pore(PoreShape::circle(self.positive(
+                &key("radius"),
+                self.required(&key("radius"), shape, g.radius)?,
+            )?)),
+            "semicircle" => Substrate::Pore(PoreShape::semicircle(self.positive(
+                &key("radius"),
+                self.required(&key("radius"), shape, g.radius)?,
+            )?)),
             "polygon" | "triangle" | "square" | "hexagon" => {
                 let sides = match shape {
                     "triangle" => 3,
@@ -300,33 +349,67 @@ impl Cx<'_> {
                     _ => self.required(&key("sides"), shape, g.sides)?,
                 };
                 if sides < 3 {
-                    return Err(self.err(&key("sides"), format!("a polygon needs at least 3 sides, got {sides}")));
+                    return Err(self.err(
+                        &key("sides"),
+                        format!("a polygon needs at least 3 sides, got {sides}"),
+                    ));
                 }
                 let side = match (g.side, g.perimeter) {
-                    (Some(_), Some(_)) => return Err(self.err(&key("side"), "give `side` or `perimeter`, not both".into())),
+                    (Some(_), Some(_)) => {
+                        return Err(
+                            self.err(&key("side"), "give `side` or `perimeter`, not both".into())
+                        )
+                    }
                     (Some(s), None) => self.positive(&key("side"), s)?,
                     (None, Some(p)) => self.positive(&key("perimeter"), p)? / f64::from(sides),
-                    (None, None) => return Err(self.err(&["geometry"], format!("shape `{shape}` needs `side` or `perimeter`"))),
+                    (None, None) => {
+                        return Err(self.err(
+                            &["geometry"],
+                            format!("shape `{shape}` needs `side` or `perimeter`"),
+                        ))
+                    }
                 };
                 let rotation = self.finite(&key("rotation"), g.rotation.unwrap_or(0.0))?;
-                Substrate::Pore(PoreShape::regular_polygon(sides as usize, side, rotation.to_radians()))
+                Substrate::Pore(PoreShape::regular_polygon(
+                    sides as usize,
+                    side,
+                    rotation.to_radians(),
+                ))
             }
             "cross" => {
-                let arm = self.positive(&key("arm_length"), self.required(&key("arm_length"), shape, g.arm_length)?)?;
-                let width = self.positive(&key("width"), self.required(&key("width"), shape, g.width)?)?;
+                let arm = self.positive(
+                    &key("arm_length"),
+                    self.required(&key("arm_length"), shape, g.arm_length)?,
+                )?;
+                let width =
+                    self.positive(&key("width"), self.required(&key("width"), shape, g.width)?)?;
                 if arm <= width / 2.0 {
-                    return Err(self.err(&key("arm_length"), format!("must exceed width/2 = {} for the arms to exist, got {arm}", width / 2.0)));
+                    return Err(self.err(
+                        &key("arm_length"),
+                        format!(
+                            "must exceed width/2 = {} for the arms to exist, got {arm}",
+                            width / 2.0
+                        ),
+                    ));
                 }
                 Substrate::Pore(PoreShape::cross(arm, width))
             }
             "star-polygon" => {
-                let vertices = g.vertices.clone().ok_or_else(|| self.err(&["geometry"], format!("shape `{shape}` needs the key `vertices`")))?;
+                let vertices = g.vertices.clone().ok_or_else(|| {
+                    self.err(
+                        &["geometry"],
+                        format!("shape `{shape}` needs the key `vertices`"),
+                    )
+                })?;
                 if let Some(c) = g.centre {
                     if !c[0].is_finite() || !c[1].is_finite() {
                         return Err(self.err(&key("centre"), format!("must be finite, got {c:?}")));
                     }
                 }
-                Substrate::Pore(PoreShape::star_polygon(&vertices, g.centre).map_err(|e| self.err(&key("vertices"), e.to_string()))?)
+                Substrate::Pore(
+                    PoreShape::star_polygon(&vertices, g.centre)
+                        .map_err(|e| self.err(&key("vertices"), e.to_string()))?,
+                )
             }
             _ => unreachable!("shape names were checked above"),
         })
@@ -346,7 +429,10 @@ impl Cx<'_> {
         };
         Ok(Physics {
             diffusivity: self.non_negative(&["physics", "diffusivity"], p.diffusivity)?,
-            depletion_rate: self.non_negative(&["physics", "depletion_rate"], p.depletion_rate.unwrap_or(d.depletion_rate))?,
+            depletion_rate: self.non_negative(
+                &["physics", "depletion_rate"],
+                p.depletion_rate.unwrap_or(d.depletion_rate),
+            )?,
             kf0: self.positive(&["physics", "kf0"], p.kf0.unwrap_or(d.kf0))?,
             rho0: self.positive(&["physics", "rho0"], p.rho0.unwrap_or(d.rho0))?,
             secretion_law,
@@ -357,7 +443,12 @@ impl Cx<'_> {
         let scheme = match n.scheme.as_str() {
             "kt" => Scheme::Kt,
             "fd" => Scheme::Fd,
-            other => return Err(self.err(&["numerics", "scheme"], format!("unknown scheme `{other}`; expected kt or fd"))),
+            other => {
+                return Err(self.err(
+                    &["numerics", "scheme"],
+                    format!("unknown scheme `{other}`; expected kt or fd"),
+                ))
+            }
         };
         let integrator = match (scheme, n.integrator.as_deref()) {
             (_, None) => Integrator::SspRk3,
@@ -375,7 +466,10 @@ impl Cx<'_> {
             }
         };
         if n.cells < MIN_CELLS {
-            return Err(self.err(&["numerics", "cells"], format!("must be at least {MIN_CELLS}, got {}", n.cells)));
+            return Err(self.err(
+                &["numerics", "cells"],
+                format!("must be at least {MIN_CELLS}, got {}", n.cells),
+            ));
         }
         let safety = self.positive(&["numerics", "safety"], n.safety.unwrap_or(DEFAULT_SAFETY))?;
         if safety > 1.0 {
@@ -392,9 +486,15 @@ impl Cx<'_> {
         if max_steps == 0 {
             return Err(self.err(&["numerics", "max_steps"], "must be ≥ 1, got 0".into()));
         }
-        let closure_fraction = self.positive(&["numerics", "closure_fraction"], n.closure_fraction.unwrap_or(DEFAULT_CLOSURE_FRACTION))?;
+        let closure_fraction = self.positive(
+            &["numerics", "closure_fraction"],
+            n.closure_fraction.unwrap_or(DEFAULT_CLOSURE_FRACTION),
+        )?;
         if closure_fraction >= 1.0 {
-            return Err(self.err(&["numerics", "closure_fraction"], format!("must be < 1, got {closure_fraction}")));
+            return Err(self.err(
+                &["numerics", "closure_fraction"],
+                format!("must be < 1, got {closure_fraction}"),
+            ));
         }
         Ok(Numerics {
             scheme,
@@ -410,11 +510,17 @@ impl Cx<'_> {
     fn time(&self, t: &TimeDoc) -> Result<TimeSpec, SceneError> {
         let end = self.positive(&["time", "end"], t.end)?;
         match (t.output_interval, &t.output_times) {
-            (Some(_), Some(_)) => Err(self.err(&["time", "output_times"], "give `output_interval` or `output_times`, not both".into())),
+            (Some(_), Some(_)) => Err(self.err(
+                &["time", "output_times"],
+                "give `output_interval` or `output_times`, not both".into(),
+            )),
             (Some(every), None) => {
                 let every = self.positive(&["time", "output_interval"], every)?;
                 if end / every > 1e6 {
-                    return Err(self.err(&["time", "output_interval"], format!("asks for {:.0} outputs; at most 1e6", end / every)));
+                    return Err(self.err(
+                        &["time", "output_interval"],
+                        format!("asks for {:.0} outputs; at most 1e6", end / every),
+                    ));
                 }
                 Ok(TimeSpec::every(end, every))
             }
@@ -422,7 +528,10 @@ impl Cx<'_> {
                 for &v in times {
                     let v = self.finite(&["time", "output_times"], v)?;
                     if !(0.0..=end).contains(&v) {
-                        return Err(self.err(&["time", "output_times"], format!("{v} lies outside [0, end = {end}]")));
+                        return Err(self.err(
+                            &["time", "output_times"],
+                            format!("{v} lies outside [0, end = {end}]"),
+                        ));
                     }
                 }
                 Ok(TimeSpec::at(end, times))

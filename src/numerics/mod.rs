@@ -48,8 +48,9 @@ pub struct Health {
     pub max_abs_slope: f64,
     /// `max |r_s| / r`: how close the polar parameterisation is to a radial tangent.
     pub max_slope_ratio: f64,
-    /// `N / L`, the mean cell density.
-    pub mean_rho: f64,
+    /// `Σ eta_i` and `Σ g_i` over the cells (times Δs: N and L).
+    pub eta_sum: f64,
+    pub g_sum: f64,
 }
 
 /// A time-stepping scheme bound to one run's state.
@@ -79,7 +80,8 @@ pub(crate) fn health_of(
         min_r: f64::INFINITY,
         max_abs_slope: 0.0,
         max_slope_ratio: 0.0,
-        mean_rho: 0.0,
+        eta_sum: 0.0,
+        g_sum: 0.0,
     };
     let (mut n, mut l) = (0.0, 0.0);
     for i in 0..view_r.len() {
@@ -95,6 +97,7 @@ pub(crate) fn health_of(
         n += eta[i];
         l += g(i);
     }
-    h.mean_rho = n / l;
+    h.eta_sum = n;
+    h.g_sum = l;
     h
 }

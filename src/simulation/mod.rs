@@ -306,12 +306,13 @@ pub fn run(spec: &RunSpec) -> RunRecord {
                 status.first_violation_time.get_or_insert(t);
             }
             let h = solver.health(t_new);
-            if let Some((o, why)) = outcome::judge(
-                &h,
-                layout.polar,
-                r_mean0 * spec.numerics.closure_fraction,
+            let expect = outcome::Expect {
+                eta_sum: n0 * (-decay_rate * t_new).exp() / layout.grid.ds,
+                polar: layout.polar,
+                closure_radius: r_mean0 * spec.numerics.closure_fraction,
                 slope0,
-            ) {
+            };
+            if let Some((o, why)) = outcome::judge(&h, &expect) {
                 solver.rollback();
                 outcome = o;
                 outcome_time = t_new;

@@ -34,53 +34,69 @@ impl Outcome {
 /// Relative size of a negative density that is more than round-off.
 const NEGATIVE_TOLERANCE: f64 = 1e-12;
 
+/// Factor by which a non-conservative scheme may create cells before the run counts as
+/// blown up (its cell-number error is measured and reported below that).
+const CELL_GROWTH_LIMIT: f64 = 100.0;
+
+/// What the checks compare against: the closed-form cell number and the limits.
+pub(super) struct Expect {
+    /// `N0 e^{−A t} / Δs`, comparable with `Health::eta_sum`.
+    pub eta_sum: f64,
+    pub polar: bool,
+    pub closure_radius: f64,
+    pub slope0: f64,
+}
+
 /// The first check the state fails, in order of severity, with the reason in words.
-pub(super) fn judge(
-    h: &Health,
-    polar: bool,
-    closure_radius: f64,
-    slope0: f64,
-) -> Option<(Outcome, String)> {
-    if !h.finite || !h.mean_rho.is_finite() {
+pub(super) fn judge(h: &Health, x: &Expect) -> Option<(Outcome, String)> {
+    // The mean density the cells should have: the exact N over the current length.
+    let mean_rho = x.eta_sum / h.g_sum;
+    if !h.finite || !h.eta_sum.is_finite() || !h.g_sum.is_finite() {
         return Some((
             Outcome::NonFinite,
             "the state holds a NaN or an infinity".into(),
         ));
     }
-    if h.min_rho < -NEGATIVE_TOLERANCE * h.mean_rho.abs() {
+    if h.min_rho < -NEGATIVE_TOLERANCE * mean_rho.abs() {
         return Some((
             Outcome::NegativeDensity,
             format!("cell density fell to {:.3e}", h.min_rho),
         ));
     }
-    if polar && h.min_r <= closure_radius {
+    if h.max_rho > BLOWUP_RATIO * mean_rho {
+        return Some((
+            Outcome::Unstable,
+            format!("max density is {:.3e} times the mean", h.max_rho / mean_rho),
+        ));
+    }
+    if h.eta_sum > CELL_GROWTH_LIMIT * x.eta_sum {
+        return Some((
+            Outcome::Unstable,
+            format!(
+                "the scheme has multiplied the cells by {:.3e}",
+                h.eta_sum / x.eta_sum
+            ),
+        ));
+    }
+    if h.max_abs_slope > BLOWUP_RATIO * (1.0 + x.slope0) {
+        return Some((
+            Outcome::Unstable,
+            format!("the interface slope grew to {:.3e}", h.max_abs_slope),
+        ));
+    }
+    if x.polar && h.min_r <= x.closure_radius {
         return Some((
             Outcome::PoreClosed,
             format!("the pore radius fell to {:.3e} mm", h.min_r),
         ));
     }
-    if polar && h.max_slope_ratio > RADIAL_TANGENT {
+    if x.polar && h.max_slope_ratio > RADIAL_TANGENT {
         return Some((
             Outcome::PoreClosed,
             format!(
                 "|R_θ|/R reached {:.3e}: the interface is no longer a graph over θ",
                 h.max_slope_ratio
             ),
-        ));
-    }
-    if h.max_rho > BLOWUP_RATIO * h.mean_rho {
-        return Some((
-            Outcome::Unstable,
-            format!(
-                "max density is {:.3e} times the mean",
-                h.max_rho / h.mean_rho
-            ),
-        ));
-    }
-    if h.max_abs_slope > BLOWUP_RATIO * (1.0 + slope0) {
-        return Some((
-            Outcome::Unstable,
-            format!("the interface slope grew to {:.3e}", h.max_abs_slope),
         ));
     }
     None

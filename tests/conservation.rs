@@ -1,0 +1,112 @@
+//! Cell conservation, N(t) = N0 e^{−At}, over the whole run of every scene of the paper.
+//! KT is conservative and integrates depletion exactly: it must hold to round-off
+//! (≤ 1e-10; the paper's worst was 3%). FD is not conservative: its error is measured and
+//! printed (`cargo test --test conservation -- --nocapture`), not bounded.
+mod common;
+use common::*;
+use tissuegrowth::geometry::Substrate;
+use tissuegrowth::model::Physics;
+use tissuegrowth::simulation::{run, Outcome, RunRecord, Scheme};
+
+/// (scene, substrate, physics, end, output interval, cells)
+fn paper_scenes() -> Vec<(String, Substrate, Physics, f64, f64, usize)> {
+    let mut v = Vec::new();
+    // figCosine / figLength: cosine trench at the paper's four diffusivities.
+    for d in [1e-4, 0.0075, 0.015, 1.0] {
+        let cells = if d >= 1.0 { 128 } else { 256 };
+        v.push((
+            format!("cosine D={d}"),
+            cosine(),
+            physics(d, 0.0),
+            50.0,
+            8.33,
+            cells,
+        ));
+    }
+    // figVariousShapes: triangle, square, hexagon of perimeter 9 mm to day 26.
+    for (name, n) in [("triangle", 3), ("square", 4), ("hexagon", 6)] {
+        for d in [1e-4, 0.005, 1.0] {
+            let cells = if d >= 1.0 { 128 } else { 256 };
+            v.push((
+                format!("{name} D={d}"),
+                polygon9(n),
+                physics(d, 0.0),
+                26.0,
+                2.6,
+                cells,
+            ));
+        }
+    }
+    // figCompareBidan: the bioscaffold pores, concave-only secretion, to day 21.
+    for (name, substrate) in bioscaffolds() {
+        for (d, a) in [(1e-4, 0.0), (1e-4, 0.1), (0.01, 0.1), (0.01, 0.0)] {
+            v.push((
+                format!("{name} D={d} A={a}"),
+                substrate.clone(),
+                concave_only(physics(d, a)),
+                21.0,
+                7.0,
+                256,
+            ));
+        }
+    }
+    v
+}
+
+fn runs(scheme: Scheme) -> Vec<(String, RunRecord)> {
+    paper_scenes()
+        .into_iter()
+        .map(|(name, substrate, physics, end, every, cells)| {
+            (
+                name,
+                run(&spec(substrate, physics, scheme, cells, end, every)),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn kt_conserves_cells_to_round_off_in_every_paper_scene() {
+    let mut worst = 0.0f64;
+    for (name, rec) in runs(Scheme::Kt) {
+        let err = rec.max_cell_error();
+        println!(
+            "kt {name:28} {:>16} at t={:7.3}  max cell error {err:.2e}  steps {}",
+            rec.outcome.name(),
+            rec.outcome_time,
+            rec.status.steps
+        );
+        assert!(
+            matches!(rec.outcome, Outcome::Completed | Outcome::PoreClosed),
+            "{name}: {} {}",
+            rec.outcome.name(),
+            rec.detail
+        );
+        assert!(err <= 1e-10, "{name}: cell-number error {err:.3e}");
+        worst = worst.max(err);
+    }
+    println!("kt worst cell-number error over the paper's scenes: {worst:.2e}");
+}
+
+#[test]
+fn fd_cell_error_is_measured_and_large_where_cusps_form() {
+    let mut table = Vec::new();
+    for (name, rec) in runs(Scheme::Fd) {
+        let err = rec.max_cell_error();
+        println!(
+            "fd {name:28} {:>16} at t={:7.3}  max cell error {err:.2e}",
+            rec.outcome.name(),
+            rec.outcome_time
+        );
+        assert!(err.is_finite());
+        table.push((name, err));
+    }
+    // The paper's finding: finite differences on the non-conservative form lose cells
+    // at low diffusivity as cusps form. A scheme that did not would not be the paper's.
+    let cusp = table
+        .iter()
+        .find(|(n, _)| n == "cosine D=0.0001")
+        .unwrap()
+        .1;
+    assert!(cusp > 1e-3, "fd cell error at D = 1e-4: {cusp:.2e}");
+}
