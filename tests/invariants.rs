@@ -90,7 +90,8 @@ fn asymmetry(rec: &RunRecord, mirror: impl Fn(usize, usize) -> usize) -> f64 {
 fn mirror_symmetric_shapes_stay_symmetric_to_round_off() {
     let reflect = |i: usize, n: usize| n - 1 - i; // s -> period - s
     let about_y_axis = |i: usize, n: usize| (n / 2 + n - 1 - i) % n; // θ -> π − θ
-    let cases: Vec<(&str, Substrate, &dyn Fn(usize, usize) -> usize)> = vec![
+    type Mirror<'a> = &'a dyn Fn(usize, usize) -> usize;
+    let cases: Vec<(&str, Substrate, Mirror)> = vec![
         ("cosine trench", cosine(), &reflect),
         ("square pore", polygon9(4), &reflect),
         ("triangular pore", polygon9(3), &about_y_axis),

@@ -119,7 +119,7 @@ pub fn parse_scene(text: &str, file: &str) -> Result<Scene, SceneError> {
             "the file is empty: a scene needs geometry, physics, numerics and time".into(),
         ));
     }
-    let doc: SceneDoc = serde_yaml_ng::from_str(text).map_err(|e| cx.from_yaml(&e))?;
+    let doc: SceneDoc = serde_yaml_ng::from_str(text).map_err(|e| cx.yaml_error(&e))?;
     let _ = &doc.description;
     let substrate = cx.substrate(&doc.geometry)?;
     let physics = cx.physics(&doc.physics)?;
@@ -164,7 +164,7 @@ impl Cx<'_> {
         }
     }
 
-    fn from_yaml(&self, e: &serde_yaml_ng::Error) -> SceneError {
+    fn yaml_error(&self, e: &serde_yaml_ng::Error) -> SceneError {
         let full = e.to_string();
         // serde_yaml_ng writes "path.to.key: message at line L column C".
         let body = match full.rfind(" at line ") {

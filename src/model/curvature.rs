@@ -26,7 +26,10 @@ pub fn menger_curvature(x: &[f64], y: &[f64], shift: [f64; 2], out: &mut [f64]) 
         let (bx, by) = (r[0] - q[0], r[1] - q[1]);
         let (cx, cy) = (r[0] - p[0], r[1] - p[1]);
         let cross = ax * by - ay * bx;
-        let denom = (ax.hypot(ay) * bx.hypot(by) * cx.hypot(cy)).max(f64::MIN_POSITIVE);
+        // Lengths of mm-sized segments: plain square roots, no need for hypot's range care.
+        let denom = ((ax * ax + ay * ay) * (bx * bx + by * by) * (cx * cx + cy * cy))
+            .sqrt()
+            .max(f64::MIN_POSITIVE);
         *k = -2.0 * cross / denom;
     }
 }

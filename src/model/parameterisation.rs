@@ -28,6 +28,19 @@ pub trait Parameterisation: Send + Sync + Copy + 'static {
     /// Largest |eigenvalue| of the Jacobian of the hyperbolic flux with respect to
     /// `(sigma, eta)` (in closed form: the system is strictly hyperbolic).
     fn spectral_radius(&self, r: f64, sigma: f64, eta: f64, kf: f64) -> f64;
+    /// `(f_sigma, f_eta, spectral radius)` together: the hot loop of `kt`, where the
+    /// two share their reciprocals.
+    #[inline]
+    fn flux_and_speed(&self, r: f64, sigma: f64, eta: f64, kf: f64) -> (f64, f64, f64) {
+        let (a, b) = self.flux(r, sigma, eta, kf);
+        (a, b, self.spectral_radius(r, sigma, eta, kf))
+    }
+    /// Whether the hyperbolic and parabolic fluxes depend on `r` (so `kt` must
+    /// reconstruct it at faces).
+    const FLUX_USES_R: bool;
+    /// Whether the interface can close (a pore's radius reaching zero), so the step must
+    /// also resolve `r / |r_t|`.
+    const CAN_CLOSE: bool;
     /// Parabolic flux `q_eta` of the `eta` equation at a face, from face values and face
     /// derivatives; also returns the effective diffusion coefficient `D/g²` and the drift
     /// speed (the part of `q_eta` proportional to `eta`), which bound the stable step.

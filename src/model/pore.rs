@@ -41,6 +41,20 @@ impl Parameterisation for Polar {
     fn spectral_radius(&self, r: f64, sigma: f64, eta: f64, kf: f64) -> f64 {
         kf * eta.abs() * (sigma.abs() + r.abs()) / (r.abs() * (r * r + sigma * sigma))
     }
+    #[inline]
+    fn flux_and_speed(&self, r: f64, sigma: f64, eta: f64, kf: f64) -> (f64, f64, f64) {
+        let g2 = r * r + sigma * sigma;
+        // One division: 1/(R g²) gives both 1/R and 1/g².
+        let inv = 1.0 / (r * g2);
+        let a = kf * eta;
+        (
+            a * g2 * inv,
+            a * sigma * eta * r * inv * inv * g2,
+            a.abs() * (sigma.abs() + r.abs()) * inv,
+        )
+    }
+    const FLUX_USES_R: bool = true;
+    const CAN_CLOSE: bool = true;
     /// `q_eta = D [eta_θ/(R²+sigma²) − sigma (R + sigma_θ) eta/(R²+sigma²)²]`.
     #[inline]
     fn parabolic_flux(

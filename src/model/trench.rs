@@ -35,6 +35,18 @@ impl Parameterisation for Cartesian {
     fn spectral_radius(&self, _r: f64, sigma: f64, eta: f64, kf: f64) -> f64 {
         kf * eta.abs() * (1.0 + sigma.abs()) / (1.0 + sigma * sigma)
     }
+    #[inline]
+    fn flux_and_speed(&self, _r: f64, sigma: f64, eta: f64, kf: f64) -> (f64, f64, f64) {
+        let inv = 1.0 / (1.0 + sigma * sigma);
+        let a = kf * eta;
+        (
+            -a,
+            -a * sigma * eta * inv,
+            a.abs() * (1.0 + sigma.abs()) * inv,
+        )
+    }
+    const FLUX_USES_R: bool = false;
+    const CAN_CLOSE: bool = false;
     /// `q_eta = D [eta_x/(1+sigma²) − sigma sigma_x eta/(1+sigma²)²]`.
     #[inline]
     fn parabolic_flux(

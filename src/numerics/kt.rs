@@ -45,7 +45,6 @@ pub struct Kt<P: Parameterisation> {
 #[derive(Clone, Debug)]
 struct Workspace {
     s: Vec<f64>,
-    eta: Vec<f64>,
     /// `kf` per cell, padded like the state (`kf[i + 2]` is cell i's).
     kf: Vec<f64>,
     kappa: Vec<f64>,
@@ -59,6 +58,14 @@ struct Workspace {
     slope_e: Vec<f64>,
     flux_s: Vec<f64>,
     flux_e: Vec<f64>,
+    wave: Vec<f64>,
+    diffusion: Vec<f64>,
+}
+
+/// Largest element, ignoring NaN: a state with NaNs is caught by the health check after
+/// the step, and the step size should stay finite until then.
+fn max_of(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, &x| if x > m { x } else { m })
 }
 
 impl<P: Parameterisation> Kt<P> {
@@ -76,7 +83,6 @@ impl<P: Parameterisation> Kt<P> {
         let z = vec![0.0; n];
         let ws = Workspace {
             s: grid.centres(),
-            eta: z.clone(),
             kf: vec![phys.kf0; n + 3],
             kappa: z.clone(),
             x: z.clone(),
@@ -89,6 +95,8 @@ impl<P: Parameterisation> Kt<P> {
             slope_e: vec![0.0; n + 1],
             flux_s: vec![0.0; n + 1],
             flux_e: vec![0.0; n + 1],
+            wave: vec![0.0; n],
+            diffusion: vec![0.0; n],
         };
         Kt {
             p,
@@ -137,15 +145,17 @@ fn rhs<P: Parameterisation>(
     let (r, rest) = u.split_at(n);
     let (sigma, zeta) = rest.split_at(n);
     let decay = (-phys.depletion_rate * t).exp();
-    for (e, z) in ws.eta.iter_mut().zip(zeta) {
+    // eta = e^{−At} zeta, written straight into its padded copy.
+    for (e, z) in ws.pad_e[2..n + 2].iter_mut().zip(zeta) {
         *e = decay * z;
     }
+    ws.pad_e[0] = ws.pad_e[n];
+    ws.pad_e[1] = ws.pad_e[n + 1];
+    ws.pad_e[n + 2] = ws.pad_e[2];
     let variable_kf = phys.secretion_law.needs_curvature();
     if variable_kf {
-        for i in 0..n {
-            let [x, y] = p.point(ws.s[i], r[i]);
-            ws.x[i] = x;
-            ws.y[i] = y;
+        for (((x, y), &s), &r) in ws.x.iter_mut().zip(ws.y.iter_mut()).zip(&ws.s).zip(r) {
+            [*x, *y] = p.point(s, r);
         }
         menger_curvature(&ws.x, &ws.y, p.period_shift(), &mut ws.kappa);
         for (k, kappa) in ws.kf[2..n + 2].iter_mut().zip(&ws.kappa) {
@@ -157,57 +167,83 @@ fn rhs<P: Parameterisation>(
     }
     pad_periodic(r, &mut ws.pad_r);
     pad_periodic(sigma, &mut ws.pad_s);
-    pad_periodic(&ws.eta, &mut ws.pad_e);
-    limited_slopes(&ws.pad_r, &mut ws.slope_r);
+    if P::FLUX_USES_R {
+        limited_slopes(&ws.pad_r, &mut ws.slope_r);
+    }
     limited_slopes(&ws.pad_s, &mut ws.slope_s);
     limited_slopes(&ws.pad_e, &mut ws.slope_e);
 
     let d = phys.diffusivity;
     let mut sp = Speeds::default();
-    // Face k lies between cells k − 1 and k (padded indices k + 1 and k + 2).
+    // Face k lies between cells k − 1 (left, padded index k + 1) and k (right, k + 2).
+    // Equal-length views let the compiler drop every bounds check in the face loop.
+    let (r_l, r_r) = (&ws.pad_r[1..n + 1], &ws.pad_r[2..n + 2]);
+    let (s_l, s_r) = (&ws.pad_s[1..n + 1], &ws.pad_s[2..n + 2]);
+    let (e_l, e_r) = (&ws.pad_e[1..n + 1], &ws.pad_e[2..n + 2]);
+    let (k_l, k_r) = (&ws.kf[1..n + 1], &ws.kf[2..n + 2]);
+    let (dr_l, dr_r) = (&ws.slope_r[0..n], &ws.slope_r[1..n + 1]);
+    let (ds_l, ds_r) = (&ws.slope_s[0..n], &ws.slope_s[1..n + 1]);
+    let (de_l, de_r) = (&ws.slope_e[0..n], &ws.slope_e[1..n + 1]);
+    let (flux_s, flux_e) = (&mut ws.flux_s[0..n], &mut ws.flux_e[0..n]);
+    let (wave, diffusion) = (&mut ws.wave[0..n], &mut ws.diffusion[0..n]);
     for k in 0..n {
-        let (il, ir) = (k + 1, k + 2);
-        let rl = ws.pad_r[il] + 0.5 * ws.slope_r[k];
-        let rr = ws.pad_r[ir] - 0.5 * ws.slope_r[k + 1];
-        let sl = ws.pad_s[il] + 0.5 * ws.slope_s[k];
-        let sr = ws.pad_s[ir] - 0.5 * ws.slope_s[k + 1];
-        let el = ws.pad_e[il] + 0.5 * ws.slope_e[k];
-        let er = ws.pad_e[ir] - 0.5 * ws.slope_e[k + 1];
-        let (kl, kr) = (ws.kf[il], ws.kf[ir]);
-        let (fsl, fel) = p.flux(rl, sl, el, kl);
-        let (fsr, fer) = p.flux(rr, sr, er, kr);
-        let a = p
-            .spectral_radius(rl, sl, el, kl)
-            .max(p.spectral_radius(rr, sr, er, kr));
+        let (rl, rr) = if P::FLUX_USES_R {
+            (r_l[k] + 0.5 * dr_l[k], r_r[k] - 0.5 * dr_r[k])
+        } else {
+            (r_l[k], r_r[k])
+        };
+        let sl = s_l[k] + 0.5 * ds_l[k];
+        let sr = s_r[k] - 0.5 * ds_r[k];
+        let el = e_l[k] + 0.5 * de_l[k];
+        let er = e_r[k] - 0.5 * de_r[k];
+        let (fsl, fel, al) = p.flux_and_speed(rl, sl, el, k_l[k]);
+        let (fsr, fer, ar) = p.flux_and_speed(rr, sr, er, k_r[k]);
+        let a = al.max(ar);
         // Rusanov (local Lax–Friedrichs) flux: the KT flux with the one local speed.
         let h_s = 0.5 * (fsl + fsr) - 0.5 * a * (sr - sl);
         let h_e = 0.5 * (fel + fer) - 0.5 * a * (er - el);
         let q = p.parabolic_flux(
             d,
-            0.5 * (ws.pad_r[il] + ws.pad_r[ir]),
-            0.5 * (ws.pad_s[il] + ws.pad_s[ir]),
-            (ws.pad_s[ir] - ws.pad_s[il]) * inv_ds,
-            0.5 * (ws.pad_e[il] + ws.pad_e[ir]),
-            (ws.pad_e[ir] - ws.pad_e[il]) * inv_ds,
+            0.5 * (r_l[k] + r_r[k]),
+            0.5 * (s_l[k] + s_r[k]),
+            (s_r[k] - s_l[k]) * inv_ds,
+            0.5 * (e_l[k] + e_r[k]),
+            (e_r[k] - e_l[k]) * inv_ds,
         );
-        ws.flux_s[k] = h_s;
-        ws.flux_e[k] = h_e - q.flux;
-        sp.wave = sp.wave.max(a + q.drift.abs());
-        sp.diffusion = sp.diffusion.max(q.diffusion);
+        flux_s[k] = h_s;
+        flux_e[k] = h_e - q.flux;
+        wave[k] = a + q.drift.abs();
+        diffusion[k] = q.diffusion;
     }
+    // Reduced apart from the face loop, which then has no loop-carried dependency.
+    sp.wave = max_of(wave);
+    sp.diffusion = max_of(diffusion);
     ws.flux_s[n] = ws.flux_s[0];
     ws.flux_e[n] = ws.flux_e[0];
 
     let (dr, rest) = du.split_at_mut(n);
     let (dsig, dzeta) = rest.split_at_mut(n);
     let grow = 1.0 / decay;
+    let kf = &ws.kf[2..n + 2];
+    let eta = &ws.pad_e[2..n + 2];
     for i in 0..n {
-        let kf = ws.kf[i + 2];
-        let rate = p.source(r[i], ws.eta[i], kf);
-        dr[i] = rate;
-        sp.source = sp.source.max((rate / r[i]).abs());
-        dsig[i] = -(ws.flux_s[i + 1] - ws.flux_s[i]) * inv_ds;
-        dzeta[i] = -(ws.flux_e[i + 1] - ws.flux_e[i]) * inv_ds * grow;
+        dr[i] = p.source(r[i], eta[i], kf[i]);
+    }
+    if P::CAN_CLOSE {
+        sp.source = (0..n).fold(0.0f64, |m, i| {
+            let rate = (dr[i] / r[i]).abs();
+            if rate > m {
+                rate
+            } else {
+                m
+            }
+        });
+    }
+    let (fs_l, fs_r) = (&ws.flux_s[0..n], &ws.flux_s[1..n + 1]);
+    let (fe_l, fe_r) = (&ws.flux_e[0..n], &ws.flux_e[1..n + 1]);
+    for i in 0..n {
+        dsig[i] = -(fs_r[i] - fs_l[i]) * inv_ds;
+        dzeta[i] = -(fe_r[i] - fe_l[i]) * (inv_ds * grow);
     }
     sp
 }

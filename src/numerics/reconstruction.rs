@@ -3,14 +3,16 @@
 /// minmod(a, b): the smaller slope when both agree in sign, else zero; keeps the
 /// reconstruction free of new extrema (TVD), so corners and cusps stay sharp without
 /// overshoot.
+///
+/// Written as two selects, which compile without branches, so the slope loop
+/// vectorises and cusps cost no branch mispredictions.
 #[inline(always)]
 pub fn minmod(a: f64, b: f64) -> f64 {
-    if a * b <= 0.0 {
-        0.0
-    } else if a.abs() < b.abs() {
-        a
+    let smaller = if a.abs() < b.abs() { a } else { b };
+    if a * b > 0.0 {
+        smaller
     } else {
-        b
+        0.0
     }
 }
 
@@ -20,10 +22,9 @@ pub fn minmod(a: f64, b: f64) -> f64 {
 pub fn limited_slopes(padded: &[f64], slope: &mut [f64]) {
     let n = padded.len() - 3;
     debug_assert_eq!(slope.len(), n + 1);
-    for (k, s) in slope.iter_mut().enumerate() {
-        // Cell k − 1 sits at padded[k + 1].
-        let (l, c, r) = (padded[k], padded[k + 1], padded[k + 2]);
-        *s = minmod(c - l, r - c);
+    // Cell k − 1 sits at padded[k + 1].
+    for (s, w) in slope.iter_mut().zip(padded.windows(3)) {
+        *s = minmod(w[1] - w[0], w[2] - w[1]);
     }
 }
 

@@ -1,5 +1,6 @@
 //! Quantities recorded at each output time.
 
+use super::Layout;
 use crate::model::menger_curvature;
 use crate::numerics::InterfaceView;
 
@@ -45,48 +46,43 @@ impl Series {
 }
 
 /// Snapshot plus `(N, L, A_T)` of an interface.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn measure(
-    v: &InterfaceView,
-    t: f64,
-    s: &[f64],
-    r0: &[f64],
-    ds: f64,
-    shift: [f64; 2],
-    points: &dyn Fn(&[f64], &[f64]) -> Vec<[f64; 2]>,
-    metric: &dyn Fn(f64, f64) -> f64,
-    area_density: &dyn Fn(f64, f64) -> f64,
-) -> (Snapshot, f64, f64, f64) {
-    let pts = points(s, &v.r);
-    let x: Vec<f64> = pts.iter().map(|p| p[0]).collect();
-    let y: Vec<f64> = pts.iter().map(|p| p[1]).collect();
+pub(super) fn measure(v: &InterfaceView, t: f64, layout: &Layout) -> (Snapshot, f64, f64, f64) {
+    let p = layout.param;
+    let [cx, cy] = layout.centre;
+    let (x, y): (Vec<f64>, Vec<f64>) = layout
+        .s
+        .iter()
+        .zip(&v.r)
+        .map(|(&s, &r)| {
+            let [x, y] = p.point(s, r);
+            (x + cx, y + cy)
+        })
+        .unzip();
     let mut kappa = vec![0.0; x.len()];
-    menger_curvature(&x, &y, shift, &mut kappa);
+    menger_curvature(&x, &y, p.period_shift(), &mut kappa);
+    let ds = layout.grid.ds;
     let n: f64 = v.eta.iter().sum::<f64>() * ds;
     let l: f64 =
         v.r.iter()
             .zip(&v.r_s)
-            .map(|(&r, &rs)| metric(r, rs))
+            .map(|(&r, &rs)| p.metric(r, rs))
             .sum::<f64>()
             * ds;
-    let a: f64 = r0
+    let a: f64 = layout
+        .r0
         .iter()
         .zip(&v.r)
-        .map(|(&r0, &r)| area_density(r0, r))
+        .map(|(&r0, &r)| p.area_density(r0, r))
         .sum::<f64>()
         * ds;
-    (
-        Snapshot {
-            t,
-            x,
-            y,
-            rho: v.rho.clone(),
-            eta: v.eta.clone(),
-            kappa,
-            r: v.r.clone(),
-        },
-        n,
-        l,
-        a,
-    )
+    let snapshot = Snapshot {
+        t,
+        x,
+        y,
+        rho: v.rho.clone(),
+        eta: v.eta.clone(),
+        kappa,
+        r: v.r.clone(),
+    };
+    (snapshot, n, l, a)
 }

@@ -146,38 +146,77 @@ impl RunRecord {
     }
 }
 
+/// The parameterisation of a run, for the diagnostics (the schemes are generic over it).
+#[derive(Clone, Copy)]
+enum Param {
+    Cartesian(Cartesian),
+    Polar(Polar),
+}
+
+impl Param {
+    fn metric(self, r: f64, r_s: f64) -> f64 {
+        match self {
+            Param::Cartesian(p) => p.metric(r, r_s),
+            Param::Polar(p) => p.metric(r, r_s),
+        }
+    }
+    fn point(self, s: f64, r: f64) -> [f64; 2] {
+        match self {
+            Param::Cartesian(p) => p.point(s, r),
+            Param::Polar(p) => p.point(s, r),
+        }
+    }
+    fn area_density(self, r0: f64, r: f64) -> f64 {
+        match self {
+            Param::Cartesian(p) => p.area_density(r0, r),
+            Param::Polar(p) => p.area_density(r0, r),
+        }
+    }
+    fn period_shift(self) -> [f64; 2] {
+        match self {
+            Param::Cartesian(p) => p.period_shift(),
+            Param::Polar(p) => p.period_shift(),
+        }
+    }
+}
+
+/// The grid and parameterisation facts diagnostics need, without the scheme.
+pub(crate) struct Layout {
+    grid: Grid,
+    s: Vec<f64>,
+    r0: Vec<f64>,
+    param: Param,
+    centre: [f64; 2],
+}
+
+impl Layout {
+    fn polar(&self) -> bool {
+        matches!(self.param, Param::Polar(_))
+    }
+}
+
 /// Build the scheme a spec asks for, on its sampled initial shape.
-fn build(
-    spec: &RunSpec,
-) -> (
-    Box<dyn Solver>,
-    Box<dyn Fn(&[f64], &[f64]) -> Vec<[f64; 2]>>,
-    Layout,
-) {
+fn build(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
     let shape = spec.substrate.shape();
     let grid = Grid::new(spec.numerics.cells, shape.period());
     let init = sample(shape, &grid);
-    let centre = shape.centre();
-    match &spec.substrate {
+    let (solver, param) = match &spec.substrate {
         Substrate::Trench(_) => {
             let p = Cartesian {
                 period: shape.period(),
             };
-            (
-                make(p, spec, &grid, &init),
-                points(p, centre),
-                Layout::new(p, grid, init.r),
-            )
+            (make(p, spec, &grid, &init), Param::Cartesian(p))
         }
-        Substrate::Pore(_) => {
-            let p = Polar;
-            (
-                make(p, spec, &grid, &init),
-                points(p, centre),
-                Layout::new(p, grid, init.r),
-            )
-        }
-    }
+        Substrate::Pore(_) => (make(Polar, spec, &grid, &init), Param::Polar(Polar)),
+    };
+    let layout = Layout {
+        s: grid.centres(),
+        grid,
+        r0: init.r,
+        param,
+        centre: shape.centre(),
+    };
+    (solver, layout)
 }
 
 fn make<P: Parameterisation>(
@@ -198,48 +237,10 @@ fn make<P: Parameterisation>(
     }
 }
 
-fn points<P: Parameterisation>(
-    p: P,
-    centre: [f64; 2],
-) -> Box<dyn Fn(&[f64], &[f64]) -> Vec<[f64; 2]>> {
-    Box::new(move |s: &[f64], r: &[f64]| {
-        s.iter()
-            .zip(r)
-            .map(|(&s, &r)| {
-                let [x, y] = p.point(s, r);
-                [x + centre[0], y + centre[1]]
-            })
-            .collect()
-    })
-}
-
-/// The grid and parameterisation facts diagnostics need, without the scheme.
-struct Layout {
-    grid: Grid,
-    r0: Vec<f64>,
-    metric: Box<dyn Fn(f64, f64) -> f64>,
-    area_density: Box<dyn Fn(f64, f64) -> f64>,
-    shift: [f64; 2],
-    polar: bool,
-}
-
-impl Layout {
-    fn new<P: Parameterisation>(p: P, grid: Grid, r0: Vec<f64>) -> Self {
-        Layout {
-            grid,
-            r0,
-            metric: Box::new(move |r, s| p.metric(r, s)),
-            area_density: Box::new(move |r0, r| p.area_density(r0, r)),
-            shift: p.period_shift(),
-            polar: p.growth_sign() < 0.0,
-        }
-    }
-}
-
 /// Run one simulation to its end time or its first event.
 pub fn run(spec: &RunSpec) -> RunRecord {
     let start = Instant::now();
-    let (mut solver, points, layout) = build(spec);
+    let (mut solver, layout) = build(spec);
     let policy = match spec.numerics.dt {
         Some(dt) => StepPolicy::Fixed { dt },
         None => StepPolicy::Adaptive {
@@ -247,21 +248,7 @@ pub fn run(spec: &RunSpec) -> RunRecord {
         },
     };
     let decay_rate = spec.physics.depletion_rate;
-    let s = layout.grid.centres();
-    let record = |solver: &dyn Solver, t: f64| -> (Snapshot, f64, f64, f64) {
-        let v = solver.view(t);
-        diagnostics::measure(
-            &v,
-            t,
-            &s,
-            &layout.r0,
-            layout.grid.ds,
-            layout.shift,
-            &*points,
-            &*layout.metric,
-            &*layout.area_density,
-        )
-    };
+    let record = |solver: &dyn Solver, t: f64| diagnostics::measure(&solver.view(t), t, &layout);
     let mut snapshots = Vec::new();
     let mut series = Series::default();
     // N0 is the discrete initial cell number, so the error measures the scheme alone.
@@ -308,7 +295,7 @@ pub fn run(spec: &RunSpec) -> RunRecord {
             let h = solver.health(t_new);
             let expect = outcome::Expect {
                 eta_sum: n0 * (-decay_rate * t_new).exp() / layout.grid.ds,
-                polar: layout.polar,
+                polar: layout.polar(),
                 closure_radius: r_mean0 * spec.numerics.closure_fraction,
                 slope0,
             };
