@@ -125,6 +125,13 @@ mod tests {
             let lmax = ((tr + disc) / 2.0).abs().max(((tr - disc) / 2.0).abs());
             let exact = p.spectral_radius(r, sigma, eta, 1.0);
             assert!((lmax - exact).abs() < 1e-6 * exact, "{lmax} vs {exact}");
+            let (fs, fe, a) = p.flux_and_speed(r, sigma, eta, 1.0);
+            let (gs, ge) = p.flux(r, sigma, eta, 1.0);
+            assert!(
+                (fs - gs).abs() < 1e-14 * gs.abs()
+                    && (fe - ge).abs() < 1e-14 * ge.abs()
+                    && (a - exact).abs() < 1e-14 * exact
+            );
         }
     }
 }

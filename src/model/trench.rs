@@ -89,3 +89,33 @@ impl Parameterisation for Cartesian {
         r - r0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed-form spectral radius is the largest |eigenvalue| of the flux Jacobian,
+    /// and `flux_and_speed` agrees with `flux` and `spectral_radius`.
+    #[test]
+    fn spectral_radius_matches_numerical_jacobian() {
+        let p = Cartesian { period: 1.0 };
+        for &(sigma, eta) in &[(0.4, 0.02), (-2.0, 0.5), (0.0, 1.0)] {
+            let h = 1e-7;
+            let f = |s: f64, e: f64| p.flux(0.0, s, e, 1.0);
+            let d =
+                |a: (f64, f64), b: (f64, f64)| ((a.0 - b.0) / (2.0 * h), (a.1 - b.1) / (2.0 * h));
+            let (a11, a21) = d(f(sigma + h, eta), f(sigma - h, eta));
+            let (a12, a22) = d(f(sigma, eta + h), f(sigma, eta - h));
+            let (tr, det) = (a11 + a22, a11 * a22 - a12 * a21);
+            let disc = (tr * tr - 4.0 * det).sqrt();
+            let lmax = ((tr + disc) / 2.0).abs().max(((tr - disc) / 2.0).abs());
+            let exact = p.spectral_radius(0.0, sigma, eta, 1.0);
+            assert!((lmax - exact).abs() < 1e-6 * exact, "{lmax} vs {exact}");
+            let (fs, fe, a) = p.flux_and_speed(0.0, sigma, eta, 1.0);
+            let (gs, ge) = p.flux(0.0, sigma, eta, 1.0);
+            assert!(
+                (fs - gs).abs() < 1e-15 && (fe - ge).abs() < 1e-15 && (a - exact).abs() < 1e-15
+            );
+        }
+    }
+}

@@ -1,0 +1,119 @@
+//! Every initial shape is sampled as described and runs: piecewise-linear trenches,
+//! star polygons given by vertices, semicircles and crosses.
+mod common;
+use common::*;
+use tissuegrowth::geometry::{sample, Grid, PoreShape, Shape, Substrate, TrenchProfile};
+use tissuegrowth::simulation::{run, Outcome, Scheme};
+
+#[test]
+fn piecewise_linear_trench_interpolates_and_keeps_its_corners() {
+    // A V-shaped trench: h = 1 at x = 0, 0 at x = π, back to 1 at 2π.
+    let v = TrenchProfile::PiecewiseLinear {
+        points: vec![[0.0, 1.0], [std::f64::consts::PI, 0.0]],
+        period: TAU,
+    };
+    assert!((v.r(TAU / 4.0) - 0.5).abs() < 1e-15);
+    assert!((v.r(3.0 * TAU / 4.0) - 0.5).abs() < 1e-15);
+    assert!((v.r(TAU + 0.1) - v.r(0.1)).abs() < 1e-15);
+    let grid = Grid::new(64, TAU);
+    let s = sample(&v, &grid);
+    // Slopes are exact cell averages: ±1/π everywhere, the corner cells' averages too,
+    // since both corners fall on cell faces.
+    for (i, sigma) in s.sigma.iter().enumerate() {
+        let want = if i < 32 {
+            -1.0 / std::f64::consts::PI
+        } else {
+            1.0 / std::f64::consts::PI
+        };
+        assert!((sigma - want).abs() < 1e-12, "cell {i}: {sigma}");
+    }
+    let rec = run(&spec(
+        Substrate::Trench(v),
+        physics(1e-3, 0.0),
+        Scheme::Kt,
+        128,
+        10.0,
+        5.0,
+    ));
+    assert_eq!(rec.outcome, Outcome::Completed);
+    assert!(rec.max_cell_error() < 1e-12);
+}
+
+#[test]
+fn star_polygon_from_vertices_is_the_regular_square() {
+    let side = 2.25;
+    let h = side / 2.0;
+    let vertices = [[h, -h], [h, h], [-h, h], [-h, -h]];
+    let star = PoreShape::star_polygon(&vertices, None).unwrap();
+    let regular = PoreShape::regular_polygon(4, side, 0.0);
+    for k in 0..100 {
+        let theta = k as f64 * 0.0628;
+        assert!((star.r(theta) - regular.r(theta)).abs() < 1e-14);
+    }
+    let a = run(&spec(
+        Substrate::Pore(star),
+        physics(5e-3, 0.0),
+        Scheme::Kt,
+        128,
+        10.0,
+        5.0,
+    ));
+    let b = run(&spec(
+        Substrate::Pore(regular),
+        physics(5e-3, 0.0),
+        Scheme::Kt,
+        128,
+        10.0,
+        5.0,
+    ));
+    for (x, y) in a
+        .snapshots
+        .last()
+        .unwrap()
+        .r
+        .iter()
+        .zip(&b.snapshots.last().unwrap().r)
+    {
+        assert!((x - y).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn off_centre_star_polygon_keeps_its_coordinates() {
+    // A triangle far from the origin: parameterised about its centroid, output in place.
+    let vertices = [[10.0, 10.0], [13.0, 10.0], [11.5, 12.5]];
+    let tri = PoreShape::star_polygon(&vertices, None).unwrap();
+    assert!((tri.area() - 3.75).abs() < 1e-10, "{}", tri.area());
+    let rec = run(&spec(
+        Substrate::Pore(tri),
+        physics(1e-3, 0.0),
+        Scheme::Kt,
+        128,
+        1.0,
+        1.0,
+    ));
+    let s0 = &rec.snapshots[0];
+    let cx = s0.x.iter().sum::<f64>() / s0.x.len() as f64;
+    assert!(cx > 10.0 && cx < 13.0 && s0.y.iter().all(|&y| (9.99..12.51).contains(&y)));
+}
+
+#[test]
+fn semicircle_and_cross_have_their_areas_and_run() {
+    let semi = PoreShape::semicircle(0.75);
+    assert!((semi.area() - std::f64::consts::PI * 0.75 * 0.75 / 2.0).abs() < 1e-10);
+    let cross = PoreShape::cross(0.75, 0.5);
+    assert!((cross.area() - (2.0 * 1.5 * 0.5 - 0.25)).abs() < 1e-12);
+    for shape in [semi, cross] {
+        let rec = run(&spec(
+            Substrate::Pore(shape),
+            concave_only(physics(1e-4, 0.1)),
+            Scheme::Kt,
+            256,
+            21.0,
+            7.0,
+        ));
+        assert_eq!(rec.outcome, Outcome::Completed);
+        // Concave-only secretion: tissue is only ever added, so A_T increases.
+        assert!(rec.series.tissue_area.windows(2).all(|w| w[1] > w[0]));
+    }
+}
