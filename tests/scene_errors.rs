@@ -83,7 +83,7 @@ fn zero_cells_and_sizes() {
         &with("cells: 64", "cells: 0"),
         "numerics.cells",
         9,
-        &["at least", "got 0"],
+        &["between 8", "got 0"],
     );
     check(
         &with("perimeter: 9", "perimeter: 0"),
@@ -126,7 +126,7 @@ fn unknown_shape_scheme_law_and_key() {
         &with("diffusivity: 0.005", "difusivity: 0.005"),
         "physics.difusivity",
         5,
-        &["unknown field"],
+        &["unknown key", "expected one of"],
     );
     check(
         &with("perimeter: 9", "perimeter: 9\n  radius: 1"),
@@ -140,7 +140,7 @@ fn unknown_shape_scheme_law_and_key() {
 fn missing_keys() {
     let e = error(&with("  diffusivity: 0.005\n", ""));
     assert_eq!(e.key, "physics.diffusivity", "{e}");
-    assert!(e.to_string().contains("missing field"));
+    assert!(e.to_string().contains("missing key `diffusivity`"));
     let e = error(&with("  perimeter: 9\n", ""));
     assert!(e.to_string().contains("`side` or `perimeter`"), "{e}");
     let e = error("");
@@ -153,7 +153,7 @@ fn wrong_types_and_tabs() {
         &with("diffusivity: 0.005", "diffusivity: fast"),
         "physics.diffusivity",
         5,
-        &["invalid type", "fast"],
+        &["expected a number", "fast"],
     );
     let e = error(&with("  cells: 64", "\tcells: 64"));
     assert_eq!(e.position.map(|p| p.0), Some(9), "{e}");

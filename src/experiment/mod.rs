@@ -1,11 +1,17 @@
-//! Experiment descriptions: YAML scenes (one run each, for now), their validation with
-//! errors that name file, line and key, and their translation into [`RunSpec`]s.
+//! Experiment descriptions: YAML manifests (a scene is a manifest of one run), their
+//! validation with errors that name file, line and key, grid expansion with stable run
+//! ids, and their translation into [`RunSpec`]s.
 //!
 //! [`RunSpec`]: crate::simulation::RunSpec
 
+mod build;
 mod error;
 pub mod locate;
+mod manifest;
+mod params;
 mod scene;
 
+pub use build::MIN_CELLS;
 pub use error::SceneError;
+pub use manifest::{load_manifest, parse_manifest, Axis, Manifest, PlannedRun, DEFAULT_MAX_RUNS};
 pub use scene::{load_scene, parse_scene, Scene};

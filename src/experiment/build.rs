@@ -1,0 +1,472 @@
+//! From one run's resolved parameters to a [`RunSpec`], checking every value.
+
+use super::error::SceneError;
+use super::params::{show, Params, Source};
+use crate::geometry::{PoreShape, Substrate, TrenchProfile};
+use crate::model::{Physics, SecretionLaw};
+use crate::numerics::Integrator;
+use crate::simulation::{
+    Numerics, RunSpec, Scheme, TimeSpec, DEFAULT_CLOSURE_FRACTION, DEFAULT_MAX_STEPS,
+    DEFAULT_SAFETY,
+};
+use std::f64::consts::TAU;
+
+/// Smallest grid a scheme is run on: the stencils reach two cells each way.
+pub const MIN_CELLS: usize = 8;
+
+/// Keys each section accepts (geometry: the union over shapes; `substrate` checks which
+/// keys the given shape takes).
+pub const GEOMETRY_KEYS: &[&str] = &[
+    "shape",
+    "period",
+    "mean",
+    "amplitude",
+    "wavenumber",
+    "height",
+    "points",
+    "radius",
+    "sides",
+    "perimeter",
+    "side",
+    "rotation",
+    "arm_length",
+    "width",
+    "vertices",
+    "centre",
+];
+pub const PHYSICS_KEYS: &[&str] = &[
+    "diffusivity",
+    "depletion_rate",
+    "kf0",
+    "rho0",
+    "secretion_law",
+];
+pub const NUMERICS_KEYS: &[&str] = &[
+    "scheme",
+    "cells",
+    "integrator",
+    "safety",
+    "dt",
+    "max_steps",
+    "closure_fraction",
+];
+pub const TIME_KEYS: &[&str] = &["end", "output_interval", "output_times"];
+/// Keys whose value is itself a list, so a list there is not a sweep axis.
+pub const LIST_VALUED: &[&str] = &[
+    "geometry.points",
+    "geometry.vertices",
+    "geometry.centre",
+    "time.output_times",
+];
+
+pub fn run_spec(p: &Params, src: Source) -> Result<RunSpec, SceneError> {
+    Ok(RunSpec {
+        substrate: substrate(p, src)?,
+        physics: physics(p, src)?,
+        numerics: numerics(p, src)?,
+        time: time(p, src)?,
+    })
+}
+
+fn required<T>(
+    p: &Params,
+    src: Source,
+    key: &str,
+    v: Option<T>,
+    why: &str,
+) -> Result<T, SceneError> {
+    v.ok_or_else(|| {
+        let section = key.split('.').next().unwrap_or(key);
+        let mut e = src.at(
+            section,
+            format!(
+                "missing key `{}`{why}",
+                key.rsplit('.').next().unwrap_or(key)
+            ),
+        );
+        e.key = key.to_string();
+        let _ = p;
+        e
+    })
+}
+
+fn substrate(p: &Params, src: Source) -> Result<Substrate, SceneError> {
+    let shape = required(p, src, "geometry.shape", p.text(src, "geometry.shape")?, "")?;
+    let shape = shape.as_str();
+    let allowed: &[&str] = match shape {
+        "cosine" => &["mean", "amplitude", "wavenumber", "period"],
+        "flat" => &["height", "period"],
+        "piecewise-linear" => &["points", "period"],
+        "circle" | "semicircle" => &["radius"],
+        "polygon" => &["sides", "perimeter", "side", "rotation"],
+        "triangle" | "square" | "hexagon" => &["perimeter", "side", "rotation"],
+        "cross" => &["arm_length", "width"],
+        "star-polygon" => &["vertices", "centre"],
+        other => {
+            return Err(p.fail(
+                src,
+                "geometry.shape",
+                format!("unknown shape \"{other}\"; expected one of cosine, flat, piecewise-linear (trenches), circle, semicircle, polygon, triangle, square, hexagon, cross, star-polygon (pores)"),
+            ))
+        }
+    };
+    for key in GEOMETRY_KEYS.iter().filter(|k| **k != "shape") {
+        if p.has(&format!("geometry.{key}")) && !allowed.contains(key) {
+            return Err(p.fail(
+                src,
+                &format!("geometry.{key}"),
+                format!(
+                    "shape `{shape}` does not take `{key}`; it takes {}",
+                    allowed.join(", ")
+                ),
+            ));
+        }
+    }
+    let why = format!(" (shape `{shape}` needs it)");
+    let period = p.positive(src, "geometry.period")?.unwrap_or(TAU);
+    Ok(match shape {
+        "cosine" => {
+            let mean = required(
+                p,
+                src,
+                "geometry.mean",
+                p.finite(src, "geometry.mean")?,
+                &why,
+            )?;
+            let amplitude = required(
+                p,
+                src,
+                "geometry.amplitude",
+                p.finite(src, "geometry.amplitude")?,
+                &why,
+            )?;
+            let wavenumber = p.count(src, "geometry.wavenumber")?.unwrap_or(1);
+            if wavenumber == 0 || wavenumber > u64::from(u32::MAX) {
+                return Err(p.fail(src, "geometry.wavenumber", format!("must be a whole number ≥ 1 (use shape `flat` for a flat trench), got {wavenumber}")));
+            }
+            Substrate::Trench(TrenchProfile::Cosine {
+                mean,
+                amplitude,
+                wavenumber: wavenumber as u32,
+                period,
+            })
+        }
+        "flat" => Substrate::Trench(TrenchProfile::Flat {
+            height: p.finite(src, "geometry.height")?.unwrap_or(0.0),
+            period,
+        }),
+        "piecewise-linear" => {
+            let points = required(
+                p,
+                src,
+                "geometry.points",
+                p.pairs(src, "geometry.points")?,
+                &why,
+            )?;
+            let key = "geometry.points";
+            if points.len() < 2 {
+                return Err(p.fail(
+                    src,
+                    key,
+                    format!("needs at least 2 points, got {}", points.len()),
+                ));
+            }
+            for (i, pt) in points.iter().enumerate() {
+                if !pt[0].is_finite() || !pt[1].is_finite() {
+                    return Err(p.fail(src, key, format!("point {i} is not finite: {pt:?}")));
+                }
+                if pt[0] < 0.0 || pt[0] >= period {
+                    return Err(p.fail(
+                        src,
+                        key,
+                        format!("point {i} has x = {} outside [0, period = {period})", pt[0]),
+                    ));
+                }
+                if i > 0 && pt[0] <= points[i - 1][0] {
+                    return Err(p.fail(
+                        src,
+                        key,
+                        format!(
+                            "x must increase strictly: point {i} has x = {} after {}",
+                            pt[0],
+                            points[i - 1][0]
+                        ),
+                    ));
+                }
+            }
+            Substrate::Trench(TrenchProfile::PiecewiseLinear { points, period })
+        }
+        "circle" | "semicircle" => {
+            let r = required(
+                p,
+                src,
+                "geometry.radius",
+                p.positive(src, "geometry.radius")?,
+                &why,
+            )?;
+            Substrate::Pore(if shape == "circle" {
+                PoreShape::circle(r)
+            } else {
+                PoreShape::semicircle(r)
+            })
+        }
+        "polygon" | "triangle" | "square" | "hexagon" => {
+            let sides = match shape {
+                "triangle" => 3,
+                "square" => 4,
+                "hexagon" => 6,
+                _ => required(
+                    p,
+                    src,
+                    "geometry.sides",
+                    p.count(src, "geometry.sides")?,
+                    &why,
+                )?,
+            };
+            if !(3..=100_000).contains(&sides) {
+                return Err(p.fail(
+                    src,
+                    "geometry.sides",
+                    format!("a polygon needs 3 to 100000 sides, got {sides}"),
+                ));
+            }
+            let side = match (
+                p.positive(src, "geometry.side")?,
+                p.positive(src, "geometry.perimeter")?,
+            ) {
+                (Some(_), Some(_)) => {
+                    return Err(p.fail(
+                        src,
+                        "geometry.side",
+                        "give `side` or `perimeter`, not both".into(),
+                    ))
+                }
+                (Some(s), None) => s,
+                (None, Some(per)) => per / sides as f64,
+                (None, None) => {
+                    return Err(src.at(
+                        "geometry",
+                        format!("shape `{shape}` needs `side` or `perimeter`"),
+                    ))
+                }
+            };
+            let rotation = p.finite(src, "geometry.rotation")?.unwrap_or(0.0);
+            Substrate::Pore(PoreShape::regular_polygon(
+                sides as usize,
+                side,
+                rotation.to_radians(),
+            ))
+        }
+        "cross" => {
+            let arm = required(
+                p,
+                src,
+                "geometry.arm_length",
+                p.positive(src, "geometry.arm_length")?,
+                &why,
+            )?;
+            let width = required(
+                p,
+                src,
+                "geometry.width",
+                p.positive(src, "geometry.width")?,
+                &why,
+            )?;
+            if arm <= width / 2.0 {
+                return Err(p.fail(
+                    src,
+                    "geometry.arm_length",
+                    format!(
+                        "must exceed width/2 = {} for the arms to exist, got {arm}",
+                        width / 2.0
+                    ),
+                ));
+            }
+            Substrate::Pore(PoreShape::cross(arm, width))
+        }
+        "star-polygon" => {
+            let vertices = required(
+                p,
+                src,
+                "geometry.vertices",
+                p.pairs(src, "geometry.vertices")?,
+                &why,
+            )?;
+            let centre = p.pair(src, "geometry.centre")?;
+            if let Some(c) = centre {
+                if !c[0].is_finite() || !c[1].is_finite() {
+                    return Err(p.fail(
+                        src,
+                        "geometry.centre",
+                        format!("must be finite, got {c:?}"),
+                    ));
+                }
+            }
+            Substrate::Pore(
+                PoreShape::star_polygon(&vertices, centre)
+                    .map_err(|e| p.fail(src, "geometry.vertices", e.to_string()))?,
+            )
+        }
+        _ => unreachable!("shape names were checked above"),
+    })
+}
+
+fn physics(p: &Params, src: Source) -> Result<Physics, SceneError> {
+    let d = Physics::default();
+    let secretion_law = match p.text(src, "physics.secretion_law")?.as_deref() {
+        None | Some("constant") => SecretionLaw::Constant,
+        Some("concave-only") => SecretionLaw::ConcaveOnly,
+        Some(other) => {
+            return Err(p.fail(
+                src,
+                "physics.secretion_law",
+                format!("unknown secretion law \"{other}\"; expected constant or concave-only"),
+            ))
+        }
+    };
+    Ok(Physics {
+        diffusivity: required(
+            p,
+            src,
+            "physics.diffusivity",
+            p.non_negative(src, "physics.diffusivity")?,
+            "",
+        )?,
+        depletion_rate: p
+            .non_negative(src, "physics.depletion_rate")?
+            .unwrap_or(d.depletion_rate),
+        kf0: p.positive(src, "physics.kf0")?.unwrap_or(d.kf0),
+        rho0: p.positive(src, "physics.rho0")?.unwrap_or(d.rho0),
+        secretion_law,
+    })
+}
+
+fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
+    let scheme = match required(
+        p,
+        src,
+        "numerics.scheme",
+        p.text(src, "numerics.scheme")?,
+        "",
+    )?
+    .as_str()
+    {
+        "kt" => Scheme::Kt,
+        "fd" => Scheme::Fd,
+        other => {
+            return Err(p.fail(
+                src,
+                "numerics.scheme",
+                format!("unknown scheme \"{other}\"; expected kt or fd"),
+            ))
+        }
+    };
+    let integrator = match (scheme, p.text(src, "numerics.integrator")?.as_deref()) {
+        (_, None) => Integrator::SspRk3,
+        (Scheme::Fd, Some(_)) => {
+            return Err(p.fail(
+                src,
+                "numerics.integrator",
+                "scheme `fd` is semi-implicit with its own time stepping; `integrator` applies to `kt` only".into(),
+            ))
+        }
+        (_, Some("euler")) => Integrator::Euler,
+        (_, Some("ssp-rk2")) => Integrator::SspRk2,
+        (_, Some("ssp-rk3")) => Integrator::SspRk3,
+        (_, Some(other)) => {
+            return Err(p.fail(src, "numerics.integrator", format!("unknown integrator \"{other}\"; expected euler, ssp-rk2 or ssp-rk3")))
+        }
+    };
+    let cells = required(
+        p,
+        src,
+        "numerics.cells",
+        p.count(src, "numerics.cells")?,
+        "",
+    )?;
+    if cells < MIN_CELLS as u64 || cells > 1 << 24 {
+        return Err(p.fail(
+            src,
+            "numerics.cells",
+            format!("must be between {MIN_CELLS} and {}, got {cells}", 1 << 24),
+        ));
+    }
+    let safety = p
+        .positive(src, "numerics.safety")?
+        .unwrap_or(DEFAULT_SAFETY);
+    if safety > 1.0 {
+        return Err(p.fail(
+            src,
+            "numerics.safety",
+            format!("is the fraction of the stability limit to use and must be ≤ 1, got {safety} (force a step with `dt` instead)"),
+        ));
+    }
+    let dt = p.positive(src, "numerics.dt")?;
+    let max_steps = p
+        .count(src, "numerics.max_steps")?
+        .unwrap_or(DEFAULT_MAX_STEPS);
+    if max_steps == 0 {
+        return Err(p.fail(src, "numerics.max_steps", "must be ≥ 1, got 0".into()));
+    }
+    let closure_fraction = p
+        .positive(src, "numerics.closure_fraction")?
+        .unwrap_or(DEFAULT_CLOSURE_FRACTION);
+    if closure_fraction >= 1.0 {
+        return Err(p.fail(
+            src,
+            "numerics.closure_fraction",
+            format!("must be < 1, got {closure_fraction}"),
+        ));
+    }
+    Ok(Numerics {
+        scheme,
+        integrator,
+        cells: cells as usize,
+        safety,
+        dt,
+        max_steps,
+        closure_fraction,
+    })
+}
+
+fn time(p: &Params, src: Source) -> Result<TimeSpec, SceneError> {
+    let end = required(p, src, "time.end", p.positive(src, "time.end")?, "")?;
+    match (
+        p.positive(src, "time.output_interval")?,
+        p.numbers(src, "time.output_times")?,
+    ) {
+        (Some(_), Some(_)) => Err(p.fail(
+            src,
+            "time.output_times",
+            "give `output_interval` or `output_times`, not both".into(),
+        )),
+        (Some(every), None) => {
+            if end / every > 1e6 {
+                return Err(p.fail(
+                    src,
+                    "time.output_interval",
+                    format!("asks for {:.0} outputs; at most 1e6", end / every),
+                ));
+            }
+            Ok(TimeSpec::every(end, every))
+        }
+        (None, Some(times)) => {
+            for &v in &times {
+                if !v.is_finite() || !(0.0..=end).contains(&v) {
+                    return Err(p.fail(
+                        src,
+                        "time.output_times",
+                        format!("{v} lies outside [0, end = {end}]"),
+                    ));
+                }
+            }
+            Ok(TimeSpec::at(end, &times))
+        }
+        (None, None) => Ok(TimeSpec::at(end, &[])),
+    }
+}
+
+/// Text of a parameter value for ids and attributes.
+pub fn canonical(v: &serde_yaml_ng::Value) -> String {
+    show(v)
+}

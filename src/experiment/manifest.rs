@@ -1,0 +1,556 @@
+//! Manifests: a scene whose parameters may be lists, ranges, lists of geometries and
+//! explicit cases, expanded into a deterministic grid of runs with stable ids.
+//!
+//! ```yaml
+//! name: diffusivity-sweep
+//! geometry: [{shape: circle, radius: 0.5}, {shape: square, side: 1}]   # an axis
+//! physics:
+//!   diffusivity: {start: 1e-5, stop: 10, count: 30, spacing: log}     # an axis
+//!   depletion_rate: [0, 0.1]                                           # an axis
+//! numerics: {scheme: kt, cells: 512}
+//! time: {end: 21, output_times: [4, 7, 14, 21]}
+//! cases:                                                               # vary together
+//!   - {physics.secretion_law: constant, numerics.cells: 256}
+//!   - {physics.secretion_law: concave-only, numerics.cells: 512}
+//! max_runs: 10000
+//! ```
+//! Axes multiply in the order they appear (geometry first, cases last; the first axis
+//! varies slowest). A run's id is a hash of all its resolved parameters, defaults
+//! included, so the same run has the same id in every manifest and a changed run a new one.
+
+use super::build::{
+    canonical, run_spec, GEOMETRY_KEYS, LIST_VALUED, NUMERICS_KEYS, PHYSICS_KEYS, TIME_KEYS,
+};
+use super::error::SceneError;
+use super::params::{show, Params, Source};
+use crate::simulation::RunSpec;
+use serde_yaml_ng::{Mapping, Value};
+use std::path::Path;
+
+/// Largest grid a manifest may expand to unless it sets `max_runs`.
+pub const DEFAULT_MAX_RUNS: u64 = 10_000;
+/// Largest `max_runs` accepted.
+pub const MAX_RUNS_LIMIT: u64 = 1_000_000;
+
+const TOP_KEYS: &[&str] = &[
+    "name",
+    "description",
+    "geometry",
+    "physics",
+    "numerics",
+    "time",
+    "cases",
+    "max_runs",
+];
+
+/// One run of a manifest.
+#[derive(Clone, Debug)]
+pub struct PlannedRun {
+    pub id: String,
+    pub spec: RunSpec,
+    /// Every resolved parameter, defaults included, as `(dotted key, text)`.
+    pub params: Vec<(String, String)>,
+}
+
+/// A sweep axis: a key and how many values it takes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    pub key: String,
+    pub len: usize,
+}
+
+#[derive(Clone, Debug)]
+pub struct Manifest {
+    pub name: String,
+    pub file: String,
+    /// The file's text, verbatim.
+    pub text: String,
+    pub axes: Vec<Axis>,
+    pub runs: Vec<PlannedRun>,
+}
+
+pub fn load_manifest(path: &Path) -> Result<Manifest, SceneError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        file: file.clone(),
+        position: None,
+        key: String::new(),
+        message: format!("cannot read the file: {e}"),
+    })?;
+    parse_manifest(&text, &file)
+}
+
+/// The values one axis takes: each a set of entries (key, value, origin).
+type Choice = Vec<(String, Value, Vec<String>)>;
+
+pub fn parse_manifest(text: &str, file: &str) -> Result<Manifest, SceneError> {
+    let src = Source { file, text };
+    let file_error = |message: String| SceneError {
+        file: file.to_string(),
+        position: None,
+        key: String::new(),
+        message,
+    };
+    if text.trim().is_empty() {
+        return Err(file_error(
+            "the file is empty: a manifest needs geometry, physics, numerics and time".into(),
+        ));
+    }
+    let root: Value = serde_yaml_ng::from_str(text).map_err(|e| yaml_error(file, &e))?;
+    let Value::Mapping(root) = root else {
+        return Err(file_error(format!(
+            "expected a mapping of geometry, physics, numerics and time, got {}",
+            show(&root)
+        )));
+    };
+    for (k, _) in &root {
+        let k = key_name(src, k, &[])?;
+        if !TOP_KEYS.contains(&k.as_str()) {
+            return Err(src.at(
+                &k,
+                format!("unknown key `{k}`; expected one of {}", TOP_KEYS.join(", ")),
+            ));
+        }
+    }
+    for required in ["geometry", "physics", "numerics", "time"] {
+        if !root.contains_key(required) {
+            return Err(SceneError {
+                key: required.into(),
+                ..file_error(format!("missing key `{required}`"))
+            });
+        }
+    }
+    let name = match root.get("name") {
+        None => file_stem(file),
+        Some(Value::String(s)) => s.clone(),
+        Some(other) => return Err(src.at("name", format!("expected a name, got {}", show(other)))),
+    };
+    let max_runs = match root.get("max_runs") {
+        None => DEFAULT_MAX_RUNS,
+        Some(v) => match v.as_u64() {
+            Some(n) if (1..=MAX_RUNS_LIMIT).contains(&n) => n,
+            _ => {
+                return Err(src.at(
+                    "max_runs",
+                    format!(
+                        "must be a whole number from 1 to {MAX_RUNS_LIMIT}, got {}",
+                        show(v)
+                    ),
+                ))
+            }
+        },
+    };
+
+    let mut base = Params::default();
+    let mut axes: Vec<(String, Vec<Choice>)> = Vec::new();
+    // Geometry: one mapping, or a list of them (an axis over shapes).
+    match root.get("geometry") {
+        Some(Value::Sequence(shapes)) => {
+            if shapes.is_empty() {
+                return Err(src.at("geometry", "the list of geometries is empty".into()));
+            }
+            let mut choices = Vec::new();
+            for g in shapes {
+                let Value::Mapping(m) = g else {
+                    return Err(src.at(
+                        "geometry",
+                        format!("each geometry must be a mapping, got {}", show(g)),
+                    ));
+                };
+                choices.extend(expand_section(src, "geometry", m, GEOMETRY_KEYS)?);
+            }
+            axes.push(("geometry".into(), choices));
+        }
+        Some(Value::Mapping(m)) => {
+            section(src, "geometry", m, GEOMETRY_KEYS, &mut base, &mut axes)?
+        }
+        Some(other) => {
+            return Err(src.at(
+                "geometry",
+                format!(
+                    "expected a mapping or a list of mappings, got {}",
+                    show(other)
+                ),
+            ))
+        }
+        None => unreachable!(),
+    }
+    for (name, keys) in [
+        ("physics", PHYSICS_KEYS),
+        ("numerics", NUMERICS_KEYS),
+        ("time", TIME_KEYS),
+    ] {
+        match root.get(name) {
+            Some(Value::Mapping(m)) => section(src, name, m, keys, &mut base, &mut axes)?,
+            Some(other) => {
+                return Err(src.at(name, format!("expected a mapping, got {}", show(other))))
+            }
+            None => unreachable!(),
+        }
+    }
+    if let Some(cases) = root.get("cases") {
+        axes.push(("cases".into(), parse_cases(src, cases)?));
+    }
+
+    let total = axes
+        .iter()
+        .try_fold(1u64, |acc, (_, c)| acc.checked_mul(c.len() as u64))
+        .unwrap_or(u64::MAX);
+    if total > max_runs {
+        let sizes: Vec<String> = axes
+            .iter()
+            .map(|(k, c)| format!("{k} ({})", c.len()))
+            .collect();
+        return Err(src.at(
+            axes.first().map(|(k, _)| k.as_str()).unwrap_or("max_runs"),
+            format!(
+                "the grid expands to {total} runs ({}), more than max_runs = {max_runs}",
+                sizes.join(" × ")
+            ),
+        ));
+    }
+
+    let mut runs = Vec::with_capacity(total as usize);
+    let mut index = vec![0usize; axes.len()];
+    for _ in 0..total {
+        let mut p = base.clone();
+        for (a, (_, choices)) in axes.iter().enumerate() {
+            for (k, v, origin) in &choices[index[a]] {
+                p.insert(k.clone(), v.clone(), origin.clone());
+            }
+        }
+        let spec = run_spec(&p, src)?;
+        let params = describe(&p, &spec);
+        runs.push(PlannedRun {
+            id: run_id(&params),
+            spec,
+            params,
+        });
+        // Odometer: the last axis varies fastest.
+        for a in (0..axes.len()).rev() {
+            index[a] += 1;
+            if index[a] < axes[a].1.len() {
+                break;
+            }
+            index[a] = 0;
+        }
+    }
+    let mut seen = std::collections::HashMap::new();
+    for (i, r) in runs.iter().enumerate() {
+        if let Some(j) = seen.insert(r.id.clone(), i) {
+            return Err(file_error(format!(
+                "runs {j} and {i} have identical parameters (id {}): a list repeats a value",
+                r.id
+            )));
+        }
+    }
+    Ok(Manifest {
+        name,
+        file: file.to_string(),
+        text: text.to_string(),
+        axes: axes
+            .iter()
+            .map(|(k, c)| Axis {
+                key: k.clone(),
+                len: c.len(),
+            })
+            .collect(),
+        runs,
+    })
+}
+
+fn yaml_error(file: &str, e: &serde_yaml_ng::Error) -> SceneError {
+    let full = e.to_string();
+    let body = match full.rfind(" at line ") {
+        Some(p) => &full[..p],
+        None => &full,
+    };
+    let (key, message) = match body.split_once(": ") {
+        Some((k, m)) if !k.contains(' ') => (k.to_string(), m.to_string()),
+        _ => (String::new(), body.to_string()),
+    };
+    SceneError {
+        file: file.to_string(),
+        position: e.location().map(|l| (l.line(), l.column())),
+        key,
+        message: format!("not valid YAML: {message}"),
+    }
+}
+
+fn file_stem(file: &str) -> String {
+    Path::new(file)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "manifest".into())
+}
+
+fn key_name(src: Source, k: &Value, within: &[&str]) -> Result<String, SceneError> {
+    match k {
+        Value::String(s) => Ok(s.clone()),
+        other => Err(src.at(
+            &within.join("."),
+            format!("keys must be names, got {}", show(other)),
+        )),
+    }
+}
+
+/// Values of one parameter: a scalar, a list (an axis), or a range mapping (an axis).
+fn values(src: Source, key: &str, v: &Value) -> Result<Option<Vec<Value>>, SceneError> {
+    if LIST_VALUED.contains(&key) {
+        return Ok(None);
+    }
+    match v {
+        Value::Sequence(items) => {
+            if items.is_empty() {
+                return Err(src.at(key, "the list of values is empty".into()));
+            }
+            if let Some(bad) = items
+                .iter()
+                .find(|i| matches!(i, Value::Sequence(_) | Value::Mapping(_)))
+            {
+                return Err(src.at(
+                    key,
+                    format!("a list of values must hold scalars, got {}", show(bad)),
+                ));
+            }
+            Ok(Some(items.clone()))
+        }
+        Value::Mapping(m) => range(src, key, m).map(Some),
+        _ => Ok(None),
+    }
+}
+
+/// `{start, stop, count, spacing: linear|log}`: `count` values from start to stop inclusive.
+fn range(src: Source, key: &str, m: &Mapping) -> Result<Vec<Value>, SceneError> {
+    for (k, _) in m {
+        let k = key_name(src, k, &[key])?;
+        if !["start", "stop", "count", "spacing"].contains(&k.as_str()) {
+            return Err(src.at(
+                &format!("{key}.{k}"),
+                format!("unknown key `{k}` in a range; expected start, stop, count, spacing"),
+            ));
+        }
+    }
+    let num = |k: &str| -> Result<f64, SceneError> {
+        match m.get(k).and_then(Value::as_f64) {
+            Some(v) if v.is_finite() => Ok(v),
+            Some(v) => Err(src.at(&format!("{key}.{k}"), format!("must be finite, got {v}"))),
+            None => Err(src.at(key, format!("a range needs a numeric `{k}`"))),
+        }
+    };
+    let (start, stop) = (num("start")?, num("stop")?);
+    let count = match m.get("count").and_then(Value::as_u64) {
+        Some(c) if (1..=MAX_RUNS_LIMIT).contains(&c) => c as usize,
+        _ => {
+            return Err(src.at(
+                &format!("{key}.count"),
+                format!("a range needs a whole `count` from 1 to {MAX_RUNS_LIMIT}"),
+            ))
+        }
+    };
+    let log = match m.get("spacing") {
+        None => false,
+        Some(Value::String(s)) if s == "linear" => false,
+        Some(Value::String(s)) if s == "log" => true,
+        Some(other) => {
+            return Err(src.at(
+                &format!("{key}.spacing"),
+                format!("expected linear or log, got {}", show(other)),
+            ))
+        }
+    };
+    if log && (start <= 0.0 || stop <= 0.0) {
+        return Err(src.at(
+            &format!("{key}.start"),
+            format!("log spacing needs start and stop > 0, got {start} and {stop}"),
+        ));
+    }
+    Ok((0..count)
+        .map(|i| {
+            let f = if count == 1 {
+                0.0
+            } else {
+                i as f64 / (count - 1) as f64
+            };
+            let x = if log {
+                (start.ln() + f * (stop.ln() - start.ln())).exp()
+            } else {
+                start + f * (stop - start)
+            };
+            // The end points exactly as written, whatever the rounding of exp/ln.
+            let x = if i == 0 {
+                start
+            } else if i + 1 == count {
+                stop
+            } else {
+                x
+            };
+            Value::from(x)
+        })
+        .collect())
+}
+
+fn section(
+    src: Source,
+    name: &str,
+    m: &Mapping,
+    keys: &[&str],
+    base: &mut Params,
+    axes: &mut Vec<(String, Vec<Choice>)>,
+) -> Result<(), SceneError> {
+    for (k, v) in m {
+        let k = key_name(src, k, &[name])?;
+        let key = format!("{name}.{k}");
+        if !keys.contains(&k.as_str()) {
+            return Err(src.at(
+                &key,
+                format!("unknown key `{k}`; expected one of {}", keys.join(", ")),
+            ));
+        }
+        let origin = vec![name.to_string(), k.clone()];
+        match values(src, &key, v)? {
+            Some(list) => axes.push((
+                key.clone(),
+                list.into_iter()
+                    .map(|v| vec![(key.clone(), v, origin.clone())])
+                    .collect(),
+            )),
+            None => base.insert(key, v.clone(), origin),
+        }
+    }
+    Ok(())
+}
+
+/// Expand one geometry mapping of a geometry list: its own lists multiply within it.
+fn expand_section(
+    src: Source,
+    name: &str,
+    m: &Mapping,
+    keys: &[&str],
+) -> Result<Vec<Choice>, SceneError> {
+    let mut out: Vec<Choice> = vec![Vec::new()];
+    for (k, v) in m {
+        let k = key_name(src, k, &[name])?;
+        let key = format!("{name}.{k}");
+        if !keys.contains(&k.as_str()) {
+            return Err(src.at(
+                &key,
+                format!("unknown key `{k}`; expected one of {}", keys.join(", ")),
+            ));
+        }
+        let origin = vec![name.to_string(), k.clone()];
+        let list = values(src, &key, v)?.unwrap_or_else(|| vec![v.clone()]);
+        let mut next = Vec::with_capacity(out.len() * list.len());
+        for c in &out {
+            for v in &list {
+                let mut c = c.clone();
+                c.push((key.clone(), v.clone(), origin.clone()));
+                next.push(c);
+            }
+        }
+        out = next;
+    }
+    Ok(out)
+}
+
+fn parse_cases(src: Source, cases: &Value) -> Result<Vec<Choice>, SceneError> {
+    let Value::Sequence(items) = cases else {
+        return Err(src.at(
+            "cases",
+            format!(
+                "expected a list of mappings of dotted keys, got {}",
+                show(cases)
+            ),
+        ));
+    };
+    if items.is_empty() {
+        return Err(src.at("cases", "the list of cases is empty".into()));
+    }
+    items
+        .iter()
+        .map(|item| {
+            let Value::Mapping(m) = item else {
+                return Err(src.at("cases", format!("each case must be a mapping of dotted keys, got {}", show(item))));
+            };
+            m.iter()
+                .map(|(k, v)| {
+                    let k = key_name(src, k, &["cases"])?;
+                    let known = match k.split_once('.') {
+                        Some(("geometry", rest)) => GEOMETRY_KEYS.contains(&rest),
+                        Some(("physics", rest)) => PHYSICS_KEYS.contains(&rest),
+                        Some(("numerics", rest)) => NUMERICS_KEYS.contains(&rest),
+                        Some(("time", rest)) => TIME_KEYS.contains(&rest),
+                        _ => false,
+                    };
+                    if !known {
+                        return Err(src.error(&["cases".into(), k.clone()], &format!("cases.{k}"), format!("unknown key `{k}`; a case sets dotted keys such as physics.diffusivity")));
+                    }
+                    if matches!(v, Value::Mapping(_)) || (matches!(v, Value::Sequence(_)) && !LIST_VALUED.contains(&k.as_str())) {
+                        return Err(src.error(&["cases".into(), k.clone()], &k, format!("a case sets one value per key, got {}", show(v))));
+                    }
+                    Ok((k.clone(), v.clone(), vec!["cases".into(), k]))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Every resolved parameter, defaults included, in a fixed order.
+fn describe(p: &Params, spec: &RunSpec) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = p
+        .entries
+        .iter()
+        .filter(|(k, _)| k.starts_with("geometry."))
+        .map(|(k, e)| (k.clone(), canonical(&e.value)))
+        .collect();
+    let (ph, nu) = (&spec.physics, &spec.numerics);
+    let num = |x: f64| format!("{x:?}");
+    out.extend([
+        ("physics.diffusivity".into(), num(ph.diffusivity)),
+        ("physics.depletion_rate".into(), num(ph.depletion_rate)),
+        ("physics.kf0".into(), num(ph.kf0)),
+        ("physics.rho0".into(), num(ph.rho0)),
+        (
+            "physics.secretion_law".into(),
+            ph.secretion_law.name().into(),
+        ),
+        ("numerics.scheme".into(), nu.scheme.name().into()),
+        (
+            "numerics.integrator".into(),
+            if nu.scheme == crate::simulation::Scheme::Kt {
+                nu.integrator.name().into()
+            } else {
+                "semi-implicit".into()
+            },
+        ),
+        ("numerics.cells".into(), nu.cells.to_string()),
+        ("numerics.safety".into(), num(nu.safety)),
+        ("numerics.dt".into(), nu.dt.map_or("adaptive".into(), num)),
+        ("numerics.max_steps".into(), nu.max_steps.to_string()),
+        ("numerics.closure_fraction".into(), num(nu.closure_fraction)),
+        ("time.end".into(), num(spec.time.end)),
+        (
+            "time.outputs".into(),
+            spec.time
+                .outputs
+                .iter()
+                .map(|t| num(*t))
+                .collect::<Vec<_>>()
+                .join(","),
+        ),
+    ]);
+    out
+}
+
+/// `r` and the first 12 hex digits of the 64-bit FNV-1a hash of the parameters: stable
+/// across platforms and versions (unlike Rust's `DefaultHasher`).
+fn run_id(params: &[(String, String)]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for (k, v) in params {
+        for b in k.bytes().chain([b'=']).chain(v.bytes()).chain([b';']) {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    format!("r{:012x}", h >> 16)
+}
