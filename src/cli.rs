@@ -2,8 +2,10 @@
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
-use tissuegrowth::experiment::load_scene;
-use tissuegrowth::simulation::{run, Outcome, RunRecord};
+use tissuegrowth::experiment::{load_manifest, Manifest};
+use tissuegrowth::runner::{sweep, Options, Report};
+use tissuegrowth::simulation::estimate;
+use tissuegrowth::store::StoredRun;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -18,74 +20,237 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Run the single scene described by a YAML file and print a summary.
+    /// Run every run of a manifest (a scene is a manifest of one run) into one HDF5 file.
+    ///
+    /// Runs already in the output file, or finished by an interrupted sweep, are reused;
+    /// a run whose parameters changed has a new id and is computed afresh.
     Run {
-        /// Scene file (geometry, physics, numerics, time).
-        scene: PathBuf,
+        /// Manifest or scene file (YAML).
+        manifest: PathBuf,
+        /// Output file [default: results/<manifest name>.h5].
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Worker threads [default: the machine's cores].
+        #[arg(short, long)]
+        jobs: Option<usize>,
+        /// Recompute every run.
+        #[arg(long)]
+        force: bool,
+        /// No progress output.
+        #[arg(short, long)]
+        quiet: bool,
     },
+    /// Print the runs a manifest expands to, with their estimated cost, without running.
+    Plan { manifest: PathBuf },
 }
 
 /// What `main` turns into an exit status.
 pub enum Status {
-    /// The run completed, or ended with a physical event (pore closed).
+    /// Every run completed, or ended with a physical event (pore closed).
     Ok,
-    /// The run ended with a numerical failure.
+    /// Some run ended with a numerical failure.
     RunFailed,
 }
 
 pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
     match cli.command {
-        Command::Run { scene } => {
-            let scene = load_scene(&scene)?;
-            let rec = run(&scene.spec);
-            print!("{}", summary(&scene.name, &scene.spec, &rec));
-            Ok(match rec.outcome {
-                Outcome::Completed | Outcome::PoreClosed => Status::Ok,
-                _ => Status::RunFailed,
+        Command::Run {
+            manifest,
+            output,
+            jobs,
+            force,
+            quiet,
+        } => {
+            let m = load_manifest(&manifest)?;
+            let out =
+                output.unwrap_or_else(|| PathBuf::from("results").join(format!("{}.h5", m.name)));
+            if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+                if !dir.is_dir() {
+                    if dir == std::path::Path::new("results") {
+                        std::fs::create_dir_all(dir)?;
+                    } else {
+                        return Err(
+                            format!("output directory {} does not exist", dir.display()).into()
+                        );
+                    }
+                }
+            }
+            let jobs = jobs.unwrap_or_else(|| {
+                std::thread::available_parallelism()
+                    .map(|n| n.get())
+                    .unwrap_or(1)
+            });
+            if jobs == 0 {
+                return Err("-j/--jobs must be at least 1".into());
+            }
+            let report = sweep(
+                &m,
+                &Options {
+                    out: out.clone(),
+                    jobs,
+                    force,
+                    quiet,
+                },
+            )?;
+            print!("{}", summary(&m, &report, &out));
+            Ok(if report.failures.is_empty() {
+                Status::Ok
+            } else {
+                Status::RunFailed
             })
+        }
+        Command::Plan { manifest } => {
+            let m = load_manifest(&manifest)?;
+            print!("{}", plan(&m));
+            Ok(Status::Ok)
         }
     }
 }
 
-fn summary(name: &str, spec: &tissuegrowth::simulation::RunSpec, rec: &RunRecord) -> String {
-    let n = &spec.numerics;
-    let mut s = String::new();
-    let scheme = match n.scheme {
-        tissuegrowth::simulation::Scheme::Kt => format!("kt/{}", n.integrator.name()),
-        tissuegrowth::simulation::Scheme::Fd => "fd".to_string(),
-    };
-    s += &format!("scene        {name}\n");
-    s += &format!("scheme       {scheme}, {} cells\n", n.cells);
-    s += &format!("outcome      {}", rec.outcome.name());
-    if rec.outcome != Outcome::Completed {
-        s += &format!(" at t = {:.6} day ({})", rec.outcome_time, rec.detail);
+/// Nanoseconds per cell update assumed for the plan's time estimate (the benchmark's
+/// order of magnitude for `kt`; `fd` is slower per update but takes far fewer steps).
+const NS_PER_CELL_UPDATE: f64 = 10.0;
+
+fn plan(m: &Manifest) -> String {
+    let mut s = format!("{}: {} runs", m.name, m.runs.len());
+    if !m.axes.is_empty() {
+        let axes: Vec<String> = m
+            .axes
+            .iter()
+            .map(|a| format!("{} ({})", a.key, a.len))
+            .collect();
+        s += &format!(" over {}", axes.join(" × "));
     }
     s += "\n";
-    let st = &rec.status;
+    let varying: Vec<&str> = m.axes.iter().map(|a| a.key.as_str()).collect();
     s += &format!(
-        "steps        {} (dt {:.3e} … {:.3e} day, max dt/limit {:.3})\n",
-        st.steps, st.dt_min, st.dt_max, st.stability_ratio_max
+        "{:>5}  {:13}  {:9}  {:>6}  {:>11}  {:>9}  parameters\n",
+        "#", "id", "scheme", "cells", "est. steps", "est. s"
     );
-    if st.stability_violations > 0 {
+    let mut total = 0.0;
+    for (i, r) in m.runs.iter().enumerate() {
+        let e = estimate(&r.spec);
+        let secs = e.cell_updates * NS_PER_CELL_UPDATE * 1e-9;
+        total += secs;
+        let shown: Vec<String> = r
+            .params
+            .iter()
+            .filter(|(k, _)| {
+                varying.iter().any(|v| {
+                    k == v || (*v == "geometry" && k.starts_with("geometry.")) || *v == "cases"
+                })
+            })
+            .map(|(k, v)| {
+                format!(
+                    "{}={}",
+                    k.rsplit('.').next().unwrap_or(k),
+                    v.trim_matches('"')
+                )
+            })
+            .collect();
+        let scheme = format!(
+            "{}/{}",
+            r.spec.numerics.scheme.name(),
+            if r.spec.numerics.scheme == tissuegrowth::simulation::Scheme::Kt {
+                r.spec.numerics.integrator.name()
+            } else {
+                ""
+            }
+        );
         s += &format!(
-            "WARNING      the forced dt exceeded the stability limit in {} steps (first at t = {:.6} day): results may be noise\n",
-            st.stability_violations,
-            st.first_violation_time.unwrap_or(0.0)
+            "{i:>5}  {:13}  {:9}  {:>6}  {:>11.3e}  {:>9.2}  {}\n",
+            r.id,
+            scheme.trim_end_matches('/'),
+            r.spec.numerics.cells,
+            e.steps,
+            secs,
+            shown.join(" ")
         );
     }
+    s += &format!("estimated total: {total:.1} s on one core (from each run's initial stability limit: a lower bound)\n");
+    s
+}
+
+fn run_summary(r: &StoredRun) -> String {
+    let a = |k: &str| r.attr(k);
+    let num = |k: &str| a(k).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
+    let txt = |k: &str| a(k).and_then(|v| v.as_text()).unwrap_or("").to_string();
+    let mut s = String::new();
+    let scheme = if txt("scheme") == "kt" {
+        format!("kt/{}", txt("integrator"))
+    } else {
+        txt("scheme")
+    };
+    s += &format!("run          {}\n", r.id);
+    s += &format!("scheme       {scheme}, {} cells\n", num("cells"));
+    s += &format!("outcome      {}", txt("outcome"));
+    if txt("outcome") != "completed" {
+        s += &format!(
+            " at t = {:.6} day ({})",
+            num("outcome_time"),
+            txt("outcome_detail")
+        );
+    }
+    s += "\n";
+    s += &format!(
+        "steps        {} (dt {:.3e} … {:.3e} day, max dt/limit {:.3})\n",
+        num("steps"),
+        num("dt_min"),
+        num("dt_max"),
+        num("stability_ratio_max")
+    );
+    if num("stability_violations") > 0.0 {
+        s += &format!("WARNING      the forced dt exceeded the stability limit in {} steps: results may be noise\n", num("stability_violations"));
+    }
     let last = |v: &[f64]| v.last().copied().unwrap_or(f64::NAN);
-    s += &format!("final time   {:.6} day\n", last(&rec.series.time));
+    s += &format!("final time   {:.6} day\n", last(&r.time));
     s += &format!(
         "N error      {:.3e} final, {:.3e} max (relative to N0 e^(-A t), N0 = {:.6e})\n",
-        rec.final_cell_error(),
-        rec.max_cell_error(),
-        rec.n0
+        last(&r.series[3]),
+        num("max_cell_error"),
+        num("n0")
     );
-    s += &format!("L            {:.6} mm final\n", last(&rec.series.length));
+    s += &format!("L            {:.6} mm final\n", last(&r.series[1]));
+    s += &format!("A_T          {:.6} mm^2 final\n", last(&r.series[2]));
+    s += &format!("wall time    {:.3} s\n", num("wall_seconds"));
+    s
+}
+
+fn summary(m: &Manifest, rep: &Report, out: &std::path::Path) -> String {
+    let mut s = String::new();
+    if rep.runs.len() == 1 {
+        s += &format!("scene        {}\n", m.name);
+        s += &run_summary(&rep.runs[0]);
+    } else {
+        let worst = rep
+            .runs
+            .iter()
+            .filter_map(|r| r.attr("max_cell_error").and_then(|a| a.as_f64()))
+            .fold(0.0, f64::max);
+        s += &format!("manifest     {} ({} runs)\n", m.name, rep.total);
+        s += &format!(
+            "computed     {} runs, reused {}\n",
+            rep.computed, rep.reused
+        );
+        s += &format!("failures     {}", rep.failures.len());
+        for (id, o) in &rep.failures {
+            s += &format!(" {id}:{o}");
+        }
+        s += "\n";
+        s += &format!("worst N err  {worst:.3e}\n");
+    }
+    if rep.dropped > 0 {
+        s += &format!(
+            "dropped      {} runs of the previous file that this manifest no longer has\n",
+            rep.dropped
+        );
+    }
+    s += &format!("output       {}\n", out.display());
     s += &format!(
-        "A_T          {:.6} mm^2 final\n",
-        last(&rec.series.tissue_area)
+        "sweep time   {:.3} s wall, {:.3} s writing HDF5 ({:.1} %)\n",
+        rep.wall_seconds,
+        rep.write_seconds,
+        100.0 * rep.write_seconds / rep.wall_seconds.max(1e-12)
     );
-    s += &format!("wall time    {:.3} s\n", rec.wall_seconds);
     s
 }

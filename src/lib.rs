@@ -10,4 +10,6 @@ pub mod experiment;
 pub mod geometry;
 pub mod model;
 pub mod numerics;
+pub mod runner;
 pub mod simulation;
+pub mod store;

@@ -120,6 +120,7 @@ fn cli_warns_about_a_forced_unstable_step_and_exits_1() {
     )
     .unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_tissuegrowth"))
+        .current_dir(&dir)
         .arg("run")
         .arg(&path)
         .output()

@@ -183,6 +183,7 @@ fn cli_reports_bad_scene_with_exit_status_2() {
     let path = dir.join("bad.yaml");
     std::fs::write(&path, with("diffusivity: 0.005", "diffusivity: -2")).unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_tissuegrowth"))
+        .current_dir(&dir)
         .arg("run")
         .arg(&path)
         .output()
@@ -195,6 +196,7 @@ fn cli_reports_bad_scene_with_exit_status_2() {
     );
     assert!(out.stdout.is_empty());
     let missing = Command::new(env!("CARGO_BIN_EXE_tissuegrowth"))
+        .current_dir(&dir)
         .arg("run")
         .arg(dir.join("absent.yaml"))
         .output()
@@ -202,6 +204,7 @@ fn cli_reports_bad_scene_with_exit_status_2() {
     assert_eq!(missing.status.code(), Some(2));
     std::fs::write(&path, GOOD).unwrap();
     let ok = Command::new(env!("CARGO_BIN_EXE_tissuegrowth"))
+        .current_dir(&dir)
         .arg("run")
         .arg(&path)
         .output()

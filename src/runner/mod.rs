@@ -1,0 +1,206 @@
+//! Sweeps: runs of a manifest computed on a rayon pool, handed through a channel to one
+//! writer thread (HDF5 is not thread-safe), with progress, resume and atomic output.
+
+mod progress;
+
+use crate::experiment::{Manifest, PlannedRun};
+use crate::simulation::{run, Outcome};
+use crate::store::{read_file, write_file, write_part, FileInfo, StoreError, StoredRun};
+use progress::Progress;
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::time::Instant;
+
+/// How to run a sweep.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub out: PathBuf,
+    /// Worker threads (rayon pool size).
+    pub jobs: usize,
+    /// Recompute every run, ignoring what the file and the parts already hold.
+    pub force: bool,
+    /// Print nothing while running.
+    pub quiet: bool,
+}
+
+/// What a sweep did.
+#[derive(Clone, Debug, Default)]
+pub struct Report {
+    pub total: usize,
+    pub computed: usize,
+    /// Runs taken from the existing file or from the parts of an interrupted sweep.
+    pub reused: usize,
+    /// Runs not in this manifest that the previous file held and the new one drops.
+    pub dropped: usize,
+    /// Runs that ended with a numerical failure: (id, outcome).
+    pub failures: Vec<(String, String)>,
+    pub wall_seconds: f64,
+    /// Seconds spent writing HDF5 (parts and the final file).
+    pub write_seconds: f64,
+    /// The stored runs, in manifest order.
+    pub runs: Vec<StoredRun>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    #[error("{0}; the file was left as it was")]
+    Existing(StoreError),
+    #[error("cannot write {path}: {reason}")]
+    Write { path: String, reason: String },
+    #[error("cannot start {jobs} worker threads: {reason}")]
+    Pool { jobs: usize, reason: String },
+}
+
+/// Directory holding the finished runs of an unfinished sweep into `out`.
+pub fn parts_dir(out: &Path) -> PathBuf {
+    let mut name = out
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
+    name.push(".parts");
+    out.with_file_name(name)
+}
+
+/// Finished runs in the parts directory; a part that cannot be read (cut off by a kill
+/// before its rename) is skipped and its run computed again.
+fn read_parts(dir: &Path) -> HashMap<String, StoredRun> {
+    let mut found = HashMap::new();
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return found;
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.extension().and_then(|e| e.to_str()) != Some("h5") {
+            continue;
+        }
+        if let Ok((_, runs)) = read_file(&path) {
+            for r in runs {
+                found.insert(r.id.clone(), r);
+            }
+        }
+    }
+    found
+}
+
+fn is_failure(outcome: &str) -> bool {
+    !matches!(outcome, "completed" | "pore_closed")
+}
+
+/// Run every run of `m` not already stored, then write the result file.
+pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
+    let start = Instant::now();
+    let parts = parts_dir(&opts.out);
+    let mut stored: HashMap<String, StoredRun> = HashMap::new();
+    let mut dropped = 0;
+    if opts.out.exists() {
+        // Refuse a file that is not ours (or is damaged) before touching anything.
+        let (_, runs) = read_file(&opts.out).map_err(SweepError::Existing)?;
+        let wanted: std::collections::HashSet<&str> =
+            m.runs.iter().map(|r| r.id.as_str()).collect();
+        for r in runs {
+            if wanted.contains(r.id.as_str()) {
+                stored.insert(r.id.clone(), r);
+            } else {
+                dropped += 1;
+            }
+        }
+    }
+    stored.extend(read_parts(&parts));
+    if opts.force {
+        stored.clear();
+    }
+    let todo: Vec<&PlannedRun> = m
+        .runs
+        .iter()
+        .filter(|r| !stored.contains_key(&r.id))
+        .collect();
+    let reused = m.runs.len() - todo.len();
+
+    let progress = Progress::new(m.runs.len(), reused, opts.quiet);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.jobs)
+        .build()
+        .map_err(|e| SweepError::Pool {
+            jobs: opts.jobs,
+            reason: e.to_string(),
+        })?;
+    let (tx, rx) = mpsc::sync_channel::<StoredRun>(2 * opts.jobs.max(1));
+    let writer_parts = parts.clone();
+    let writer = std::thread::spawn(move || -> (Vec<StoredRun>, Result<(), String>, f64) {
+        let mut done = Vec::new();
+        let mut write_seconds = 0.0;
+        for r in rx {
+            let t = Instant::now();
+            if let Err(e) = write_part(&writer_parts, &r) {
+                return (
+                    done,
+                    Err(format!("{}: {e}", writer_parts.display())),
+                    write_seconds,
+                );
+            }
+            write_seconds += t.elapsed().as_secs_f64();
+            progress.finished(&r);
+            done.push(r);
+        }
+        progress.close();
+        (done, Ok(()), write_seconds)
+    });
+    pool.install(|| {
+        todo.par_iter().for_each_with(tx, |tx, planned| {
+            let rec = run(&planned.spec);
+            // A closed channel means the writer stopped on an error: stop computing.
+            let _ = tx.send(StoredRun::new(planned, &rec));
+        });
+    });
+    let (new_runs, written, mut write_seconds) = writer
+        .join()
+        .unwrap_or_else(|_| (Vec::new(), Err("the writer thread panicked".into()), 0.0));
+    written.map_err(|reason| SweepError::Write {
+        path: parts.display().to_string(),
+        reason,
+    })?;
+    let computed = new_runs.len();
+    for r in new_runs {
+        stored.insert(r.id.clone(), r);
+    }
+    let runs: Vec<StoredRun> = m.runs.iter().filter_map(|p| stored.remove(&p.id)).collect();
+    let info = FileInfo {
+        name: m.name.clone(),
+        manifest: m.text.clone(),
+        manifest_file: m.file.clone(),
+        axes: m.axes.iter().map(|a| (a.key.clone(), a.len)).collect(),
+        created: crate::store::now_utc(),
+    };
+    let t = Instant::now();
+    write_file(&opts.out, &info, &runs).map_err(|e| SweepError::Write {
+        path: opts.out.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    write_seconds += t.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(&parts);
+    let failures = runs
+        .iter()
+        .filter_map(|r| {
+            let o = r.attr("outcome").and_then(|a| a.as_text()).unwrap_or("");
+            is_failure(o).then(|| (r.id.clone(), o.to_string()))
+        })
+        .collect();
+    Ok(Report {
+        total: m.runs.len(),
+        computed,
+        reused,
+        dropped,
+        failures,
+        wall_seconds: start.elapsed().as_secs_f64(),
+        write_seconds,
+        runs,
+    })
+}
+
+/// Whether an outcome name is a numerical failure (as opposed to completed or a pore
+/// that closed, a physical event).
+pub fn failed(outcome: Outcome) -> bool {
+    is_failure(outcome.name())
+}

@@ -1,0 +1,71 @@
+//! Every name in the output files. Renaming any of them is a layout change: bump
+//! [`LAYOUT_VERSION`] and the test that pins the layout.
+//!
+//! ```text
+//! /                          attrs: layout_version, tool, tool_version, git_commit,
+//!                                   created, manifest, manifest_file, name, run_count, axes
+//!   run (run)                run index, dimension scale
+//!   id (run)                 run id, string
+//!   diffusivity, depletion_rate, kf0, rho0, cells, steps,
+//!   wall_seconds, outcome_time, max_cell_error (run)         summary, numbers
+//!   scheme, secretion_law, shape, outcome (run)             summary, strings
+//!   runs/<id>/               attrs: every parameter, outcome, steps, wall_seconds, …
+//!     time (time)            output times, day; dimension scale
+//!     s (s)                  interface parameter (x in mm or θ in rad); dimension scale
+//!     x, y, rho, eta, kappa, r (time, s)
+//!     N, L, tissue_area, cell_number_error (time)
+//! ```
+
+/// Version of this layout, stored in the root attribute `layout_version`.
+pub const LAYOUT_VERSION: i64 = 1;
+/// Identifies files written by this tool.
+pub const TOOL: &str = "tissuegrowth";
+
+pub const RUNS: &str = "runs";
+pub const TIME: &str = "time";
+pub const S: &str = "s";
+pub const RUN: &str = "run";
+pub const ID: &str = "id";
+
+/// Per-run fields over (time, s), with their units.
+pub const FIELDS: &[(&str, &str, &str)] = &[
+    ("x", "mm", "interface point, x"),
+    ("y", "mm", "interface point, y"),
+    ("rho", "mm/day (kf0 = 1)", "cell density rho"),
+    (
+        "eta",
+        "mm/day per unit s",
+        "projected cell density eta = rho g",
+    ),
+    ("kappa", "1/mm", "signed curvature, negative where concave"),
+    ("r", "mm", "thickness: trench height h or pore radius R"),
+];
+/// Per-run series over time.
+pub const SERIES: &[(&str, &str, &str)] = &[
+    (
+        "N",
+        "mm/day x mm (kf0 = 1)",
+        "total cells N = integral of eta ds",
+    ),
+    ("L", "mm", "interface length L = integral of g ds"),
+    ("tissue_area", "mm^2", "tissue area produced A_T"),
+    (
+        "cell_number_error",
+        "1",
+        "|N - N0 exp(-A t)| / (N0 exp(-A t))",
+    ),
+];
+/// Root summary variables over `run`: numbers.
+pub const SUMMARY_NUMBERS: &[&str] = &[
+    "diffusivity",
+    "depletion_rate",
+    "kf0",
+    "rho0",
+    "cells",
+    "steps",
+    "wall_seconds",
+    "outcome_time",
+    "max_cell_error",
+];
+/// Root summary variables over `run`: strings.
+pub const SUMMARY_STRINGS: &[&str] = &["scheme", "secretion_law", "shape", "outcome"];

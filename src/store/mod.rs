@@ -1,0 +1,19 @@
+//! The HDF5 files: one per manifest, readable with h5py and with xarray (h5netcdf) as
+//! netCDF-4, with named dimensions. This room owns every name of the layout (`layout`),
+//! writes runs and files (`write`), reads them back for resume, assembly and checks
+//! (`read`), and attaches netCDF dimension scales (`dimscale`).
+//!
+//! Crash safety: a finished run is written to its own file in `OUT.h5.parts/` (written
+//! under a temporary name, then renamed), and the main file is only ever replaced whole,
+//! by renaming a complete new file over it. Killed at any moment, the main file is the
+//! previous good one and every finished run survives in the parts, which a rerun reuses.
+
+mod dimscale;
+pub mod layout;
+mod read;
+mod record;
+mod write;
+
+pub use read::{read_file, read_run_ids, StoreError};
+pub use record::{Attr, StoredRun};
+pub use write::{now_utc, write_file, write_part, FileInfo};

@@ -1,0 +1,182 @@
+//! Reading files back: for resume, for assembling parts, for checks and tests.
+
+use super::layout::*;
+use super::record::{Attr, StoredRun};
+use super::write::FileInfo;
+use hdf5::types::{TypeDescriptor, VarLenUnicode};
+use hdf5::{File, Group, Location};
+use std::path::Path;
+
+/// Why a file cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    #[error("{path}: cannot be read as HDF5: {reason}")]
+    Unreadable { path: String, reason: String },
+    #[error("{path}: not a tissuegrowth result file ({reason})")]
+    Foreign { path: String, reason: String },
+    #[error("{path}: written with layout version {found}, this tool reads {LAYOUT_VERSION}")]
+    Version { path: String, found: i64 },
+    #[error("{path}: {what}: {reason}")]
+    Hdf5 {
+        path: String,
+        what: String,
+        reason: String,
+    },
+    #[error("{path}: {reason}")]
+    Io { path: String, reason: String },
+}
+
+fn get_attr(loc: &Location, name: &str) -> hdf5::Result<Attr> {
+    let a = loc.attr(name)?;
+    Ok(match a.dtype()?.to_descriptor()? {
+        TypeDescriptor::Float(_) => Attr::Num(a.read_scalar::<f64>()?),
+        TypeDescriptor::Integer(_) | TypeDescriptor::Unsigned(_) => {
+            Attr::Int(a.read_scalar::<i64>()?)
+        }
+        _ => Attr::Text(a.read_scalar::<VarLenUnicode>()?.as_str().to_string()),
+    })
+}
+
+fn text_attr(loc: &Location, name: &str) -> Option<String> {
+    get_attr(loc, name)
+        .ok()
+        .and_then(|a| a.as_text().map(str::to_string))
+}
+
+/// Open `path` as one of this tool's files, checking who wrote it and the layout version.
+fn open(path: &Path) -> Result<File, StoreError> {
+    let p = path.display().to_string();
+    if !path.exists() {
+        return Err(StoreError::Io {
+            path: p,
+            reason: "no such file".into(),
+        });
+    }
+    // The library would print its error stack for a file that is not HDF5; the error
+    // returned says the same in one line.
+    hdf5::silence_errors(true);
+    let file = File::open(path).map_err(|e| StoreError::Unreadable {
+        path: p.clone(),
+        reason: e.to_string(),
+    })?;
+    match text_attr(&file, "tool") {
+        Some(t) if t == TOOL => {}
+        Some(t) => {
+            return Err(StoreError::Foreign {
+                path: p,
+                reason: format!("written by `{t}`"),
+            })
+        }
+        None => {
+            return Err(StoreError::Foreign {
+                path: p,
+                reason: "no `tool` attribute at the root".into(),
+            })
+        }
+    }
+    match get_attr(&file, "layout_version")
+        .ok()
+        .and_then(|a| a.as_f64())
+    {
+        Some(v) if v as i64 == LAYOUT_VERSION => Ok(file),
+        Some(v) => Err(StoreError::Version {
+            path: p,
+            found: v as i64,
+        }),
+        None => Err(StoreError::Foreign {
+            path: p,
+            reason: "no `layout_version` attribute".into(),
+        }),
+    }
+}
+
+fn runs_group(file: &File, path: &Path) -> Result<Group, StoreError> {
+    file.group(RUNS).map_err(|e| StoreError::Hdf5 {
+        path: path.display().to_string(),
+        what: format!("group /{RUNS}"),
+        reason: e.to_string(),
+    })
+}
+
+/// Ids of the runs stored in a file.
+pub fn read_run_ids(path: &Path) -> Result<Vec<String>, StoreError> {
+    let file = open(path)?;
+    runs_group(&file, path)?
+        .member_names()
+        .map_err(|e| StoreError::Hdf5 {
+            path: path.display().to_string(),
+            what: format!("members of /{RUNS}"),
+            reason: e.to_string(),
+        })
+}
+
+fn read_run(g: &Group, id: &str) -> hdf5::Result<StoredRun> {
+    let mut attrs = Vec::new();
+    for name in g.attr_names()? {
+        attrs.push((name.clone(), get_attr(g, &name)?));
+    }
+    let read = |name: &str| -> hdf5::Result<Vec<f64>> { g.dataset(name)?.read_raw::<f64>() };
+    Ok(StoredRun {
+        id: id.to_string(),
+        attrs,
+        time: read(TIME)?,
+        s: read(S)?,
+        fields: FIELDS
+            .iter()
+            .map(|(n, _, _)| read(n))
+            .collect::<hdf5::Result<_>>()?,
+        series: SERIES
+            .iter()
+            .map(|(n, _, _)| read(n))
+            .collect::<hdf5::Result<_>>()?,
+    })
+}
+
+/// Everything in a file: its root information (where present) and every run, in the
+/// order of the summary (or of the group for a part file).
+pub fn read_file(path: &Path) -> Result<(Option<FileInfo>, Vec<StoredRun>), StoreError> {
+    let file = open(path)?;
+    let g = runs_group(&file, path)?;
+    let err = |what: String, e: hdf5::Error| StoreError::Hdf5 {
+        path: path.display().to_string(),
+        what,
+        reason: e.to_string(),
+    };
+    let mut ids = g
+        .member_names()
+        .map_err(|e| err(format!("members of /{RUNS}"), e))?;
+    if let Ok(ds) = file.dataset(ID) {
+        let order: Vec<String> = ds
+            .read_raw::<VarLenUnicode>()
+            .map_err(|e| err("/id".into(), e))?
+            .iter()
+            .map(|s| s.as_str().to_string())
+            .collect();
+        if order.len() == ids.len() {
+            ids = order;
+        }
+    }
+    let runs = ids
+        .iter()
+        .map(|id| {
+            g.group(id)
+                .and_then(|rg| read_run(&rg, id))
+                .map_err(|e| err(format!("run {id}"), e))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let info = text_attr(&file, "manifest").map(|manifest| FileInfo {
+        name: text_attr(&file, "name").unwrap_or_default(),
+        manifest,
+        manifest_file: text_attr(&file, "manifest_file").unwrap_or_default(),
+        axes: text_attr(&file, "axes")
+            .unwrap_or_default()
+            .split_whitespace()
+            .filter_map(|a| {
+                a.split_once('=')
+                    .map(|(k, n)| (k.to_string(), n.parse().unwrap_or(0)))
+            })
+            .collect(),
+        created: text_attr(&file, "created").unwrap_or_default(),
+    });
+    Ok((info, runs))
+}

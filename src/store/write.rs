@@ -1,0 +1,234 @@
+//! Writing runs and files.
+
+use super::dimscale;
+use super::layout::*;
+use super::record::{Attr, StoredRun};
+use hdf5::types::VarLenUnicode;
+use hdf5::{File, Group, Location, Result};
+use ndarray::{Array2, ArrayView1};
+use std::path::{Path, PathBuf};
+
+/// What the root of a file records about the manifest it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FileInfo {
+    pub name: String,
+    pub manifest: String,
+    pub manifest_file: String,
+    /// Sweep axes and their lengths.
+    pub axes: Vec<(String, usize)>,
+    pub created: String,
+}
+
+fn text(s: &str) -> VarLenUnicode {
+    // HDF5 strings cannot hold NUL; nothing this tool writes should contain one.
+    s.replace('\0', "\u{FFFD}").parse().unwrap_or_default()
+}
+
+fn put_attr(loc: &Location, name: &str, value: &Attr) -> Result<()> {
+    match value {
+        Attr::Num(v) => loc.new_attr::<f64>().create(name)?.write_scalar(v),
+        Attr::Int(v) => loc.new_attr::<i64>().create(name)?.write_scalar(v),
+        Attr::Text(s) => loc
+            .new_attr::<VarLenUnicode>()
+            .create(name)?
+            .write_scalar(&text(s)),
+    }
+}
+
+fn describe(ds: &hdf5::Dataset, units: &str, long_name: &str) -> Result<()> {
+    put_attr(ds, "units", &Attr::Text(units.into()))?;
+    put_attr(ds, "long_name", &Attr::Text(long_name.into()))
+}
+
+/// Write one run as group `parent/<id>`.
+fn write_run(parent: &Group, run: &StoredRun) -> Result<()> {
+    let g = parent.create_group(&run.id)?;
+    for (k, v) in &run.attrs {
+        put_attr(&g, k, v)?;
+    }
+    let (nt, ns) = (run.time.len(), run.s.len());
+    let time = g
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(&run.time[..]))
+        .create(TIME)?;
+    dimscale::set_scale(&time, TIME)?;
+    describe(&time, "day", "output time")?;
+    let s = g
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(&run.s[..]))
+        .create(S)?;
+    dimscale::set_scale(&s, S)?;
+    describe(
+        &s,
+        "mm or rad",
+        "interface parameter: x (trench) or theta (pore)",
+    )?;
+    for ((name, units, long), data) in FIELDS.iter().zip(&run.fields) {
+        let a = Array2::from_shape_vec((nt, ns), data.clone())
+            .map_err(|e| hdf5::Error::from(e.to_string()))?;
+        let ds = g.new_dataset_builder().with_data(&a).create(*name)?;
+        dimscale::attach(&ds, &time, 0)?;
+        dimscale::attach(&ds, &s, 1)?;
+        describe(&ds, units, long)?;
+    }
+    for ((name, units, long), data) in SERIES.iter().zip(&run.series) {
+        let ds = g
+            .new_dataset_builder()
+            .with_data(ArrayView1::from(&data[..]))
+            .create(*name)?;
+        dimscale::attach(&ds, &time, 0)?;
+        describe(&ds, units, long)?;
+    }
+    Ok(())
+}
+
+/// The per-run summary over the `run` dimension at the root.
+fn write_summary(f: &Group, runs: &[StoredRun]) -> Result<()> {
+    let index: Vec<i64> = (0..runs.len() as i64).collect();
+    let run = f
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(&index[..]))
+        .create(RUN)?;
+    dimscale::set_scale(&run, RUN)?;
+    describe(&run, "1", "run index")?;
+    let ids: Vec<VarLenUnicode> = runs.iter().map(|r| text(&r.id)).collect();
+    let ds = f
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(&ids[..]))
+        .create(ID)?;
+    dimscale::attach(&ds, &run, 0)?;
+    describe(&ds, "", "run id: the group runs/<id>")?;
+    for name in SUMMARY_NUMBERS {
+        let v: Vec<f64> = runs
+            .iter()
+            .map(|r| r.attr(name).and_then(Attr::as_f64).unwrap_or(f64::NAN))
+            .collect();
+        let ds = f
+            .new_dataset_builder()
+            .with_data(ArrayView1::from(&v[..]))
+            .create(*name)?;
+        dimscale::attach(&ds, &run, 0)?;
+    }
+    for name in SUMMARY_STRINGS {
+        let v: Vec<VarLenUnicode> = runs
+            .iter()
+            .map(|r| text(r.attr(name).and_then(Attr::as_text).unwrap_or("")))
+            .collect();
+        let ds = f
+            .new_dataset_builder()
+            .with_data(ArrayView1::from(&v[..]))
+            .create(*name)?;
+        dimscale::attach(&ds, &run, 0)?;
+    }
+    Ok(())
+}
+
+fn temporary(path: &Path) -> PathBuf {
+    let mut name = path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
+    name.push(format!(".tmp-{}", std::process::id()));
+    path.with_file_name(name)
+}
+
+/// Flush a finished file to disk and move it into place in one rename.
+fn commit(tmp: &Path, path: &Path) -> std::io::Result<()> {
+    std::fs::File::open(tmp)?.sync_all()?;
+    std::fs::rename(tmp, path)?;
+    if let Some(dir) = path.parent() {
+        let dir = if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
+        };
+        std::fs::File::open(dir)?.sync_all()?;
+    }
+    Ok(())
+}
+
+fn io(e: std::io::Error) -> hdf5::Error {
+    hdf5::Error::from(e.to_string())
+}
+
+/// Write one finished run to `dir/<id>.h5`, atomically.
+pub fn write_part(dir: &Path, run: &StoredRun) -> Result<PathBuf> {
+    std::fs::create_dir_all(dir).map_err(io)?;
+    let path = dir.join(format!("{}.h5", run.id));
+    let tmp = temporary(&path);
+    {
+        let f = File::create(&tmp)?;
+        put_attr(&f, "tool", &Attr::Text(TOOL.into()))?;
+        put_attr(&f, "layout_version", &Attr::Int(LAYOUT_VERSION))?;
+        write_run(&f.create_group(RUNS)?, run)?;
+        f.close()?;
+    }
+    commit(&tmp, &path).map_err(io)?;
+    Ok(path)
+}
+
+/// Write a whole result file atomically: a new file under a temporary name, then a
+/// rename over `path`, so readers only ever see a complete file.
+pub fn write_file(path: &Path, info: &FileInfo, runs: &[StoredRun]) -> Result<()> {
+    let tmp = temporary(path);
+    let result = (|| {
+        let f = File::create(&tmp)?;
+        put_attr(&f, "tool", &Attr::Text(TOOL.into()))?;
+        put_attr(&f, "layout_version", &Attr::Int(LAYOUT_VERSION))?;
+        put_attr(
+            &f,
+            "tool_version",
+            &Attr::Text(env!("CARGO_PKG_VERSION").into()),
+        )?;
+        put_attr(
+            &f,
+            "git_commit",
+            &Attr::Text(env!("TISSUEGROWTH_GIT_COMMIT").into()),
+        )?;
+        put_attr(&f, "created", &Attr::Text(info.created.clone()))?;
+        put_attr(&f, "name", &Attr::Text(info.name.clone()))?;
+        put_attr(&f, "manifest", &Attr::Text(info.manifest.clone()))?;
+        put_attr(&f, "manifest_file", &Attr::Text(info.manifest_file.clone()))?;
+        put_attr(&f, "run_count", &Attr::Int(runs.len() as i64))?;
+        let axes: Vec<String> = info.axes.iter().map(|(k, n)| format!("{k}={n}")).collect();
+        put_attr(&f, "axes", &Attr::Text(axes.join(" ")))?;
+        write_summary(&f, runs)?;
+        let g = f.create_group(RUNS)?;
+        for run in runs {
+            write_run(&g, run)?;
+        }
+        f.close()
+    })();
+    match result {
+        Ok(()) => commit(&tmp, path).map_err(io),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}
+
+/// UTC time now as `YYYY-MM-DDTHH:MM:SSZ`.
+pub fn now_utc() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0) as i64;
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
