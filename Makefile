@@ -2,14 +2,31 @@
 # Each installs what it is missing first.
 
 CARGO ?= cargo
+PYTHON ?= python3
 BIN := target/release/tissuegrowth
+VENV := .venv
 SCENES := $(sort $(wildcard experiments/scenes/*.yaml))
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build sweep test lint bench clean
+.PHONY: all build deps sweep test lint pytest bench clean
 
 all: build
 
-build:
+# HDF5's C library (with its high-level part, for netCDF dimension scales) from
+# Debian's packages, when it is not there yet.
+deps:
+	@if ! pkg-config --exists hdf5 2>/dev/null || ! ls $$(pkg-config --variable=libdir hdf5 2>/dev/null)/libhdf5_hl.so >/dev/null 2>&1; then \
+	  echo "make: installing Debian's libhdf5-dev and pkg-config"; \
+	  $(SUDO) apt-get update -qq && $(SUDO) apt-get install -y -qq libhdf5-dev pkg-config; \
+	fi
+
+# The Python side (h5py, xarray, h5netcdf, pytest), pinned, in a virtual environment.
+$(VENV)/.installed: requirements.txt
+	$(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install -q -r requirements.txt
+	touch $@
+
+build: deps
 	$(CARGO) build --release --locked
 
 # The main job: every scene of the paper's experiments, one summary each.
@@ -20,19 +37,21 @@ sweep: build
 	  $(BIN) run $$scene | tee results/$$(basename $$scene .yaml).txt; \
 	done
 
-lint:
+lint: deps
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --locked --all-targets -- -D warnings
 
 # The test command of the README and of CI: formatting, lints, every Rust test, and a
 # check that the benchmarks still build (they are run with `make bench`, not timed here).
-test: lint
+test: lint $(VENV)/.installed
 	$(CARGO) test --locked
 	$(CARGO) bench --locked --no-run
+	$(CARGO) build --release --locked
+	TISSUEGROWTH_BIN=$(CURDIR)/$(BIN) $(VENV)/bin/pytest -q tests/python
 
-bench:
+bench: deps
 	$(CARGO) bench --locked --bench step
 
 clean:
 	$(CARGO) clean
-	rm -rf results
+	rm -rf results $(VENV)

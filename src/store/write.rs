@@ -132,10 +132,16 @@ fn temporary(path: &Path) -> PathBuf {
     path.with_file_name(name)
 }
 
-/// Flush a finished file to disk and move it into place in one rename.
-fn commit(tmp: &Path, path: &Path) -> std::io::Result<()> {
-    std::fs::File::open(tmp)?.sync_all()?;
+/// Move a finished file into place in one rename; `durable` flushes it to disk first
+/// (and the directory after), so that it survives a power cut, not only a killed process.
+fn commit(tmp: &Path, path: &Path, durable: bool) -> std::io::Result<()> {
+    if durable {
+        std::fs::File::open(tmp)?.sync_all()?;
+    }
     std::fs::rename(tmp, path)?;
+    if !durable {
+        return Ok(());
+    }
     if let Some(dir) = path.parent() {
         let dir = if dir.as_os_str().is_empty() {
             Path::new(".")
@@ -151,7 +157,8 @@ fn io(e: std::io::Error) -> hdf5::Error {
     hdf5::Error::from(e.to_string())
 }
 
-/// Write one finished run to `dir/<id>.h5`, atomically.
+/// Write one finished run to `dir/<id>.h5`, atomically. Not flushed to disk: a part lost
+/// to a power cut reads as damaged, is skipped on resume and its run computed again.
 pub fn write_part(dir: &Path, run: &StoredRun) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(io)?;
     let path = dir.join(format!("{}.h5", run.id));
@@ -163,7 +170,7 @@ pub fn write_part(dir: &Path, run: &StoredRun) -> Result<PathBuf> {
         write_run(&f.create_group(RUNS)?, run)?;
         f.close()?;
     }
-    commit(&tmp, &path).map_err(io)?;
+    commit(&tmp, &path, false).map_err(io)?;
     Ok(path)
 }
 
@@ -200,7 +207,7 @@ pub fn write_file(path: &Path, info: &FileInfo, runs: &[StoredRun]) -> Result<()
         f.close()
     })();
     match result {
-        Ok(()) => commit(&tmp, path).map_err(io),
+        Ok(()) => commit(&tmp, path, true).map_err(io),
         Err(e) => {
             let _ = std::fs::remove_file(&tmp);
             Err(e)

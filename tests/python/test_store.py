@@ -1,0 +1,121 @@
+"""The HDF5 file is the product's contract: it opens with h5py and with xarray
+(h5netcdf, netCDF-4 dimension scales), with the documented names, dimensions and
+shapes, and holds the values the Rust side computed."""
+import re
+
+import h5py
+import numpy as np
+import pytest
+import xarray as xr
+
+SWEEP = """\
+name: layout-sweep
+geometry:
+  - {shape: circle, radius: 1.0}
+  - {shape: cosine, mean: 2, amplitude: 0.5, wavenumber: 3}
+physics:
+  diffusivity: [0.0001, 0.0075]
+  depletion_rate: 0.1
+numerics: {scheme: kt, cells: 64}
+time: {end: 10, output_interval: 2.5}
+"""
+
+CIRCLE = """\
+name: circle
+geometry: {shape: circle, radius: 1.0}
+physics: {diffusivity: 0.0001, depletion_rate: 0.1}
+numerics: {scheme: kt, cells: 128}
+time: {end: 20, output_interval: 5}
+"""
+
+FIELDS = ["x", "y", "rho", "eta", "kappa", "r"]
+SERIES = ["N", "L", "tissue_area", "cell_number_error"]
+RUN_ATTRS = ["diffusivity", "depletion_rate", "kf0", "secretion_law", "rho0", "scheme", "cells",
+             "outcome", "outcome_time", "steps", "wall_seconds", "shape"]
+
+
+def planned_ids(tool, manifest):
+    out = tool("plan", manifest).stdout
+    return re.findall(r"^\s+\d+\s+(r[0-9a-f]{12})\s", out, flags=re.M)
+
+
+@pytest.fixture
+def sweep_file(tool, tmp_path):
+    manifest = tmp_path / "sweep.yaml"
+    manifest.write_text(SWEEP)
+    tool("run", manifest, "-o", "sweep.h5", "-j", "2")
+    return tmp_path / "sweep.h5", manifest
+
+
+def test_h5py_sees_the_documented_layout(sweep_file, tool):
+    path, manifest = sweep_file
+    ids = planned_ids(tool, manifest)
+    assert len(ids) == 4
+    with h5py.File(path, "r") as f:
+        assert f.attrs["tool"] == "tissuegrowth"
+        assert f.attrs["layout_version"] == 1
+        assert f.attrs["manifest"] == SWEEP
+        assert f.attrs["run_count"] == 4
+        assert f.attrs["axes"] == "geometry=2 physics.diffusivity=2"
+        assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", f.attrs["created"])
+        assert sorted(f["runs"]) == sorted(ids)
+        assert [s.decode() for s in f["id"][:]] == ids
+        for rid in ids:
+            g = f["runs"][rid]
+            nt, ns = g["time"].shape[0], g["s"].shape[0]
+            assert ns == 64 and nt == 5
+            for name in FIELDS:
+                assert g[name].shape == (nt, ns)
+            for name in SERIES:
+                assert g[name].shape == (nt,)
+            for name in RUN_ATTRS:
+                assert name in g.attrs, name
+            assert g.attrs["id"] == rid
+
+
+def test_xarray_opens_each_run_and_the_summary_with_named_dimensions(sweep_file, tool):
+    path, manifest = sweep_file
+    ids = planned_ids(tool, manifest)
+    summary = xr.open_dataset(path, engine="h5netcdf")
+    assert summary.sizes == {"run": 4}
+    assert list(summary["id"].values) == ids
+    np.testing.assert_allclose(summary["diffusivity"].values, [1e-4, 0.0075, 1e-4, 0.0075])
+    assert list(summary["shape"].values) == ["circle", "circle", "cosine", "cosine"]
+    assert list(summary["outcome"].values) == ["completed"] * 4
+    assert (summary["max_cell_error"] < 1e-10).all()
+    for rid, shape in zip(ids, ["circle", "circle", "cosine", "cosine"]):
+        ds = xr.open_dataset(path, group=f"runs/{rid}", engine="h5netcdf")
+        assert ds.sizes == {"time": 5, "s": 64}
+        for name in FIELDS:
+            assert ds[name].dims == ("time", "s")
+        for name in SERIES:
+            assert ds[name].dims == ("time",)
+        np.testing.assert_allclose(ds["time"].values, [0, 2.5, 5, 7.5, 10])
+        assert ds.attrs["shape"] == shape
+        assert ds.attrs["scheme"] == "kt" and ds.attrs["cells"] == 64
+        # The documented invariant, read back: N(t) = N0 e^{-At} to round-off.
+        n0 = float(ds["N"][0])
+        np.testing.assert_allclose(ds["N"].values, n0 * np.exp(-0.1 * ds["time"].values), rtol=1e-12)
+    tree = xr.open_datatree(path, engine="h5netcdf")
+    assert set(tree["runs"].children) == set(ids)
+
+
+def test_values_are_what_the_solver_reported(tool, tmp_path):
+    scene = tmp_path / "circle.yaml"
+    scene.write_text(CIRCLE)
+    out = tool("run", scene, "-o", "circle.h5").stdout
+    steps = int(float(re.search(r"^steps\s+(\S+)", out, re.M).group(1)))
+    length = float(re.search(r"^L\s+(\S+) mm final", out, re.M).group(1))
+    area = float(re.search(r"^A_T\s+(\S+) mm\^2 final", out, re.M).group(1))
+    rid = re.search(r"^run\s+(r[0-9a-f]{12})", out, re.M).group(1)
+    ds = xr.open_dataset(tmp_path / "circle.h5", group=f"runs/{rid}", engine="h5netcdf")
+    assert ds.attrs["steps"] == steps
+    assert float(ds["L"][-1]) == pytest.approx(length, rel=1e-6)
+    assert float(ds["tissue_area"][-1]) == pytest.approx(area, rel=1e-6)
+    # Closed form of the circular pore (model notes): R(t) and rho(t), to the SSP-RK3
+    # time-stepping error at 128 cells (5e-7).
+    t = ds["time"].values
+    radius = np.sqrt(1 - 2 * 0.016 * (1 - np.exp(-0.1 * t)) / 0.1)
+    np.testing.assert_allclose(np.hypot(ds["x"], ds["y"]), radius[:, None] * np.ones((1, 128)), rtol=1e-6)
+    np.testing.assert_allclose(ds["rho"], (0.016 * np.exp(-0.1 * t) / radius)[:, None] * np.ones((1, 128)), rtol=1e-6)
+    np.testing.assert_allclose(ds["kappa"], -1 / np.hypot(ds["x"], ds["y"]), rtol=1e-9)
