@@ -5,7 +5,7 @@ CARGO ?= cargo
 PYTHON ?= python3
 BIN := target/release/tissuegrowth
 VENV := .venv
-SCENES := $(sort $(wildcard experiments/scenes/*.yaml))
+MANIFESTS := $(sort $(wildcard experiments/*.yaml))
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all build deps sweep test lint pytest bench clean
@@ -29,12 +29,13 @@ $(VENV)/.installed: requirements.txt
 build: deps
 	$(CARGO) build --release --locked
 
-# The main job: every scene of the paper's experiments, one summary each.
+# The main job: every manifest of the paper's experiments, one HDF5 file each in
+# results/ (runs already there are reused; JOBS=N to choose the worker count).
 sweep: build
 	@mkdir -p results
-	@set -e; for scene in $(SCENES); do \
-	  echo "== $$scene"; \
-	  $(BIN) run $$scene | tee results/$$(basename $$scene .yaml).txt; \
+	@set -e; for manifest in $(MANIFESTS); do \
+	  echo "== $$manifest"; \
+	  $(BIN) run $$manifest $(if $(JOBS),-j $(JOBS)); \
 	done
 
 lint: deps

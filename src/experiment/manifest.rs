@@ -52,11 +52,12 @@ pub struct PlannedRun {
     pub params: Vec<(String, String)>,
 }
 
-/// A sweep axis: a key and how many values it takes.
+/// A sweep axis: a key, how many values it takes, and the parameters it sets.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Axis {
     pub key: String,
     pub len: usize,
+    pub sets: Vec<String>,
 }
 
 #[derive(Clone, Debug)]
@@ -250,9 +251,11 @@ pub fn parse_manifest(text: &str, file: &str) -> Result<Manifest, SceneError> {
         text: text.to_string(),
         axes: axes
             .iter()
-            .map(|(k, c)| Axis {
-                key: k.clone(),
-                len: c.len(),
+            .map(|(k, c)| {
+                let mut sets: Vec<String> = c.iter().flatten().map(|(key, _, _)| key.clone()).collect();
+                sets.sort();
+                sets.dedup();
+                Axis { key: k.clone(), len: c.len(), sets }
             })
             .collect(),
         runs,

@@ -1,0 +1,22 @@
+# Paper figCompareBidan / figCompareBidan2: the four bioscaffold pores of Bidan et al.
+# with the concave-only secretion law, interfaces at days 4, 7, 14, 21.
+# Sizes: the circle's R0 of about 0.5 mm is the paper's. ASSUMPTIONS (the paper gives no
+# sizes): semicircle radius 0.75 mm, square side 1 mm, cross arms reaching 0.75 mm from
+# the centre and 0.5 mm wide.
+name: bioscaffold-pores
+geometry:
+  - {shape: circle, radius: 0.5}
+  - {shape: semicircle, radius: 0.75}
+  - {shape: square, side: 1.0}
+  - {shape: cross, arm_length: 0.75, width: 0.5}
+physics:
+  secretion_law: concave-only
+  diffusivity: 0.0001
+numerics: {scheme: kt, integrator: ssp-rk3, cells: 512}
+time: {end: 21, output_times: [4, 7, 14, 21]}
+# The (A, D) combinations the paper compares; A = 0.1/day, D = 1e-4 mm^2/day is its best.
+cases:
+  - {physics.depletion_rate: 0.1, physics.diffusivity: 0.0001}
+  - {physics.depletion_rate: 0.1, physics.diffusivity: 0.01}
+  - {physics.depletion_rate: 0.05, physics.diffusivity: 0.0001}
+  - {physics.depletion_rate: 0.0, physics.diffusivity: 0.0001}

@@ -1,0 +1,13 @@
+# Paper figVariousShapes: triangular, square and hexagonal pores of perimeter 9 mm at
+# low, intermediate and high diffusivity, A = 0, interfaces every 2.6 days to day 26.
+# The triangle closes near day 26 at D = 0.005 and 1 (outcome pore_closed).
+name: polygon-pores
+geometry:
+  - {shape: triangle, perimeter: 9}
+  - {shape: square, perimeter: 9}
+  - {shape: hexagon, perimeter: 9}
+physics:
+  diffusivity: [0.0001, 0.005, 1]
+  depletion_rate: 0
+numerics: {scheme: kt, integrator: ssp-rk3, cells: 512}
+time: {end: 26, output_interval: 2.6}

@@ -1,6 +1,0 @@
-# Paper figVariousShapes: hexagon pore of perimeter 9 mm, A = 0, interfaces every 2.6 days.
-name: hexagon-D1
-geometry: {shape: hexagon, perimeter: 9}          # mm
-physics: {diffusivity: 1, depletion_rate: 0}
-numerics: {scheme: kt, integrator: ssp-rk3, cells: 512}
-time: {end: 26, output_interval: 2.6}            # days

@@ -1,6 +1,0 @@
-# Paper figVariousShapes: square pore of perimeter 9 mm, A = 0, interfaces every 2.6 days.
-name: square-D0.0001
-geometry: {shape: square, perimeter: 9}          # mm
-physics: {diffusivity: 0.0001, depletion_rate: 0}
-numerics: {scheme: kt, integrator: ssp-rk3, cells: 512}
-time: {end: 26, output_interval: 2.6}            # days
