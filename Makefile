@@ -15,7 +15,8 @@ all: build
 # HDF5's C library (with its high-level part, for netCDF dimension scales) from
 # Debian's packages, when it is not there yet.
 deps:
-	@if ! pkg-config --exists hdf5 2>/dev/null || ! ls $$(pkg-config --variable=libdir hdf5 2>/dev/null)/libhdf5_hl.so >/dev/null 2>&1; then \
+	@dirs=$$(pkg-config --libs-only-L hdf5 2>/dev/null | sed 's/-L//g'); \
+	if ! pkg-config --exists hdf5 2>/dev/null || [ -z "$$(find $$dirs -maxdepth 1 -name 'libhdf5_hl.so' 2>/dev/null)" ]; then \
 	  echo "make: installing Debian's libhdf5-dev and pkg-config"; \
 	  $(SUDO) apt-get update -qq && $(SUDO) apt-get install -y -qq libhdf5-dev pkg-config; \
 	fi

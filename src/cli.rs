@@ -122,7 +122,11 @@ fn plan(m: &Manifest) -> String {
         s += &format!(" over {}", axes.join(" × "));
     }
     s += "\n";
-    let varying: Vec<&str> = m.axes.iter().flat_map(|a| a.sets.iter().map(String::as_str)).collect();
+    let varying: Vec<&str> = m
+        .axes
+        .iter()
+        .flat_map(|a| a.sets.iter().map(String::as_str))
+        .collect();
     s += &format!(
         "{:>5}  {:13}  {:9}  {:>6}  {:>11}  {:>9}  parameters\n",
         "#", "id", "scheme", "cells", "est. steps", "est. s"

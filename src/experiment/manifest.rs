@@ -252,10 +252,15 @@ pub fn parse_manifest(text: &str, file: &str) -> Result<Manifest, SceneError> {
         axes: axes
             .iter()
             .map(|(k, c)| {
-                let mut sets: Vec<String> = c.iter().flatten().map(|(key, _, _)| key.clone()).collect();
+                let mut sets: Vec<String> =
+                    c.iter().flatten().map(|(key, _, _)| key.clone()).collect();
                 sets.sort();
                 sets.dedup();
-                Axis { key: k.clone(), len: c.len(), sets }
+                Axis {
+                    key: k.clone(),
+                    len: c.len(),
+                    sets,
+                }
             })
             .collect(),
         runs,

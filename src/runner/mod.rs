@@ -4,12 +4,12 @@
 mod progress;
 
 use crate::experiment::{Manifest, PlannedRun};
-use crate::simulation::{run, Outcome};
+use crate::simulation::{estimate, run, Outcome};
 use crate::store::{read_file, write_file, write_part, FileInfo, StoreError, StoredRun};
 use progress::Progress;
-use rayon::prelude::*;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Instant;
 
@@ -111,11 +111,18 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
     if opts.force {
         stored.clear();
     }
-    let todo: Vec<&PlannedRun> = m
+    let mut todo: Vec<&PlannedRun> = m
         .runs
         .iter()
         .filter(|r| !stored.contains_key(&r.id))
         .collect();
+    // Longest first, taken one at a time by whichever worker is free: the greedy
+    // schedule that keeps one slow run from being started last.
+    let cost: HashMap<&str, f64> = todo
+        .iter()
+        .map(|r| (r.id.as_str(), estimate(&r.spec).cell_updates))
+        .collect();
+    todo.sort_by(|a, b| cost[b.id.as_str()].total_cmp(&cost[a.id.as_str()]));
     let reused = m.runs.len() - todo.len();
 
     let progress = Progress::new(m.runs.len(), reused, opts.quiet);
@@ -147,13 +154,22 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         progress.close();
         (done, Ok(()), write_seconds)
     });
-    pool.install(|| {
-        todo.par_iter().for_each_with(tx, |tx, planned| {
-            let rec = run(&planned.spec);
-            // A closed channel means the writer stopped on an error: stop computing.
-            let _ = tx.send(StoredRun::new(planned, &rec));
-        });
+    let next = AtomicUsize::new(0);
+    pool.scope(|scope| {
+        for _ in 0..opts.jobs {
+            let (tx, next, todo) = (tx.clone(), &next, &todo);
+            scope.spawn(move |_| {
+                while let Some(planned) = todo.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    let rec = run(&planned.spec);
+                    // A closed channel means the writer stopped on an error: stop computing.
+                    if tx.send(StoredRun::new(planned, &rec)).is_err() {
+                        break;
+                    }
+                }
+            });
+        }
     });
+    drop(tx);
     let (new_runs, written, mut write_seconds) = writer
         .join()
         .unwrap_or_else(|_| (Vec::new(), Err("the writer thread panicked".into()), 0.0));
