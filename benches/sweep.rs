@@ -61,7 +61,9 @@ fn benches(c: &mut Criterion) {
             }
         })
     });
-    g.bench_function("write-file", |b| b.iter(|| write_file(&dir.join("write.h5"), &info, &stored).expect("file")));
+    g.bench_function("write-file", |b| {
+        b.iter(|| write_file(&dir.join("write.h5"), &info, &stored).expect("file"))
+    });
     g.finish();
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -44,13 +44,13 @@ impl Parameterisation for Polar {
     #[inline]
     fn flux_and_speed(&self, r: f64, sigma: f64, eta: f64, kf: f64) -> (f64, f64, f64) {
         let g2 = r * r + sigma * sigma;
-        // One division: 1/(R g²) gives both 1/R and 1/g².
+        // One division, 1/(R g²), serves all three.
         let inv = 1.0 / (r * g2);
         let a = kf * eta;
         (
             a * g2 * inv,
-            a * sigma * eta * r * inv * inv * g2,
-            a.abs() * (sigma.abs() + r.abs()) * inv,
+            a * sigma * eta * inv,
+            a.abs() * (sigma.abs() + r.abs()) * inv.abs(),
         )
     }
     const FLUX_USES_R: bool = true;

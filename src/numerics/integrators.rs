@@ -42,25 +42,31 @@ pub struct Stages {
     k2: Vec<f64>,
 }
 
-/// Advance `u` from `t` by `dt`, given `k0 = L(t, u)` already evaluated (the caller
-/// needed it to choose `dt`). `rhs(t, u, du)` evaluates `L`.
+/// Advance `u` from `t` by `dt` into `out`, given `k0 = L(t, u)` already evaluated (the
+/// caller needed it to choose `dt`). `rhs(t, u, du)` evaluates `L`. Writing to a second
+/// buffer, not in place, lets the caller keep the old state for a rollback by swapping
+/// the two instead of copying.
 ///
-/// The update is applied as one increment `u += dt Σ b_j k_j` (the Butcher form of the
-/// same methods) rather than as the Shu–Osher convex combinations: every `k_j` of a
+/// The update is applied as one increment `out = u + dt Σ b_j k_j` (the Butcher form of
+/// the same methods) rather than as the Shu–Osher convex combinations: every `k_j` of a
 /// conservative scheme sums to zero over the cells, so the increment does too, whereas
 /// products like `u/3 + 2u/3` round with a bias that drifts the conserved total.
+#[allow(clippy::too_many_arguments)]
 pub fn advance(
     method: Integrator,
     t: f64,
     dt: f64,
-    u: &mut [f64],
+    u: &[f64],
     k0: &[f64],
+    out: &mut [f64],
     st: &mut Stages,
     mut rhs: impl FnMut(f64, &[f64], &mut [f64]),
 ) {
     let n = u.len();
     if method == Integrator::Euler {
-        u.iter_mut().zip(k0).for_each(|(u, k)| *u += dt * k);
+        for i in 0..n {
+            out[i] = u[i] + dt * k0[i];
+        }
         return;
     }
     st.stage.resize(n, 0.0);
@@ -72,7 +78,7 @@ pub fn advance(
     match method {
         Integrator::SspRk2 => {
             for i in 0..n {
-                u[i] += 0.5 * dt * (k0[i] + st.k1[i]);
+                out[i] = u[i] + 0.5 * dt * (k0[i] + st.k1[i]);
             }
         }
         Integrator::SspRk3 => {
@@ -82,7 +88,7 @@ pub fn advance(
             }
             rhs(t + 0.5 * dt, &st.stage, &mut st.k2);
             for i in 0..n {
-                u[i] += (dt / 6.0) * (k0[i] + st.k1[i] + 4.0 * st.k2[i]);
+                out[i] = u[i] + (dt / 6.0) * (k0[i] + st.k1[i] + 4.0 * st.k2[i]);
             }
         }
         Integrator::Euler => unreachable!(),
@@ -100,18 +106,13 @@ mod tests {
             let err = |steps: usize| {
                 let dt = 1.0 / steps as f64;
                 let mut u = vec![1.0];
+                let mut next = vec![0.0];
                 let mut st = Stages::default();
                 for s in 0..steps {
                     let du0 = vec![-u[0]];
-                    advance(
-                        method,
-                        s as f64 * dt,
-                        dt,
-                        &mut u,
-                        &du0,
-                        &mut st,
-                        |_, u, du| du[0] = -u[0],
-                    );
+                    let rhs = |_: f64, u: &[f64], du: &mut [f64]| du[0] = -u[0];
+                    advance(method, s as f64 * dt, dt, &u, &du0, &mut next, &mut st, rhs);
+                    std::mem::swap(&mut u, &mut next);
                 }
                 (u[0] - (-1.0f64).exp()).abs()
             };

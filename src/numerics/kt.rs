@@ -62,10 +62,23 @@ struct Workspace {
     diffusion: Vec<f64>,
 }
 
-/// Largest element, ignoring NaN: a state with NaNs is caught by the health check after
-/// the step, and the step size should stay finite until then.
+/// Largest element (at least 0), ignoring NaN: a state with NaNs is caught by the
+/// health check after the step, and the step size should stay finite until then.
+/// Eight independent lanes, so the reduction vectorises (a single running maximum is a
+/// loop-carried dependency the compiler may not reorder).
 fn max_of(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, &x| if x > m { x } else { m })
+    let mut lanes = [0.0f64; 8];
+    let chunks = v.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (m, &x) in lanes.iter_mut().zip(c) {
+            *m = if x > *m { x } else { *m };
+        }
+    }
+    lanes
+        .iter()
+        .chain(rest)
+        .fold(0.0f64, |m, &x| if x > m { x } else { m })
 }
 
 impl<P: Parameterisation> Kt<P> {
@@ -230,14 +243,11 @@ fn rhs<P: Parameterisation>(
         dr[i] = p.source(r[i], eta[i], kf[i]);
     }
     if P::CAN_CLOSE {
-        sp.source = (0..n).fold(0.0f64, |m, i| {
-            let rate = (dr[i] / r[i]).abs();
-            if rate > m {
-                rate
-            } else {
-                m
-            }
-        });
+        let rate = &mut ws.wave[0..n];
+        for i in 0..n {
+            rate[i] = (dr[i] / r[i]).abs();
+        }
+        sp.source = max_of(rate);
     }
     let (fs_l, fs_r) = (&ws.flux_s[0..n], &ws.flux_s[1..n + 1]);
     let (fe_l, fe_r) = (&ws.flux_e[0..n], &ws.flux_e[1..n + 1]);
@@ -254,7 +264,6 @@ impl<P: Parameterisation> Solver for Kt<P> {
     }
 
     fn step(&mut self, t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo {
-        self.prev.copy_from_slice(&self.u);
         let sp = rhs(
             &self.p,
             &self.phys,
@@ -276,13 +285,16 @@ impl<P: Parameterisation> Solver for Kt<P> {
             self.integrator,
             t,
             dt,
-            &mut self.u,
+            &self.u,
             &self.du,
+            &mut self.prev,
             &mut self.stages,
             |t, u, du| {
                 rhs(p, phys, grid, flat, t, u, du, ws);
             },
         );
+        // The new state is in `prev`: swap, so `prev` holds the old one for a rollback.
+        std::mem::swap(&mut self.u, &mut self.prev);
         StepInfo {
             dt,
             dt_limit: stability,
@@ -290,7 +302,7 @@ impl<P: Parameterisation> Solver for Kt<P> {
     }
 
     fn rollback(&mut self) {
-        self.u.copy_from_slice(&self.prev);
+        std::mem::swap(&mut self.u, &mut self.prev);
     }
 
     fn view(&self, t: f64) -> InterfaceView {
