@@ -8,7 +8,7 @@ VENV := .venv
 MANIFESTS := $(sort $(wildcard experiments/*.yaml))
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep test lint pytest bench clean
+.PHONY: all build deps sweep nightly test lint pytest bench clean
 
 all: build
 
@@ -39,15 +39,31 @@ sweep: build
 	  $(BIN) run $$manifest $(if $(JOBS),-j $(JOBS)); \
 	done
 
+# The unattended check: the short manifests of experiments/nightly/, recomputed, then
+# `tissuegrowth check` on each file with the bound its `# check-bound:` line states.
+# Appends to results/nightly/summary-<date>.txt; fails if any check fails.
+NIGHTLY := $(sort $(wildcard experiments/nightly/*.yaml))
+nightly: build
+	@mkdir -p results/nightly
+	@summary=results/nightly/summary-$$(date -u +%F).txt; status=0; \
+	echo "== nightly $$(date -u +%FT%TZ), $$(git rev-parse --short HEAD 2>/dev/null || echo unknown)" >> $$summary; \
+	for m in $(NIGHTLY); do \
+	  n=$$(basename $$m .yaml); bound=$$(sed -n 's/^# check-bound: *//p' $$m); \
+	  $(BIN) run $$m -o results/nightly/$$n.h5 --force --quiet > /dev/null || status=1; \
+	  out=$$($(BIN) check results/nightly/$$n.h5 --max-cell-error $${bound:-1e-8} 2>&1); rc=$$?; \
+	  echo "$$out" | tee -a $$summary; [ $$rc = 0 ] || status=1; \
+	done; \
+	echo "nightly summary: $$summary"; exit $$status
+
 lint: deps
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --locked --all-targets -- -D warnings
 
-# The test command of the README and of CI: formatting, lints, every Rust test, and a
-# check that the benchmarks still build (they are run with `make bench`, not timed here).
+# The test command of the README and of CI: formatting, lints (which also compile the
+# benchmarks; they are run with `make bench`, never timed here), every Rust test, and
+# the Python tests of the HDF5 files written by the release binary.
 test: lint $(VENV)/.installed
 	$(CARGO) test --locked
-	$(CARGO) bench --locked --no-run
 	$(CARGO) build --release --locked
 	TISSUEGROWTH_BIN=$(CURDIR)/$(BIN) $(VENV)/bin/pytest -q tests/python
 

@@ -42,6 +42,17 @@ enum Command {
     },
     /// Print the runs a manifest expands to, with their estimated cost, without running.
     Plan { manifest: PathBuf },
+    /// Check a result file: cell-number errors against a bound, runs that did not
+    /// complete, and stored data that contradict themselves. Reads only.
+    ///
+    /// Exit status: 0 all within bounds, 1 a bound exceeded (or a numerical failure, or
+    /// inconsistent data), 2 the file cannot be read.
+    Check {
+        file: PathBuf,
+        /// Largest acceptable relative cell-number error |N(t) − N0 e^{−At}| / (N0 e^{−At}).
+        #[arg(long, default_value_t = 1e-8)]
+        max_cell_error: f64,
+    },
 }
 
 /// What `main` turns into an exit status.
@@ -104,7 +115,73 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
             print!("{}", plan(&m));
             Ok(Status::Ok)
         }
+        Command::Check {
+            file,
+            max_cell_error,
+        } => {
+            if !(max_cell_error >= 0.0) {
+                return Err(format!("--max-cell-error must be ≥ 0, got {max_cell_error}").into());
+            }
+            let (_, runs) = tissuegrowth::store::read_file(&file)?;
+            let (text, ok) = check(&file, &runs, max_cell_error);
+            print!("{text}");
+            Ok(if ok { Status::Ok } else { Status::RunFailed })
+        }
     }
+}
+
+/// The `check` report and whether everything is within bounds.
+fn check(file: &std::path::Path, runs: &[StoredRun], bound: f64) -> (String, bool) {
+    use tissuegrowth::store::check::check_run;
+    let checks: Vec<_> = runs.iter().map(check_run).collect();
+    let worst =
+        checks
+            .iter()
+            .map(|c| c.cell_error)
+            .fold(0.0f64, |m, e| if e > m || e.is_nan() { e } else { m });
+    let mut s = format!(
+        "{}: {} runs, worst cell-number error {worst:.3e} (bound {bound:.1e})\n",
+        file.display(),
+        runs.len()
+    );
+    let mut bad = 0;
+    for c in &checks {
+        let mut lines = Vec::new();
+        if c.failed() {
+            lines.push(format!(
+                "failed: {} at t = {:.6} day ({})",
+                c.outcome, c.outcome_time, c.detail
+            ));
+        } else if c.outcome != "completed" {
+            lines.push(format!(
+                "ended early: {} at t = {:.6} day ({})",
+                c.outcome, c.outcome_time, c.detail
+            ));
+        }
+        if c.cell_error > bound {
+            lines.push(format!(
+                "cell-number error {:.3e} exceeds {bound:.1e}",
+                c.cell_error
+            ));
+        }
+        for p in &c.problems {
+            lines.push(format!("inconsistent: {p}"));
+        }
+        let is_bad = c.failed() || c.cell_error > bound || !c.problems.is_empty();
+        bad += usize::from(is_bad);
+        for l in lines {
+            s += &format!("  {}  {l}\n", c.id);
+        }
+    }
+    s += &if bad == 0 {
+        "result: ok\n".to_string()
+    } else {
+        format!(
+            "result: FAILED ({bad} of {} runs out of bounds)\n",
+            runs.len()
+        )
+    };
+    (s, bad == 0)
 }
 
 /// Nanoseconds per cell update assumed for the plan's time estimate (the benchmark's

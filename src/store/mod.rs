@@ -8,6 +8,7 @@
 //! by renaming a complete new file over it. Killed at any moment, the main file is the
 //! previous good one and every finished run survives in the parts, which a rerun reuses.
 
+pub mod check;
 mod dimscale;
 pub mod layout;
 mod read;

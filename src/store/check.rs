@@ -1,0 +1,104 @@
+//! `check`: re-derive what a result file claims and compare. Reads only the file.
+
+use super::layout::{FIELDS, SERIES};
+use super::record::{Attr, StoredRun};
+
+/// The verdict on one run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunCheck {
+    pub id: String,
+    pub outcome: String,
+    pub outcome_time: f64,
+    pub detail: String,
+    /// Worst |N(t) − N0 e^{−At}| / (N0 e^{−At}) recomputed from the stored N(t).
+    pub cell_error: f64,
+    /// Internal inconsistencies found, in words.
+    pub problems: Vec<String>,
+}
+
+impl RunCheck {
+    /// A numerical failure (a closed pore is a physical event, not one).
+    pub fn failed(&self) -> bool {
+        !matches!(self.outcome.as_str(), "completed" | "pore_closed")
+    }
+}
+
+fn index(names: &[(&str, &str, &str)], name: &str) -> usize {
+    names
+        .iter()
+        .position(|(n, _, _)| *n == name)
+        .expect("a layout name")
+}
+
+/// Check one stored run.
+pub fn check_run(r: &StoredRun) -> RunCheck {
+    let num = |k: &str| r.attr(k).and_then(Attr::as_f64);
+    let txt = |k: &str| r.attr(k).and_then(Attr::as_text).unwrap_or("").to_string();
+    let mut problems = Vec::new();
+    let n = &r.series[index(SERIES, "N")];
+    let stored_err = &r.series[index(SERIES, "cell_number_error")];
+    let eta = &r.fields[index(FIELDS, "eta")];
+    let (nt, ns) = (r.time.len(), r.s.len());
+    if nt == 0 || ns < 2 {
+        problems.push(format!("empty run: {nt} output times, {ns} cells"));
+    }
+    if r.time.windows(2).any(|w| !(w[1] > w[0])) {
+        problems.push("time is not strictly increasing".into());
+    }
+    for ((name, _, _), v) in FIELDS
+        .iter()
+        .zip(&r.fields)
+        .chain(SERIES.iter().zip(&r.series))
+    {
+        let want = if FIELDS.iter().any(|(f, _, _)| f == name) {
+            nt * ns
+        } else {
+            nt
+        };
+        if v.len() != want {
+            problems.push(format!("{name} holds {} values, expected {want}", v.len()));
+        } else if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            problems.push(format!(
+                "{name} has a non-finite value ({}) at index {i}",
+                v[i]
+            ));
+        }
+    }
+    let a = num("depletion_rate").unwrap_or(f64::NAN);
+    if !a.is_finite() {
+        problems.push("attribute depletion_rate is missing".into());
+    }
+    let mut cell_error = 0.0f64;
+    if problems.is_empty() && nt > 0 {
+        // The grid is uniform: Δs from the stored cell centres.
+        let ds = r.s[1] - r.s[0];
+        let n0 = n[0];
+        for k in 0..nt {
+            let exact = n0 * (-a * r.time[k]).exp();
+            let err = (n[k] - exact).abs() / exact;
+            cell_error = cell_error.max(err);
+            if (err - stored_err[k]).abs() > 1e-9 * err.max(1e-300) + 1e-15 {
+                problems.push(format!("stored cell_number_error {:.3e} at t = {} differs from the recomputed {err:.3e}", stored_err[k], r.time[k]));
+                break;
+            }
+            let from_eta: f64 = eta[k * ns..(k + 1) * ns].iter().sum::<f64>() * ds;
+            if (from_eta - n[k]).abs() > 1e-10 * n[k].abs() {
+                problems.push(format!(
+                    "N from the stored eta is {from_eta:.12e}, stored N is {:.12e} at t = {}",
+                    n[k], r.time[k]
+                ));
+                break;
+            }
+        }
+    } else {
+        cell_error = f64::NAN;
+    }
+    RunCheck {
+        id: r.id.clone(),
+        outcome: txt("outcome"),
+        outcome_time: num("outcome_time").unwrap_or(f64::NAN),
+        detail: txt("outcome_detail"),
+        cell_error,
+        problems,
+    }
+}
