@@ -119,7 +119,7 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
             file,
             max_cell_error,
         } => {
-            if !(max_cell_error >= 0.0) {
+            if max_cell_error.is_nan() || max_cell_error < 0.0 {
                 return Err(format!("--max-cell-error must be ≥ 0, got {max_cell_error}").into());
             }
             let (_, runs) = tissuegrowth::store::read_file(&file)?;

@@ -42,7 +42,10 @@ pub fn check_run(r: &StoredRun) -> RunCheck {
     if nt == 0 || ns < 2 {
         problems.push(format!("empty run: {nt} output times, {ns} cells"));
     }
-    if r.time.windows(2).any(|w| !(w[1] > w[0])) {
+    if r.time
+        .windows(2)
+        .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+    {
         problems.push("time is not strictly increasing".into());
     }
     for ((name, _, _), v) in FIELDS
