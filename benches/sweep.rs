@@ -35,6 +35,7 @@ fn benches(c: &mut Criterion) {
             jobs,
             force: true,
             quiet: true,
+            cancel: Default::default(),
         };
         g.bench_function(format!("jobs-{jobs}"), |b| {
             b.iter(|| black_box(sweep(&m, &opts).expect("sweep")))

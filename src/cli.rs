@@ -1,9 +1,12 @@
 //! Command-line interface: argument parsing and the text each command prints.
 
 use clap::{Parser, Subcommand};
+use signal_hook::consts::{SIGINT, SIGTERM};
 use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 use tissuegrowth::experiment::{load_manifest, Manifest};
-use tissuegrowth::runner::{sweep, Options, Report};
+use tissuegrowth::runner::{sweep, Options, Report, SweepError};
 use tissuegrowth::simulation::estimate;
 use tissuegrowth::store::StoredRun;
 
@@ -61,6 +64,8 @@ pub enum Status {
     Ok,
     /// Some run ended with a numerical failure.
     RunFailed,
+    /// Stopped by SIGINT or SIGTERM after saving the finished runs.
+    Interrupted,
 }
 
 pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
@@ -94,15 +99,26 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
             if jobs == 0 {
                 return Err("-j/--jobs must be at least 1".into());
             }
-            let report = sweep(
-                &m,
-                &Options {
-                    out: out.clone(),
-                    jobs,
-                    force,
-                    quiet,
-                },
-            )?;
+            let cancel = Arc::new(AtomicBool::new(false));
+            for signal in [SIGINT, SIGTERM] {
+                // A second Ctrl-C while the finished runs are being written ends at once.
+                signal_hook::flag::register_conditional_shutdown(signal, 130, Arc::clone(&cancel))?;
+                signal_hook::flag::register(signal, Arc::clone(&cancel))?;
+            }
+            let opts = Options {
+                out: out.clone(),
+                jobs,
+                force,
+                quiet,
+                cancel,
+            };
+            let report = match sweep(&m, &opts) {
+                Err(e @ SweepError::Interrupted { .. }) => {
+                    eprintln!("tissuegrowth: {e}");
+                    return Ok(Status::Interrupted);
+                }
+                other => other?,
+            };
             print!("{}", summary(&m, &report, &out));
             Ok(if report.failures.is_empty() {
                 Status::Ok

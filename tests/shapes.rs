@@ -101,7 +101,7 @@ fn off_centre_star_polygon_keeps_its_coordinates() {
 fn semicircle_and_cross_have_their_areas_and_run() {
     let semi = PoreShape::semicircle(0.75);
     assert!((semi.area() - std::f64::consts::PI * 0.75 * 0.75 / 2.0).abs() < 1e-10);
-    let cross = PoreShape::cross(0.75, 0.5);
+    let cross = PoreShape::cross(0.75, 0.5).unwrap();
     assert!((cross.area() - (2.0 * 1.5 * 0.5 - 0.25)).abs() < 1e-12);
     for shape in [semi, cross] {
         let rec = run(&spec(

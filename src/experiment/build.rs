@@ -11,6 +11,9 @@ use crate::simulation::{
 };
 use std::f64::consts::TAU;
 
+/// Most output times one run may ask for (each keeps a full snapshot in memory).
+pub const MAX_OUTPUTS: f64 = 100_000.0;
+
 /// Smallest grid a scheme is run on: the stencils reach two cells each way.
 pub const MIN_CELLS: usize = 8;
 
@@ -282,7 +285,13 @@ fn substrate(p: &Params, src: Source) -> Result<Substrate, SceneError> {
                     ),
                 ));
             }
-            Substrate::Pore(PoreShape::cross(arm, width))
+            Substrate::Pore(PoreShape::cross(arm, width).map_err(|e| {
+                p.fail(
+                    src,
+                    "geometry.arm_length",
+                    format!("arm_length {arm} and width {width} make no cross: {e}"),
+                )
+            })?)
         }
         "star-polygon" => {
             let vertices = required(
@@ -451,6 +460,13 @@ fn time(p: &Params, src: Source) -> Result<TimeSpec, SceneError> {
             Ok(TimeSpec::every(end, every))
         }
         (None, Some(times)) => {
+            if times.len() as f64 > MAX_OUTPUTS {
+                return Err(p.fail(
+                    src,
+                    "time.output_times",
+                    format!("lists {} outputs; at most {MAX_OUTPUTS}", times.len()),
+                ));
+            }
             for &v in &times {
                 if !v.is_finite() || !(0.0..=end).contains(&v) {
                     return Err(p.fail(

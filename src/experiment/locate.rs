@@ -7,6 +7,9 @@
 
 /// 1-based `(line, column)` of the last key of `path`, nested as given.
 pub fn locate(text: &str, path: &[&str]) -> Option<(usize, usize)> {
+    if path.iter().any(|k| k.is_empty()) {
+        return None;
+    }
     let lines: Vec<&str> = text.lines().collect();
     let (mut line, mut from) = (0usize, 0usize);
     let mut parent: Option<(usize, usize)> = None; // (line, indent of the parent key)
@@ -69,5 +72,12 @@ mod tests {
         assert_eq!(locate(text, &["numerics", "cells"]), Some((8, 24)));
         assert_eq!(locate(text, &["physics", "kf0"]), None);
         assert_eq!(locate(text, &["physics"]), Some((5, 1)));
+    }
+
+    /// Found by the manifest fuzz test: an empty key used to loop forever.
+    #[test]
+    fn empty_key_is_not_found_and_terminates() {
+        assert_eq!(locate("a: 1\n: 2\n", &[""]), None);
+        assert_eq!(locate("a: {: 2}\n", &["a", ""]), None);
     }
 }

@@ -448,6 +448,12 @@ fn expand_section(
         }
         let origin = vec![name.to_string(), k.clone()];
         let list = values(src, &key, v)?.unwrap_or_else(|| vec![v.clone()]);
+        if out.len().saturating_mul(list.len()) as u64 > MAX_RUNS_LIMIT {
+            return Err(src.at(
+                &key,
+                format!("this geometry alone expands to more than {MAX_RUNS_LIMIT} shapes"),
+            ));
+        }
         let mut next = Vec::with_capacity(out.len() * list.len());
         for c in &out {
             for v in &list {

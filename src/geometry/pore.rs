@@ -113,7 +113,9 @@ impl PoreShape {
 
     /// Plus-shaped pore centred at the origin: two perpendicular rectangular arms of
     /// width `width`, each reaching `arm_length` from the centre (total span `2 arm_length`).
-    pub fn cross(arm_length: f64, width: f64) -> Self {
+    /// Arms shorter than half their width, or so short that an edge is degenerate, are
+    /// refused.
+    pub fn cross(arm_length: f64, width: f64) -> Result<Self, StarShapeError> {
         let (a, w) = (arm_length, width / 2.0);
         let vertices = [
             [a, -w],
@@ -130,7 +132,6 @@ impl PoreShape {
             [w, -w],
         ];
         Self::polygon_about(&vertices, [0.0, 0.0])
-            .expect("a cross with arm_length > width/2 is star-shaped")
     }
 
     /// Any polygon that is star-shaped about `centre` (default: its area centroid).
@@ -330,7 +331,7 @@ mod tests {
 
     #[test]
     fn cross_area() {
-        let c = PoreShape::cross(1.0, 0.5);
+        let c = PoreShape::cross(1.0, 0.5).unwrap();
         // Two 2 x 0.5 rectangles overlapping in a 0.5 x 0.5 square.
         assert!(
             (c.area() - (2.0 * 1.0 - 0.25)).abs() < 1e-12,

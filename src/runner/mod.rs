@@ -4,13 +4,14 @@
 mod progress;
 
 use crate::experiment::{Manifest, PlannedRun};
-use crate::simulation::{estimate, run, Outcome};
+use crate::simulation::{estimate, run_cancellable, Outcome};
 use crate::store::{read_file, write_file, write_part, FileInfo, StoreError, StoredRun};
 use progress::Progress;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// How to run a sweep.
@@ -23,6 +24,9 @@ pub struct Options {
     pub force: bool,
     /// Print nothing while running.
     pub quiet: bool,
+    /// Set (by a signal handler) to stop: runs in flight are abandoned, the finished
+    /// ones are written, and the sweep returns [`SweepError::Interrupted`].
+    pub cancel: Arc<AtomicBool>,
 }
 
 /// What a sweep did.
@@ -47,8 +51,19 @@ pub struct Report {
 pub enum SweepError {
     #[error("{0}; the file was left as it was")]
     Existing(StoreError),
-    #[error("cannot write {path}: {reason}")]
-    Write { path: String, reason: String },
+    #[error("cannot write {path}: {reason}; the {kept} runs finished so far are kept in {parts}: fix the cause and run the same command again to resume")]
+    Write {
+        path: String,
+        reason: String,
+        kept: usize,
+        parts: String,
+    },
+    #[error("interrupted: {done} of {total} runs are stored in {out} (runs in flight were abandoned); run the same command again to resume")]
+    Interrupted {
+        done: usize,
+        total: usize,
+        out: String,
+    },
     #[error("cannot start {jobs} worker threads: {reason}")]
     Pool { jobs: usize, reason: String },
 }
@@ -157,10 +172,12 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
     let next = AtomicUsize::new(0);
     pool.scope(|scope| {
         for _ in 0..opts.jobs {
-            let (tx, next, todo) = (tx.clone(), &next, &todo);
+            let (tx, next, todo, cancel) = (tx.clone(), &next, &todo, &opts.cancel);
             scope.spawn(move |_| {
                 while let Some(planned) = todo.get(next.fetch_add(1, Ordering::Relaxed)) {
-                    let rec = run(&planned.spec);
+                    let Some(rec) = run_cancellable(&planned.spec, cancel) else {
+                        break;
+                    };
                     // A closed channel means the writer stopped on an error: stop computing.
                     if tx.send(StoredRun::new(planned, &rec)).is_err() {
                         break;
@@ -173,10 +190,13 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
     let (new_runs, written, mut write_seconds) = writer
         .join()
         .unwrap_or_else(|_| (Vec::new(), Err("the writer thread panicked".into()), 0.0));
-    written.map_err(|reason| SweepError::Write {
-        path: parts.display().to_string(),
+    let write_error = |path: &Path, reason: String| SweepError::Write {
+        path: path.display().to_string(),
         reason,
-    })?;
+        kept: read_parts(&parts).len(),
+        parts: parts.display().to_string(),
+    };
+    written.map_err(|reason| write_error(&parts, reason))?;
     let computed = new_runs.len();
     for r in new_runs {
         stored.insert(r.id.clone(), r);
@@ -190,12 +210,16 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         created: crate::store::now_utc(),
     };
     let t = Instant::now();
-    write_file(&opts.out, &info, &runs).map_err(|e| SweepError::Write {
-        path: opts.out.display().to_string(),
-        reason: e.to_string(),
-    })?;
+    write_file(&opts.out, &info, &runs).map_err(|e| write_error(&opts.out, e.to_string()))?;
     write_seconds += t.elapsed().as_secs_f64();
     let _ = std::fs::remove_dir_all(&parts);
+    if opts.cancel.load(Ordering::Relaxed) && runs.len() < m.runs.len() {
+        return Err(SweepError::Interrupted {
+            done: runs.len(),
+            total: m.runs.len(),
+            out: opts.out.display().to_string(),
+        });
+    }
     let failures = runs
         .iter()
         .filter_map(|r| {

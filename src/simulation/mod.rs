@@ -239,6 +239,18 @@ fn make<P: Parameterisation>(
 
 /// Run one simulation to its end time or its first event.
 pub fn run(spec: &RunSpec) -> RunRecord {
+    run_cancellable(spec, &std::sync::atomic::AtomicBool::new(false)).expect("never cancelled")
+}
+
+/// Steps between two looks at the cancel flag: frequent enough to stop within a
+/// fraction of a second, rare enough to cost nothing.
+const CANCEL_CHECK_STEPS: u64 = 64;
+
+/// [`run`], abandoned (`None`) as soon as `cancel` is set.
+pub fn run_cancellable(
+    spec: &RunSpec,
+    cancel: &std::sync::atomic::AtomicBool,
+) -> Option<RunRecord> {
     let start = Instant::now();
     let (mut solver, layout) = build(spec);
     let policy = match spec.numerics.dt {
@@ -268,6 +280,11 @@ pub fn run(spec: &RunSpec) -> RunRecord {
     let mut detail = String::new();
     'outputs: for &target in &spec.time.outputs {
         while t < target {
+            if status.steps % CANCEL_CHECK_STEPS == 0
+                && cancel.load(std::sync::atomic::Ordering::Relaxed)
+            {
+                return None;
+            }
             if status.steps >= spec.numerics.max_steps {
                 outcome = Outcome::StepLimit;
                 outcome_time = t;
@@ -321,7 +338,7 @@ pub fn run(spec: &RunSpec) -> RunRecord {
     if status.steps == 0 {
         status.dt_min = 0.0;
     }
-    RunRecord {
+    Some(RunRecord {
         snapshots,
         series,
         outcome,
@@ -330,7 +347,7 @@ pub fn run(spec: &RunSpec) -> RunRecord {
         status,
         wall_seconds: start.elapsed().as_secs_f64(),
         n0,
-    }
+    })
 }
 
 /// `|N − N0 e^{−A t}| / (N0 e^{−A t})`.

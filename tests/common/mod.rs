@@ -64,7 +64,10 @@ pub fn bioscaffolds() -> Vec<(&'static str, Substrate)> {
             "square",
             Substrate::Pore(PoreShape::regular_polygon(4, 1.0, 0.0)),
         ),
-        ("cross", Substrate::Pore(PoreShape::cross(0.75, 0.5))),
+        (
+            "cross",
+            Substrate::Pore(PoreShape::cross(0.75, 0.5).expect("a valid cross")),
+        ),
     ]
 }
 

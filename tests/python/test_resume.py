@@ -8,6 +8,7 @@ import subprocess
 import time
 
 import h5py
+import pytest
 import numpy as np
 
 # Twelve runs of a few tenths of a second each (explicit diffusion at D = 1 is slow).
@@ -100,3 +101,83 @@ def test_a_foreign_file_is_refused_and_left_alone(tool, tmp_path):
     proc = tool("run", manifest, "-o", "junk.h5", check=False)
     assert proc.returncode == 2 and "cannot be read as HDF5" in proc.stderr
     assert (tmp_path / "junk.h5").read_text() == "not hdf5 at all"
+
+
+def test_ctrl_c_saves_finished_runs_and_says_how_to_resume(binary, tool, tmp_path):
+    manifest = tmp_path / "slow.yaml"
+    manifest.write_text(SLOW)
+    parts = tmp_path / "slow.h5.parts"
+    proc = subprocess.Popen([str(binary), "run", str(manifest), "-o", "slow.h5", "-j", "2"],
+                            cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if parts.exists() and len(list(parts.glob("*.h5"))) >= 2:
+            break
+        time.sleep(0.02)
+    assert proc.poll() is None, "the sweep finished before it could be interrupted"
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err and "run the same command again to resume" in err, err
+    stored = count(r"interrupted: (\d+) of 12", err)
+    assert 2 <= stored < 12
+    # The file is complete and valid, with exactly the finished runs.
+    assert tool("check", "slow.h5").returncode == 0
+    with h5py.File(tmp_path / "slow.h5", "r") as f:
+        assert len(f["runs"]) == stored == f.attrs["run_count"]
+    out = tool("run", manifest, "-o", "slow.h5", "-j", "2").stdout
+    assert count(r"reused (\d+)", out) == stored and count(r"computed\s+(\d+)", out) == 12 - stored
+
+
+def test_a_full_disk_stops_the_sweep_keeps_finished_runs_and_a_rerun_resumes(binary, tool, tmp_path):
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", str(disk)], capture_output=True)
+    if mounted.returncode != 0:
+        pytest.skip(f"cannot mount a small tmpfs here to fill: {mounted.stderr.decode().strip()}")
+    try:
+        manifest = tmp_path / "slow.yaml"
+        manifest.write_text(SLOW.replace("end: 8", "end: 2"))
+        proc = tool("run", manifest, "-o", disk / "slow.h5", "-j", "2", check=False)
+        assert proc.returncode == 2, proc.stdout + proc.stderr
+        assert "cannot write" in proc.stderr and "run the same command again to resume" in proc.stderr, proc.stderr
+        kept = count(r"the (\d+) runs finished so far are kept", proc.stderr)
+        assert kept >= 1
+        for p in (disk / "slow.h5.parts").glob("*.h5"):
+            with h5py.File(p, "r") as f:
+                assert list(f["runs"]) == [p.stem]
+        assert not (disk / "slow.h5").exists()
+        subprocess.run(["mount", "-o", "remount,size=64m", str(disk)], check=True)
+        out = tool("run", manifest, "-o", disk / "slow.h5", "-j", "2").stdout
+        assert count(r"reused (\d+)", out) == kept
+        assert tool("check", disk / "slow.h5").returncode == 0
+    finally:
+        subprocess.run(["umount", str(disk)], capture_output=True)
+
+
+def test_a_bad_manifest_or_output_path_writes_nothing(tool, tmp_path):
+    manifest = tmp_path / "m.yaml"
+    good = SLOW.replace("count: 12", "count: 1").replace("end: 8", "end: 1")
+    manifest.write_text(good)
+    tool("run", manifest, "-o", "out.h5")
+    before = (tmp_path / "out.h5").read_bytes()
+    for bad, words in [
+        (good.replace("diffusivity: 1", "diffusivity: -1"), "m.yaml:4:3: key `physics.diffusivity`: must be ≥ 0, got -1"),
+        (good.replace("diffusivity: 1", "diffusivity: .nan"), "must be a finite number"),
+        (good.replace("  diffusivity", "\tdiffusivity"), "m.yaml:4:"),
+        (good + "physics: {diffusivity: 2}\n", "duplicate"),
+        (good.replace("cells: 320", "cells: 0"), "key `numerics.cells`"),
+        (good.replace("count: 1}", "count: 1000000}") + "cases: [{physics.kf0: 1}, {physics.kf0: 2}]\n", "more than max_runs"),
+        ("", "empty"),
+        ("[not, a, mapping]", "expected a mapping"),
+    ]:
+        manifest.write_text(bad)
+        proc = tool("run", manifest, "-o", "out.h5", check=False)
+        assert proc.returncode == 2, (words, proc.stdout, proc.stderr)
+        assert words in proc.stderr and proc.stderr.count("\n") == 1, (words, proc.stderr)
+        assert (tmp_path / "out.h5").read_bytes() == before
+        assert not (tmp_path / "out.h5.parts").exists()
+    manifest.write_text(good)
+    proc = tool("run", manifest, "-o", tmp_path / "no" / "such" / "dir" / "out.h5", check=False)
+    assert proc.returncode == 2 and "does not exist" in proc.stderr, proc.stderr
+    assert not (tmp_path / "no").exists()
