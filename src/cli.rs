@@ -160,6 +160,10 @@ fn check(file: &std::path::Path, runs: &[StoredRun], bound: f64) -> (String, boo
         file.display(),
         runs.len()
     );
+    s += &format!("  {:13}  {:16}  {:>11}\n", "run", "outcome", "cell error");
+    for c in &checks {
+        s += &format!("  {:13}  {:16}  {:>11.3e}\n", c.id, c.outcome, c.cell_error);
+    }
     let mut bad = 0;
     for c in &checks {
         let mut lines = Vec::new();

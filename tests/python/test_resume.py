@@ -97,6 +97,12 @@ def test_a_foreign_file_is_refused_and_left_alone(tool, tmp_path):
     assert proc.returncode == 2
     assert "not a tissuegrowth result file" in proc.stderr
     assert foreign.read_bytes() == before
+    tool("run", manifest, "-o", "good.h5")
+    data = (tmp_path / "good.h5").read_bytes()
+    (tmp_path / "cut.h5").write_bytes(data[: len(data) // 3])
+    proc = tool("run", manifest, "-o", "cut.h5", check=False)
+    assert proc.returncode == 2 and "cannot be read as HDF5" in proc.stderr, proc.stderr
+    assert (tmp_path / "cut.h5").read_bytes() == data[: len(data) // 3]
     (tmp_path / "junk.h5").write_text("not hdf5 at all")
     proc = tool("run", manifest, "-o", "junk.h5", check=False)
     assert proc.returncode == 2 and "cannot be read as HDF5" in proc.stderr
