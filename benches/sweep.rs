@@ -36,6 +36,7 @@ fn benches(c: &mut Criterion) {
             force: true,
             quiet: true,
             cancel: Default::default(),
+            shard: None,
         };
         g.bench_function(format!("jobs-{jobs}"), |b| {
             b.iter(|| black_box(sweep(&m, &opts).expect("sweep")))
@@ -53,6 +54,8 @@ fn benches(c: &mut Criterion) {
         manifest_file: m.file.clone(),
         axes: vec![],
         created: String::new(),
+        shard: None,
+        tool_version: String::new(),
     };
     let parts = dir.join("parts");
     g.bench_function("write-parts", |b| {

@@ -42,6 +42,43 @@ enum Command {
         /// No progress output.
         #[arg(short, long)]
         quiet: bool,
+        /// Run only shard I of N (balanced by estimated cost) [default output:
+        /// results/<name>.shard-I-of-N.h5]; `merge` joins the shards.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+    },
+    /// Merge the shard files of one manifest into one file, laid out as a whole sweep's.
+    /// Refuses shards of different manifests or versions, overlapping and missing runs.
+    Merge {
+        /// Shard files.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Merged file.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Write a Slurm job array (one shard per task) and a dependent merge job for a
+    /// manifest, and print the command that submits them.
+    Slurm {
+        manifest: PathBuf,
+        /// Number of shards (array tasks).
+        #[arg(long)]
+        shards: usize,
+        /// Wall-time limit per task (sbatch --time).
+        #[arg(long, default_value = "04:00:00")]
+        time: String,
+        /// Memory per task (sbatch --mem).
+        #[arg(long, default_value = "2G")]
+        mem: String,
+        /// Partition (sbatch --partition) [default: the cluster's].
+        #[arg(long)]
+        partition: Option<String>,
+        /// CPUs per task (sbatch --cpus-per-task); each task runs `-j` that many workers.
+        #[arg(long, default_value_t = 2)]
+        cpus: usize,
+        /// Directory for the scripts, shard files and logs [default: results/<name>.slurm].
+        #[arg(long)]
+        dir: Option<PathBuf>,
     },
     /// Print the runs a manifest expands to, with their estimated cost, without running.
     Plan { manifest: PathBuf },
@@ -76,10 +113,21 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
             jobs,
             force,
             quiet,
+            shard,
         } => {
             let m = load_manifest(&manifest)?;
-            let out =
-                output.unwrap_or_else(|| PathBuf::from("results").join(format!("{}.h5", m.name)));
+            let shard = shard
+                .map(|s| tissuegrowth::experiment::shard::parse_shard(&s))
+                .transpose()?;
+            let m = match shard {
+                Some((i, n)) => tissuegrowth::runner::shard(&m, i, n),
+                None => m,
+            };
+            let default_name = match shard {
+                Some((i, n)) => format!("{}.shard-{i}-of-{n}.h5", m.name),
+                None => format!("{}.h5", m.name),
+            };
+            let out = output.unwrap_or_else(|| PathBuf::from("results").join(default_name));
             if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
                 if !dir.is_dir() {
                     if dir == std::path::Path::new("results") {
@@ -111,6 +159,7 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
                 force,
                 quiet,
                 cancel,
+                shard,
             };
             let report = match sweep(&m, &opts) {
                 Err(e @ SweepError::Interrupted { .. }) => {
@@ -129,6 +178,42 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
         Command::Plan { manifest } => {
             let m = load_manifest(&manifest)?;
             print!("{}", plan(&m));
+            Ok(Status::Ok)
+        }
+        Command::Merge { shards, output } => {
+            let n = tissuegrowth::runner::merge(&shards, &output)?;
+            println!(
+                "merged {} shard files, {n} runs, into {}",
+                shards.len(),
+                output.display()
+            );
+            Ok(Status::Ok)
+        }
+        Command::Slurm {
+            manifest,
+            shards,
+            time,
+            mem,
+            partition,
+            cpus,
+            dir,
+        } => {
+            let m = load_manifest(&manifest)?;
+            let dir =
+                dir.unwrap_or_else(|| PathBuf::from("results").join(format!("{}.slurm", m.name)));
+            let job = tissuegrowth::runner::slurm::Job {
+                manifest,
+                name: m.name.clone(),
+                shards,
+                time,
+                mem,
+                partition,
+                cpus,
+                dir,
+                binary: std::env::current_exe()?,
+            };
+            let submit = tissuegrowth::runner::slurm::write_scripts(&job)?;
+            println!("{submit}");
             Ok(Status::Ok)
         }
         Command::Check {

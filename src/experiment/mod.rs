@@ -10,6 +10,7 @@ pub mod locate;
 mod manifest;
 mod params;
 mod scene;
+pub mod shard;
 
 pub use build::MIN_CELLS;
 pub use error::SceneError;

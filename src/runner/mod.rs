@@ -2,6 +2,7 @@
 //! writer thread (HDF5 is not thread-safe), with progress, resume and atomic output.
 
 mod progress;
+pub mod slurm;
 
 use crate::experiment::{Manifest, PlannedRun};
 use crate::simulation::{estimate, run_cancellable, Outcome};
@@ -27,6 +28,8 @@ pub struct Options {
     /// Set (by a signal handler) to stop: runs in flight are abandoned, the finished
     /// ones are written, and the sweep returns [`SweepError::Interrupted`].
     pub cancel: Arc<AtomicBool>,
+    /// `(I, N)` when this sweep is shard I of N (the manifest given is already sliced).
+    pub shard: Option<(usize, usize)>,
 }
 
 /// What a sweep did.
@@ -208,6 +211,8 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         manifest_file: m.file.clone(),
         axes: m.axes.iter().map(|a| (a.key.clone(), a.len)).collect(),
         created: crate::store::now_utc(),
+        shard: opts.shard.map(|(i, n)| format!("{i}/{n}")),
+        tool_version: env!("CARGO_PKG_VERSION").into(),
     };
     let t = Instant::now();
     write_file(&opts.out, &info, &runs).map_err(|e| write_error(&opts.out, e.to_string()))?;
@@ -237,6 +242,146 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         write_seconds,
         runs,
     })
+}
+
+/// The manifest restricted to shard `i` of `n`, balanced by each run's estimated cost.
+pub fn shard(m: &Manifest, i: usize, n: usize) -> Manifest {
+    let costs: Vec<f64> = m
+        .runs
+        .iter()
+        .map(|r| estimate(&r.spec).cell_updates)
+        .collect();
+    let keep = crate::experiment::shard::shard_indices(&costs, i, n);
+    let mut sliced = m.clone();
+    sliced.runs = keep.into_iter().map(|k| m.runs[k].clone()).collect();
+    sliced
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum MergeError {
+    #[error("{0}")]
+    Read(StoreError),
+    #[error("{0} holds no manifest (root attribute `manifest`): not a sweep result")]
+    NoManifest(String),
+    #[error("{a} and {b} come from different manifests")]
+    Manifest { a: String, b: String },
+    #[error("{a} was written by tissuegrowth {va}, {b} by {vb}: merge shards of one version")]
+    Version {
+        a: String,
+        va: String,
+        b: String,
+        vb: String,
+    },
+    #[error("run {id} is in both {a} and {b}: the shards overlap")]
+    Overlap { id: String, a: String, b: String },
+    #[error("the manifest stored in the shards is no longer valid: {0}")]
+    Manifest2(crate::experiment::SceneError),
+    #[error("run {id} in {file} is not a run of the manifest")]
+    Stray { id: String, file: String },
+    #[error("{count} of {total} runs are missing from the shards: {list}")]
+    Missing {
+        count: usize,
+        total: usize,
+        list: String,
+    },
+    #[error("the output {0} is also an input: merge into a new file")]
+    OutputIsInput(String),
+    #[error("cannot write {path}: {reason}")]
+    Write { path: String, reason: String },
+}
+
+/// Merge shard files of one manifest into one file laid out as a whole sweep's. Inputs
+/// are only read; the output is written atomically, so an interrupted merge is simply
+/// run again.
+pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<usize, MergeError> {
+    let name = |p: &Path| p.display().to_string();
+    let mut info: Option<(String, FileInfo)> = None;
+    let mut by_id: HashMap<String, (String, StoredRun)> = HashMap::new();
+    for input in inputs {
+        if input
+            .canonicalize()
+            .ok()
+            .is_some_and(|c| out.canonicalize().ok() == Some(c))
+        {
+            return Err(MergeError::OutputIsInput(name(out)));
+        }
+        let (fi, runs) = read_file(input).map_err(MergeError::Read)?;
+        let fi = fi.ok_or_else(|| MergeError::NoManifest(name(input)))?;
+        match &info {
+            None => info = Some((name(input), fi)),
+            Some((first, f0)) => {
+                if f0.manifest != fi.manifest {
+                    return Err(MergeError::Manifest {
+                        a: first.clone(),
+                        b: name(input),
+                    });
+                }
+                if f0.tool_version != fi.tool_version {
+                    return Err(MergeError::Version {
+                        a: first.clone(),
+                        va: f0.tool_version.clone(),
+                        b: name(input),
+                        vb: fi.tool_version.clone(),
+                    });
+                }
+            }
+        }
+        for r in runs {
+            if let Some((other, _)) = by_id.get(&r.id) {
+                return Err(MergeError::Overlap {
+                    id: r.id.clone(),
+                    a: other.clone(),
+                    b: name(input),
+                });
+            }
+            by_id.insert(r.id.clone(), (name(input), r));
+        }
+    }
+    let Some((_, mut info)) = info else {
+        return Err(MergeError::Missing {
+            count: 0,
+            total: 0,
+            list: "no input files".into(),
+        });
+    };
+    let m = crate::experiment::parse_manifest(&info.manifest, &info.manifest_file)
+        .map_err(MergeError::Manifest2)?;
+    let missing: Vec<&str> = m
+        .runs
+        .iter()
+        .map(|r| r.id.as_str())
+        .filter(|id| !by_id.contains_key(*id))
+        .collect();
+    if !missing.is_empty() {
+        let mut list = missing
+            .iter()
+            .take(20)
+            .copied()
+            .collect::<Vec<_>>()
+            .join(", ");
+        if missing.len() > 20 {
+            list += ", …";
+        }
+        return Err(MergeError::Missing {
+            count: missing.len(),
+            total: m.runs.len(),
+            list,
+        });
+    }
+    let mut runs = Vec::with_capacity(m.runs.len());
+    for p in &m.runs {
+        runs.push(by_id.remove(&p.id).map(|(_, r)| r).expect("checked above"));
+    }
+    if let Some((id, (file, _))) = by_id.into_iter().next() {
+        return Err(MergeError::Stray { id, file });
+    }
+    info.shard = None;
+    info.created = crate::store::now_utc();
+    write_file(out, &info, &runs).map_err(|e| MergeError::Write {
+        path: name(out),
+        reason: e.to_string(),
+    })?;
+    Ok(runs.len())
 }
 
 /// Whether an outcome name is a numerical failure (as opposed to completed or a pore

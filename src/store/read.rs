@@ -177,6 +177,8 @@ pub fn read_file(path: &Path) -> Result<(Option<FileInfo>, Vec<StoredRun>), Stor
             })
             .collect(),
         created: text_attr(&file, "created").unwrap_or_default(),
+        shard: text_attr(&file, "shard"),
+        tool_version: text_attr(&file, "tool_version").unwrap_or_default(),
     });
     Ok((info, runs))
 }

@@ -17,6 +17,10 @@ pub struct FileInfo {
     /// Sweep axes and their lengths.
     pub axes: Vec<(String, usize)>,
     pub created: String,
+    /// `I/N` for one shard of a sharded sweep; `None` for a whole sweep.
+    pub shard: Option<String>,
+    /// Version of the tool that wrote the file (written from this build; read back).
+    pub tool_version: String,
 }
 
 fn text(s: &str) -> VarLenUnicode {
@@ -199,6 +203,9 @@ pub fn write_file(path: &Path, info: &FileInfo, runs: &[StoredRun]) -> Result<()
         put_attr(&f, "run_count", &Attr::Int(runs.len() as i64))?;
         let axes: Vec<String> = info.axes.iter().map(|(k, n)| format!("{k}={n}")).collect();
         put_attr(&f, "axes", &Attr::Text(axes.join(" ")))?;
+        if let Some(shard) = &info.shard {
+            put_attr(&f, "shard", &Attr::Text(shard.clone()))?;
+        }
         write_summary(&f, runs)?;
         let g = f.create_group(RUNS)?;
         for run in runs {
