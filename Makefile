@@ -8,7 +8,7 @@ VENV := .venv
 MANIFESTS := $(sort $(wildcard experiments/*.yaml))
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep nightly test lint pytest bench clean
+.PHONY: all build deps sweep nightly slurm-test test lint pytest bench clean
 
 all: build
 
@@ -54,6 +54,11 @@ nightly: build
 	  echo "$$out" | tee -a $$summary; [ $$rc = 0 ] || status=1; \
 	done; \
 	echo "nightly summary: $$summary"; exit $$status
+
+# A real single-node Slurm on localhost: install, start, submit the array and merge
+# jobs `tissuegrowth slurm` writes, wait (bounded), check the merged file, stop.
+slurm-test: build
+	TISSUEGROWTH_BIN=$(CURDIR)/$(BIN) bash scripts/slurm-e2e.sh
 
 lint: deps
 	$(CARGO) fmt --all -- --check
