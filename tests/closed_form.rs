@@ -74,6 +74,7 @@ fn kt_converges_to_the_closed_form_at_the_integrator_order() {
             (Integrator::Euler, 1.0, [32, 64, 128]),
             (Integrator::SspRk2, 2.0, [32, 64, 128]),
             (Integrator::SspRk3, 3.0, [16, 32, 64]),
+            (Integrator::ImexSsp2, 2.0, [32, 64, 128]),
         ] {
             let (errs, order) = observed_order(Scheme::Kt, integrator, a, &grids);
             println!(
@@ -81,12 +82,11 @@ fn kt_converges_to_the_closed_form_at_the_integrator_order() {
                 integrator.name()
             );
             // At A = 0, R' = −c/R happens to make Heun's local error O(dt⁴): SSP-RK2 is
-            // third order there. At A > 0 every method shows its own order.
-            let expected = if a == 0.0 && integrator == Integrator::SspRk2 {
-                3.0
-            } else {
-                expected
-            };
+            // third order there. At A > 0 every method shows its own order. IMEX's
+            // explicit part is the same Heun method (its implicit part is idle on a
+            // uniform circle).
+            let heun = matches!(integrator, Integrator::SspRk2 | Integrator::ImexSsp2);
+            let expected = if a == 0.0 && heun { 3.0 } else { expected };
             assert!(
                 (order - expected).abs() < 0.25,
                 "observed order {order} for {integrator:?}, expected {expected}"

@@ -382,8 +382,9 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
         (_, Some("euler")) => Integrator::Euler,
         (_, Some("ssp-rk2")) => Integrator::SspRk2,
         (_, Some("ssp-rk3")) => Integrator::SspRk3,
+        (_, Some("imex-ssp2")) => Integrator::ImexSsp2,
         (_, Some(other)) => {
-            return Err(p.fail(src, "numerics.integrator", format!("unknown integrator \"{other}\"; expected euler, ssp-rk2 or ssp-rk3")))
+            return Err(p.fail(src, "numerics.integrator", format!("unknown integrator \"{other}\"; expected euler, ssp-rk2, ssp-rk3 or imex-ssp2")))
         }
     };
     let cells = required(

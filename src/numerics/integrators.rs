@@ -12,6 +12,10 @@ pub enum Integrator {
     SspRk2,
     /// Three-stage SSP-RK3 (Shu–Osher), third order.
     SspRk3,
+    /// IMEX-SSP2(2,2,2) of Pareschi and Russo: the hyperbolic part explicit (SSP), the
+    /// parabolic part implicit (L-stable), second order. The step is then bounded by the
+    /// hyperbolic limit alone, whatever D. Only `kt` implements it.
+    ImexSsp2,
 }
 
 impl Integrator {
@@ -20,17 +24,24 @@ impl Integrator {
             Integrator::Euler => "euler",
             Integrator::SspRk2 => "ssp-rk2",
             Integrator::SspRk3 => "ssp-rk3",
+            Integrator::ImexSsp2 => "imex-ssp2",
         }
     }
+    /// Right-hand-side evaluations per step (IMEX: three hyperbolic ones, the first for
+    /// the step size, and two tridiagonal solves).
     pub fn stages(self) -> usize {
         match self {
             Integrator::Euler => 1,
             Integrator::SspRk2 => 2,
-            Integrator::SspRk3 => 3,
+            Integrator::SspRk3 | Integrator::ImexSsp2 => 3,
         }
     }
     pub fn order(self) -> usize {
-        self.stages()
+        match self {
+            Integrator::Euler => 1,
+            Integrator::SspRk2 | Integrator::ImexSsp2 => 2,
+            Integrator::SspRk3 => 3,
+        }
     }
 }
 
@@ -63,6 +74,10 @@ pub fn advance(
     mut rhs: impl FnMut(f64, &[f64], &mut [f64]),
 ) {
     let n = u.len();
+    assert!(
+        method != Integrator::ImexSsp2,
+        "IMEX needs the scheme's implicit solve; kt steps it itself"
+    );
     if method == Integrator::Euler {
         for i in 0..n {
             out[i] = u[i] + dt * k0[i];
@@ -92,6 +107,7 @@ pub fn advance(
             }
         }
         Integrator::Euler => unreachable!(),
+        Integrator::ImexSsp2 => unreachable!(),
     }
 }
 

@@ -9,6 +9,7 @@
 
 use super::integrators::{advance, Integrator, Stages};
 use super::reconstruction::{limited_slopes, pad_periodic};
+use super::tridiagonal::{solve_periodic, CyclicWorkspace};
 use super::{health_of, Health, InterfaceView, Solver, StepInfo, StepPolicy};
 use crate::geometry::{Grid, Sampled};
 use crate::model::{menger_curvature, Parameterisation, Physics};
@@ -40,6 +41,23 @@ pub struct Kt<P: Parameterisation> {
     du: Vec<f64>,
     stages: Stages,
     ws: Workspace,
+    imex: Imex,
+}
+
+/// Buffers of the IMEX step.
+#[derive(Clone, Debug, Default)]
+struct Imex {
+    /// The hyperbolic part's physics: the same with D = 0.
+    hyperbolic: Option<Physics>,
+    u1: Vec<f64>,
+    h1: Vec<f64>,
+    h2: Vec<f64>,
+    p1: Vec<f64>,
+    b: Vec<f64>,
+    lower: Vec<f64>,
+    diag: Vec<f64>,
+    upper: Vec<f64>,
+    cyclic: CyclicWorkspace,
 }
 
 #[derive(Clone, Debug)]
@@ -122,6 +140,7 @@ impl<P: Parameterisation> Kt<P> {
             u,
             stages: Stages::default(),
             ws,
+            imex: Imex::default(),
         }
     }
 
@@ -137,6 +156,159 @@ impl<P: Parameterisation> Kt<P> {
             f64::INFINITY
         };
         (stability, accuracy)
+    }
+}
+
+impl<P: Parameterisation> Kt<P> {
+    /// Coefficients of the parabolic operator `(P zeta)_i = lower_i zeta_{i−1} + diag_i
+    /// zeta_i + upper_i zeta_{i+1}`, the central parabolic flux of `rhs` written as a
+    /// matrix, from the thickness and slope of `u`. In flux form, so every column sums to
+    /// zero and an implicit solve conserves cells. Linear in `eta`, and so in `zeta`:
+    /// depletion's integrating factor passes through it unchanged.
+    fn parabolic_matrix(&mut self, u: &[f64]) {
+        let n = self.grid.cells;
+        let inv_ds = 1.0 / self.grid.ds;
+        let (r, sigma) = (&u[..n], &u[n..2 * n]);
+        let m = &mut self.imex;
+        m.lower.resize(n, 0.0);
+        m.diag.resize(n, 0.0);
+        m.upper.resize(n, 0.0);
+        // Face k between cells k − 1 and k: flux = d (zeta_k − zeta_{k−1})/Δs − c (zeta_{k−1} + zeta_k)/2.
+        let face = |k: usize| {
+            let km = (k + n - 1) % n;
+            let q = self.p.parabolic_flux(
+                self.phys.diffusivity,
+                0.5 * (r[km] + r[k]),
+                0.5 * (sigma[km] + sigma[k]),
+                (sigma[k] - sigma[km]) * inv_ds,
+                0.0,
+                0.0,
+            );
+            (q.diffusion * inv_ds, q.drift)
+        };
+        let (mut dl, mut cl) = face(0);
+        for i in 0..n {
+            let (dr, cr) = face((i + 1) % n);
+            m.lower[i] = (dl + 0.5 * cl) * inv_ds;
+            m.diag[i] = (-dr - 0.5 * cr - dl + 0.5 * cl) * inv_ds;
+            m.upper[i] = (dr - 0.5 * cr) * inv_ds;
+            (dl, cl) = (dr, cr);
+        }
+    }
+
+    /// Solve `(I − gamma dt P) x = b` for the zeta block in place.
+    fn implicit_solve(&mut self, gamma_dt: f64, zeta: &mut [f64]) {
+        let m = &mut self.imex;
+        let n = zeta.len();
+        for i in 0..n {
+            m.lower[i] *= -gamma_dt;
+            m.upper[i] *= -gamma_dt;
+            m.diag[i] = 1.0 - gamma_dt * m.diag[i];
+        }
+        solve_periodic(&m.lower, &m.diag, &m.upper, zeta, &mut m.cyclic);
+    }
+
+    /// One IMEX-SSP2(2,2,2) step (Pareschi & Russo 2005), `gamma = 1 − 1/√2`:
+    /// `U1 = u + gamma dt P(U1)`;
+    /// `U2 = u + dt H(U1) + dt [(1 − 2 gamma) P(U1) + gamma P(U2)]`;
+    /// `u+ = u + dt/2 [H(U1) + H(U2)] + dt/2 [P(U1) + P(U2)]`.
+    /// `P` acts on zeta only, so `U1` keeps `u`'s thickness and slope.
+    fn step_imex(&mut self, t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo {
+        let n = self.grid.cells;
+        let gamma = 1.0 - std::f64::consts::FRAC_1_SQRT_2;
+        let hyper = self
+            .imex
+            .hyperbolic
+            .get_or_insert_with(|| Physics {
+                diffusivity: 0.0,
+                ..self.phys.clone()
+            })
+            .clone();
+        // The hyperbolic limit at u sets the step; the parabolic one no longer binds.
+        let sp = rhs(
+            &self.p,
+            &hyper,
+            &self.grid,
+            self.flat,
+            t,
+            &self.u,
+            &mut self.du,
+            &mut self.ws,
+        );
+        let (stability, accuracy) = self.limit(Speeds {
+            diffusion: 0.0,
+            ..sp
+        });
+        let dt = match policy {
+            StepPolicy::Adaptive { safety } => (safety * stability).min(accuracy),
+            StepPolicy::Fixed { dt } => dt,
+        }
+        .min(max_dt);
+        let mut u1 = std::mem::take(&mut self.imex.u1);
+        let (mut h1, mut h2, mut p1, mut b) = (
+            std::mem::take(&mut self.imex.h1),
+            std::mem::take(&mut self.imex.h2),
+            std::mem::take(&mut self.imex.p1),
+            std::mem::take(&mut self.imex.b),
+        );
+        for v in [&mut u1, &mut h1, &mut h2, &mut b] {
+            v.resize(3 * n, 0.0);
+        }
+        p1.resize(n, 0.0);
+        // Stage 1.
+        u1.copy_from_slice(&self.u);
+        let u = std::mem::take(&mut self.u);
+        self.parabolic_matrix(&u);
+        self.implicit_solve(gamma * dt, &mut u1[2 * n..]);
+        for i in 0..n {
+            p1[i] = (u1[2 * n + i] - u[2 * n + i]) / (gamma * dt);
+        }
+        rhs(
+            &self.p,
+            &hyper,
+            &self.grid,
+            self.flat,
+            t,
+            &u1,
+            &mut h1,
+            &mut self.ws,
+        );
+        // Stage 2: explicit part, then the implicit solve with U2's own thickness and slope.
+        for i in 0..3 * n {
+            b[i] = u[i] + dt * h1[i];
+        }
+        for i in 0..n {
+            b[2 * n + i] += dt * (1.0 - 2.0 * gamma) * p1[i];
+        }
+        let rhs2: Vec<f64> = b[2 * n..].to_vec();
+        self.parabolic_matrix(&b);
+        self.implicit_solve(gamma * dt, &mut b[2 * n..]);
+        rhs(
+            &self.p,
+            &hyper,
+            &self.grid,
+            self.flat,
+            t + dt,
+            &b,
+            &mut h2,
+            &mut self.ws,
+        );
+        // Final combination, written into `prev`, then swapped as in the explicit step.
+        for i in 0..3 * n {
+            self.prev[i] = u[i] + 0.5 * dt * (h1[i] + h2[i]);
+        }
+        for i in 0..n {
+            let p2 = (b[2 * n + i] - rhs2[i]) / (gamma * dt);
+            self.prev[2 * n + i] += 0.5 * dt * (p1[i] + p2);
+        }
+        self.u = u;
+        std::mem::swap(&mut self.u, &mut self.prev);
+        self.imex.u1 = u1;
+        (self.imex.h1, self.imex.h2, self.imex.p1, self.imex.b) = (h1, h2, p1, b);
+        StepInfo {
+            dt,
+            dt_limit: stability,
+        }
     }
 }
 
@@ -264,6 +436,9 @@ impl<P: Parameterisation> Solver for Kt<P> {
     }
 
     fn step(&mut self, t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo {
+        if self.integrator == Integrator::ImexSsp2 {
+            return self.step_imex(t, policy, max_dt);
+        }
         let sp = rhs(
             &self.p,
             &self.phys,
