@@ -407,15 +407,7 @@ fn section(
     axes: &mut Vec<(String, Vec<Choice>)>,
 ) -> Result<(), SceneError> {
     for (k, v) in m {
-        let k = key_name(src, k, &[name])?;
-        let key = format!("{name}.{k}");
-        if !keys.contains(&k.as_str()) {
-            return Err(src.at(
-                &key,
-                format!("unknown key `{k}`; expected one of {}", keys.join(", ")),
-            ));
-        }
-        let origin = vec![name.to_string(), k.clone()];
+        let (key, origin) = section_key(src, name, k, keys)?;
         match values(src, &key, v)? {
             Some(list) => axes.push((
                 key.clone(),
@@ -429,6 +421,24 @@ fn section(
     Ok(())
 }
 
+/// The dotted key and origin of key `k` of section `name`, if the section takes it.
+fn section_key(
+    src: Source,
+    name: &str,
+    k: &Value,
+    keys: &[&str],
+) -> Result<(String, Vec<String>), SceneError> {
+    let k = key_name(src, k, &[name])?;
+    let key = format!("{name}.{k}");
+    if !keys.contains(&k.as_str()) {
+        return Err(src.at(
+            &key,
+            format!("unknown key `{k}`; expected one of {}", keys.join(", ")),
+        ));
+    }
+    Ok((key, vec![name.to_string(), k]))
+}
+
 /// Expand one geometry mapping of a geometry list: its own lists multiply within it.
 fn expand_section(
     src: Source,
@@ -438,15 +448,7 @@ fn expand_section(
 ) -> Result<Vec<Choice>, SceneError> {
     let mut out: Vec<Choice> = vec![Vec::new()];
     for (k, v) in m {
-        let k = key_name(src, k, &[name])?;
-        let key = format!("{name}.{k}");
-        if !keys.contains(&k.as_str()) {
-            return Err(src.at(
-                &key,
-                format!("unknown key `{k}`; expected one of {}", keys.join(", ")),
-            ));
-        }
-        let origin = vec![name.to_string(), k.clone()];
+        let (key, origin) = section_key(src, name, k, keys)?;
         let list = values(src, &key, v)?.unwrap_or_else(|| vec![v.clone()]);
         if out.len().saturating_mul(list.len()) as u64 > MAX_RUNS_LIMIT {
             return Err(src.at(

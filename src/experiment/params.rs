@@ -147,8 +147,15 @@ impl Params {
         }
     }
 
-    /// A list of `[a, b]` pairs of numbers.
-    pub fn pairs(&self, src: Source, key: &str) -> Result<Option<Vec<[f64; 2]>>, SceneError> {
+    /// The items of a list-valued parameter, each converted by `item`; `what` names the
+    /// expected form in the error.
+    fn list<T>(
+        &self,
+        src: Source,
+        key: &str,
+        what: &str,
+        item: impl Fn(&Value) -> Option<T>,
+    ) -> Result<Option<Vec<T>>, SceneError> {
         let Some(e) = self.entry(key) else {
             return Ok(None);
         };
@@ -156,7 +163,7 @@ impl Params {
             src.error(
                 &e.origin,
                 key,
-                format!("expected a list of [x, y] pairs, got {}", show(&e.value)),
+                format!("expected {what}, got {}", show(&e.value)),
             )
         };
         let Value::Sequence(items) = &e.value else {
@@ -164,37 +171,22 @@ impl Params {
         };
         items
             .iter()
-            .map(|p| match p {
-                Value::Sequence(xy) if xy.len() == 2 => match (xy[0].as_f64(), xy[1].as_f64()) {
-                    (Some(x), Some(y)) => Ok([x, y]),
-                    _ => Err(bad()),
-                },
-                _ => Err(bad()),
-            })
+            .map(|v| item(v).ok_or_else(bad))
             .collect::<Result<Vec<_>, _>>()
             .map(Some)
     }
 
+    /// A list of `[a, b]` pairs of numbers.
+    pub fn pairs(&self, src: Source, key: &str) -> Result<Option<Vec<[f64; 2]>>, SceneError> {
+        self.list(src, key, "a list of [x, y] pairs", |p| match p {
+            Value::Sequence(xy) if xy.len() == 2 => Some([xy[0].as_f64()?, xy[1].as_f64()?]),
+            _ => None,
+        })
+    }
+
     /// A list of numbers.
     pub fn numbers(&self, src: Source, key: &str) -> Result<Option<Vec<f64>>, SceneError> {
-        let Some(e) = self.entry(key) else {
-            return Ok(None);
-        };
-        let bad = || {
-            src.error(
-                &e.origin,
-                key,
-                format!("expected a list of numbers, got {}", show(&e.value)),
-            )
-        };
-        let Value::Sequence(items) = &e.value else {
-            return Err(bad());
-        };
-        items
-            .iter()
-            .map(|v| v.as_f64().ok_or_else(bad))
-            .collect::<Result<Vec<_>, _>>()
-            .map(Some)
+        self.list(src, key, "a list of numbers", Value::as_f64)
     }
 
     /// A pair `[x, y]`.
