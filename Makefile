@@ -8,7 +8,7 @@ VENV := .venv
 MANIFESTS := $(sort $(wildcard experiments/*.yaml))
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep nightly slurm-test test lint pytest bench clean
+.PHONY: all build deps sweep figures nightly slurm-test test lint pytest bench clean
 
 all: build
 
@@ -38,6 +38,10 @@ sweep: build
 	  echo "== $$manifest"; \
 	  $(BIN) run $$manifest $(if $(JOBS),-j $(JOBS)); \
 	done
+
+# Figures of the paper from the sweep's files, as PNGs in results/figures/.
+figures: $(VENV)/.installed
+	@set -e; for script in scripts/fig_*.py; do $(VENV)/bin/python $$script; done
 
 # The unattended check: the short manifests of experiments/nightly/, recomputed, then
 # `tissuegrowth check` on each file with the bound its `# check-bound:` line states.

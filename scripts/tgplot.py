@@ -1,0 +1,49 @@
+"""Small helpers shared by the figure scripts: open runs with xarray, draw interfaces
+coloured by cell density."""
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+
+RESULTS = Path(__file__).resolve().parents[1] / "results"
+FIGURES = RESULTS / "figures"
+
+
+def summary(name):
+    """The run table of results/<name>.h5, indexed by run id."""
+    return xr.open_dataset(RESULTS / f"{name}.h5", engine="h5netcdf").set_index(run="id")
+
+
+def run(name, run_id):
+    return xr.open_dataset(RESULTS / f"{name}.h5", group=f"runs/{run_id}", engine="h5netcdf")
+
+
+def coloured_interfaces(ax, ds, norm, cmap="viridis", closed=False, lw=1.2):
+    """Every stored interface of a run as a line coloured by rho; returns the collection."""
+    segments, colours = [], []
+    for t in range(ds.sizes["time"]):
+        x, y, rho = ds.x[t].values, ds.y[t].values, ds.rho[t].values
+        if closed:
+            x, y, rho = np.append(x, x[0]), np.append(y, y[0]), np.append(rho, rho[0])
+        pts = np.column_stack([x, y])
+        segments.extend(np.stack([pts[:-1], pts[1:]], axis=1))
+        colours.extend(0.5 * (rho[:-1] + rho[1:]))
+    lc = LineCollection(segments, cmap=cmap, norm=norm, linewidths=lw)
+    lc.set_array(np.asarray(colours))
+    ax.add_collection(lc)
+    ax.autoscale_view()
+    return lc
+
+
+def save(fig, name):
+    FIGURES.mkdir(parents=True, exist_ok=True)
+    path = FIGURES / f"{name}.png"
+    fig.savefig(path, dpi=150, bbox_inches="tight")
+    plt.close(fig)
+    print(f"wrote {path}")
+    return path
