@@ -143,6 +143,17 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
     todo.sort_by(|a, b| cost[b.id.as_str()].total_cmp(&cost[a.id.as_str()]));
     let reused = m.runs.len() - todo.len();
 
+    // Fail before computing anything when the output cannot be written at all.
+    let probe = parts.join(format!(".probe-{}", std::process::id()));
+    std::fs::create_dir_all(&parts)
+        .and_then(|_| std::fs::write(&probe, b""))
+        .and_then(|_| std::fs::remove_file(&probe))
+        .map_err(|e| SweepError::Write {
+            path: parts.display().to_string(),
+            reason: e.to_string(),
+            kept: read_parts(&parts).len(),
+            parts: parts.display().to_string(),
+        })?;
     let progress = Progress::new(m.runs.len(), reused, opts.quiet);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs)

@@ -187,3 +187,22 @@ def test_a_bad_manifest_or_output_path_writes_nothing(tool, tmp_path):
     proc = tool("run", manifest, "-o", tmp_path / "no" / "such" / "dir" / "out.h5", check=False)
     assert proc.returncode == 2 and "does not exist" in proc.stderr, proc.stderr
     assert not (tmp_path / "no").exists()
+
+
+def test_an_unwritable_output_fails_before_computing(tool, tmp_path):
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "ro,size=1m", "tmpfs", str(ro)], capture_output=True)
+    if mounted.returncode != 0:
+        pytest.skip(f"cannot mount a read-only tmpfs here: {mounted.stderr.decode().strip()}")
+    try:
+        manifest = tmp_path / "m.yaml"
+        manifest.write_text(SLOW)
+        start = time.monotonic()
+        proc = tool("run", manifest, "-o", ro / "out.h5", check=False)
+        assert proc.returncode == 2, proc.stdout + proc.stderr
+        assert "cannot write" in proc.stderr and "Read-only file system" in proc.stderr, proc.stderr
+        assert proc.stderr.count("\n") == 1
+        assert time.monotonic() - start < 2, "refused before computing the runs"
+    finally:
+        subprocess.run(["umount", str(ro)], capture_output=True)
