@@ -8,7 +8,7 @@ VENV := .venv
 MANIFESTS := $(sort $(wildcard experiments/*.yaml))
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep figures nightly slurm-test test lint pytest bench clean
+.PHONY: all build deps sweep figures report nightly slurm-test test lint pytest bench clean
 
 all: build
 
@@ -42,6 +42,10 @@ sweep: build
 # Figures of the paper from the sweep's files, as PNGs in results/figures/.
 figures: $(VENV)/.installed
 	@set -e; for script in scripts/fig_*.py; do $(VENV)/bin/python $$script; done
+
+# The reproduction table, computed from the sweep's files: results/report.md.
+report: $(VENV)/.installed
+	$(VENV)/bin/python scripts/report.py
 
 # The unattended check: the short manifests of experiments/nightly/, recomputed, then
 # `tissuegrowth check` on each file with the bound its `# check-bound:` line states.
