@@ -12,7 +12,7 @@
 //! cusps form. It is here for high `D`, where implicit diffusion lifts the explicit limit.
 
 use super::tridiagonal::{solve_periodic, CyclicWorkspace};
-use super::{health_of, Health, InterfaceView, Solver, StepInfo, StepPolicy};
+use super::{health_of, CellState, Health, InterfaceView, Solver, StepInfo, StepPolicy};
 use crate::geometry::{Grid, Sampled};
 use crate::model::{menger_curvature, Parameterisation, Physics};
 
@@ -190,16 +190,18 @@ impl<P: Parameterisation> Solver for Fd<P> {
         }
     }
 
-    fn health(&self, t: f64) -> Health {
-        let v = self.view(t);
-        let polar = self.p.growth_sign() < 0.0;
-        health_of(
-            &v.r,
-            &v.r_s,
-            &v.rho,
-            &v.eta,
-            |i| self.p.metric(v.r[i], v.r_s[i]),
-            polar,
-        )
+    fn health(&self, _t: f64) -> Health {
+        let cell = |i: usize| {
+            let (r_s, _) = self.central_slope(i);
+            let g = self.p.metric(self.r[i], r_s);
+            CellState {
+                r: self.r[i],
+                r_s,
+                eta: self.rho[i] * g,
+                rho: self.rho[i],
+                g,
+            }
+        };
+        health_of(self.grid.cells, cell, self.p.growth_sign() < 0.0)
     }
 }

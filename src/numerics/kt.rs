@@ -10,7 +10,7 @@
 use super::integrators::{advance, Integrator, Stages};
 use super::reconstruction::{limited_slopes, pad_periodic};
 use super::tridiagonal::{solve_periodic, CyclicWorkspace};
-use super::{health_of, Health, InterfaceView, Solver, StepInfo, StepPolicy};
+use super::{health_of, CellState, Health, InterfaceView, Solver, StepInfo, StepPolicy};
 use crate::geometry::{Grid, Sampled};
 use crate::model::{menger_curvature, Parameterisation, Physics};
 
@@ -493,15 +493,19 @@ impl<P: Parameterisation> Solver for Kt<P> {
     }
 
     fn health(&self, t: f64) -> Health {
-        let v = self.view(t);
-        let polar = self.p.growth_sign() < 0.0;
-        health_of(
-            &v.r,
-            &v.r_s,
-            &v.rho,
-            &v.eta,
-            |i| self.p.metric(v.r[i], v.r_s[i]),
-            polar,
-        )
+        let n = self.grid.cells;
+        let decay = (-self.phys.depletion_rate * t).exp();
+        let (r, sigma, zeta) = (&self.u[..n], &self.u[n..2 * n], &self.u[2 * n..]);
+        let cell = |i: usize| {
+            let (eta, g) = (decay * zeta[i], self.p.metric(r[i], sigma[i]));
+            CellState {
+                r: r[i],
+                r_s: sigma[i],
+                eta,
+                rho: eta / g,
+                g,
+            }
+        };
+        health_of(n, cell, self.p.growth_sign() < 0.0)
     }
 }

@@ -64,15 +64,19 @@ pub trait Solver: Send {
     fn health(&self, t: f64) -> Health;
 }
 
-/// Accumulates `Health` over cells.
-pub(crate) fn health_of(
-    view_r: &[f64],
-    r_s: &[f64],
-    rho: &[f64],
-    eta: &[f64],
-    g: impl Fn(usize) -> f64,
-    polar: bool,
-) -> Health {
+/// One cell as the health check sees it: thickness, slope, projected density, density
+/// and metric.
+pub(crate) struct CellState {
+    pub r: f64,
+    pub r_s: f64,
+    pub eta: f64,
+    pub rho: f64,
+    pub g: f64,
+}
+
+/// Accumulates `Health` over the `n` cells that `cell` describes, without building a
+/// view: it runs after every step.
+pub(crate) fn health_of(n: usize, cell: impl Fn(usize) -> CellState, polar: bool) -> Health {
     let mut h = Health {
         finite: true,
         min_rho: f64::INFINITY,
@@ -83,21 +87,18 @@ pub(crate) fn health_of(
         eta_sum: 0.0,
         g_sum: 0.0,
     };
-    let (mut n, mut l) = (0.0, 0.0);
-    for i in 0..view_r.len() {
-        let (r, s, p) = (view_r[i], r_s[i], rho[i]);
-        h.finite &= r.is_finite() && s.is_finite() && p.is_finite() && eta[i].is_finite();
-        h.min_rho = h.min_rho.min(p);
-        h.max_rho = h.max_rho.max(p);
-        h.min_r = h.min_r.min(r);
-        h.max_abs_slope = h.max_abs_slope.max(s.abs());
+    for i in 0..n {
+        let c = cell(i);
+        h.finite &= c.r.is_finite() && c.r_s.is_finite() && c.rho.is_finite() && c.eta.is_finite();
+        h.min_rho = h.min_rho.min(c.rho);
+        h.max_rho = h.max_rho.max(c.rho);
+        h.min_r = h.min_r.min(c.r);
+        h.max_abs_slope = h.max_abs_slope.max(c.r_s.abs());
         if polar {
-            h.max_slope_ratio = h.max_slope_ratio.max(s.abs() / r.abs());
+            h.max_slope_ratio = h.max_slope_ratio.max(c.r_s.abs() / c.r.abs());
         }
-        n += eta[i];
-        l += g(i);
+        h.eta_sum += c.eta;
+        h.g_sum += c.g;
     }
-    h.eta_sum = n;
-    h.g_sum = l;
     h
 }
