@@ -5,7 +5,7 @@ mod progress;
 pub mod slurm;
 
 use crate::experiment::{Manifest, PlannedRun};
-use crate::simulation::{estimate, run_cancellable, Outcome};
+use crate::simulation::{estimate, is_failure, run_cancellable};
 use crate::store::{read_file, write_file, write_part, FileInfo, StoreError, StoredRun};
 use progress::Progress;
 use std::collections::HashMap;
@@ -100,10 +100,6 @@ fn read_parts(dir: &Path) -> HashMap<String, StoredRun> {
         }
     }
     found
-}
-
-fn is_failure(outcome: &str) -> bool {
-    !matches!(outcome, "completed" | "pore_closed")
 }
 
 /// Run every run of `m` not already stored, then write the result file.
@@ -393,10 +389,4 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<usize, MergeError> {
         reason: e.to_string(),
     })?;
     Ok(runs.len())
-}
-
-/// Whether an outcome name is a numerical failure (as opposed to completed or a pore
-/// that closed, a physical event).
-pub fn failed(outcome: Outcome) -> bool {
-    is_failure(outcome.name())
 }

@@ -49,7 +49,7 @@ impl Progress {
     pub fn finished(&self, r: &StoredRun) {
         let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
         let outcome = r.attr("outcome").and_then(|a| a.as_text()).unwrap_or("?");
-        let failed = !matches!(outcome, "completed" | "pore_closed");
+        let failed = crate::simulation::is_failure(outcome);
         let failures = self
             .failures
             .fetch_add(usize::from(failed), Ordering::Relaxed)

@@ -5,7 +5,7 @@ mod diagnostics;
 mod outcome;
 
 pub use diagnostics::{Series, Snapshot};
-pub use outcome::Outcome;
+pub use outcome::{is_failure, Outcome};
 
 use crate::geometry::{sample, Grid, Substrate};
 use crate::model::{Cartesian, Parameterisation, Physics, Polar};

@@ -31,6 +31,12 @@ impl Outcome {
     }
 }
 
+/// Whether the outcome named `name` (as stored in result files) is a numerical failure:
+/// anything but a completed run or a pore that closed, which is a physical event.
+pub fn is_failure(name: &str) -> bool {
+    !matches!(name, "completed" | "pore_closed")
+}
+
 /// Relative size of a negative density that is more than round-off.
 const NEGATIVE_TOLERANCE: f64 = 1e-12;
 

@@ -19,7 +19,7 @@ pub struct RunCheck {
 impl RunCheck {
     /// A numerical failure (a closed pore is a physical event, not one).
     pub fn failed(&self) -> bool {
-        !matches!(self.outcome.as_str(), "completed" | "pore_closed")
+        crate::simulation::is_failure(&self.outcome)
     }
 }
 
