@@ -54,6 +54,8 @@ struct Imex {
     h2: Vec<f64>,
     p1: Vec<f64>,
     b: Vec<f64>,
+    /// Stage 2's right-hand side before the solve, to recover P(U2) without a product.
+    b0: Vec<f64>,
     lower: Vec<f64>,
     diag: Vec<f64>,
     upper: Vec<f64>,
@@ -280,7 +282,9 @@ impl<P: Parameterisation> Kt<P> {
         for i in 0..n {
             b[2 * n + i] += dt * (1.0 - 2.0 * gamma) * p1[i];
         }
-        let rhs2: Vec<f64> = b[2 * n..].to_vec();
+        let mut rhs2 = std::mem::take(&mut self.imex.b0);
+        rhs2.clear();
+        rhs2.extend_from_slice(&b[2 * n..]);
         self.parabolic_matrix(&b);
         self.implicit_solve(gamma * dt, &mut b[2 * n..]);
         rhs(
@@ -304,6 +308,7 @@ impl<P: Parameterisation> Kt<P> {
         self.u = u;
         std::mem::swap(&mut self.u, &mut self.prev);
         self.imex.u1 = u1;
+        self.imex.b0 = rhs2;
         (self.imex.h1, self.imex.h2, self.imex.p1, self.imex.b) = (h1, h2, p1, b);
         StepInfo {
             dt,
