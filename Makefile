@@ -5,10 +5,13 @@ CARGO ?= cargo
 PYTHON ?= python3
 BIN := target/release/tissuegrowth
 VENV := .venv
-MANIFESTS := $(sort $(wildcard experiments/*.yaml))
+# The error-map manifest is run by `fit` (against the data below) instead of `run`.
+FIT_MANIFEST := experiments/bioscaffold-error-map.yaml
+FIT_DATA := --data experiments/data/bidan-synthetic-areas.csv --interface experiments/data/bidan-synthetic-interface.csv
+MANIFESTS := $(filter-out $(FIT_MANIFEST),$(sort $(wildcard experiments/*.yaml)))
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep figures report nightly slurm-test test lint pytest bench clean
+.PHONY: all build deps sweep synthetic-data figures report nightly slurm-test test lint pytest bench clean
 
 all: build
 
@@ -38,6 +41,14 @@ sweep: build
 	  echo "== $$manifest"; \
 	  $(BIN) run $$manifest $(if $(JOBS),-j $(JOBS)); \
 	done
+	@echo "== $(FIT_MANIFEST) (fit of A and D to experiments/data/)"
+	$(BIN) fit $(FIT_MANIFEST) $(FIT_DATA) $(if $(JOBS),-j $(JOBS))
+
+# Remake the shipped synthetic measurements: the truth runs, then seeded noise.
+synthetic-data: build $(VENV)/.installed
+	@mkdir -p results
+	$(BIN) run experiments/data/bidan-synthetic-truth.yaml -o results/bidan-synthetic-truth.h5 --quiet
+	$(VENV)/bin/python scripts/make_synthetic_data.py results/bidan-synthetic-truth.h5
 
 # Figures of the paper from the sweep's files, as PNGs in results/figures/.
 figures: $(VENV)/.installed

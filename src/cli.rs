@@ -80,6 +80,39 @@ enum Command {
         #[arg(long)]
         dir: Option<PathBuf>,
     },
+    /// Fit the depletion rate A and diffusivity D to measured data: run the manifest's
+    /// (A, D) grid (reusing finished runs), evaluate the paper's error function
+    /// ε = α ε_PTA + ε_κ at every grid point, store the map as `/fit` of the result file
+    /// and print the minimiser.
+    Fit {
+        /// Manifest whose runs sweep A (`physics.depletion_rate`) and D
+        /// (`physics.diffusivity`) over the measured shapes.
+        manifest: PathBuf,
+        /// Measured tissue areas: CSV with columns shape, day, area_mm2.
+        #[arg(long)]
+        data: PathBuf,
+        /// Traced interfaces: CSV with columns shape, day, x_mm, y_mm, points in order.
+        #[arg(long)]
+        interface: PathBuf,
+        /// Result file [default: results/<manifest name>.h5].
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Worker threads for the runs [default: the machine's cores].
+        #[arg(short, long)]
+        jobs: Option<usize>,
+        /// Weight α of ε_PTA in mm⁻³ [default: as the paper, mean ε_κ / mean ε_PTA].
+        #[arg(long)]
+        alpha: Option<f64>,
+        /// Arc length (mm) the curvature estimate of both interfaces spans.
+        #[arg(long, default_value_t = tissuegrowth::fit::DEFAULT_KAPPA_WINDOW)]
+        kappa_window: f64,
+        /// Compare every traced interface, not only each shape's last.
+        #[arg(long)]
+        all_interface_days: bool,
+        /// No progress output.
+        #[arg(short, long)]
+        quiet: bool,
+    },
     /// Print the runs a manifest expands to, with their estimated cost, without running.
     Plan { manifest: PathBuf },
     /// Check a result file: cell-number errors against a bound, runs that did not
@@ -127,40 +160,8 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
                 Some((i, n)) => format!("{}.shard-{i}-of-{n}.h5", m.name),
                 None => format!("{}.h5", m.name),
             };
-            let out = output.unwrap_or_else(|| PathBuf::from("results").join(default_name));
-            if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-                if !dir.is_dir() {
-                    if dir == std::path::Path::new("results") {
-                        std::fs::create_dir_all(dir)?;
-                    } else {
-                        return Err(
-                            format!("output directory {} does not exist", dir.display()).into()
-                        );
-                    }
-                }
-            }
-            let jobs = jobs.unwrap_or_else(|| {
-                std::thread::available_parallelism()
-                    .map(|n| n.get())
-                    .unwrap_or(1)
-            });
-            if jobs == 0 {
-                return Err("-j/--jobs must be at least 1".into());
-            }
-            let cancel = Arc::new(AtomicBool::new(false));
-            for signal in [SIGINT, SIGTERM] {
-                // A second Ctrl-C while the finished runs are being written ends at once.
-                signal_hook::flag::register_conditional_shutdown(signal, 130, Arc::clone(&cancel))?;
-                signal_hook::flag::register(signal, Arc::clone(&cancel))?;
-            }
-            let opts = Options {
-                out: out.clone(),
-                jobs,
-                force,
-                quiet,
-                cancel,
-                shard,
-            };
+            let opts = sweep_options(output, &default_name, jobs, force, quiet, shard)?;
+            let out = opts.out.clone();
             let report = match sweep(&m, &opts) {
                 Err(e @ SweepError::Interrupted { .. }) => {
                     eprintln!("tissuegrowth: {e}");
@@ -169,6 +170,44 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
                 other => other?,
             };
             print!("{}", summary(&m, &report, &out));
+            Ok(if report.failures.is_empty() {
+                Status::Ok
+            } else {
+                Status::RunFailed
+            })
+        }
+        Command::Fit {
+            manifest,
+            data,
+            interface,
+            output,
+            jobs,
+            alpha,
+            kappa_window,
+            all_interface_days,
+            quiet,
+        } => {
+            let m = load_manifest(&manifest)?;
+            // The data are read before anything runs: a typo there should not cost a sweep.
+            let measured = tissuegrowth::fit::data::load(&data, &interface)?;
+            let opts = sweep_options(output, &format!("{}.h5", m.name), jobs, false, quiet, None)?;
+            let out = opts.out.clone();
+            let report = match sweep(&m, &opts) {
+                Err(e @ SweepError::Interrupted { .. }) => {
+                    eprintln!("tissuegrowth: {e}");
+                    return Ok(Status::Interrupted);
+                }
+                other => other?,
+            };
+            let (_, runs) = tissuegrowth::store::read_file(&out)?;
+            let fo = tissuegrowth::fit::FitOptions {
+                alpha,
+                kappa_window,
+                all_interface_days,
+            };
+            let map = tissuegrowth::fit::error_map(&runs, &measured, &fo)?;
+            tissuegrowth::store::write_fit(&out, &map, &measured)?;
+            print!("{}", fit_summary(&m, &report, &map, &out));
             Ok(if report.failures.is_empty() {
                 Status::Ok
             } else {
@@ -229,6 +268,137 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
             Ok(if ok { Status::Ok } else { Status::RunFailed })
         }
     }
+}
+
+/// Output path, workers and signal handling of a sweep.
+fn sweep_options(
+    output: Option<PathBuf>,
+    default_name: &str,
+    jobs: Option<usize>,
+    force: bool,
+    quiet: bool,
+    shard: Option<(usize, usize)>,
+) -> Result<Options, Box<dyn std::error::Error>> {
+    let out = output.unwrap_or_else(|| PathBuf::from("results").join(default_name));
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        if !dir.is_dir() {
+            if dir == std::path::Path::new("results") {
+                std::fs::create_dir_all(dir)?;
+            } else {
+                return Err(format!("output directory {} does not exist", dir.display()).into());
+            }
+        }
+    }
+    let jobs = jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    if jobs == 0 {
+        return Err("-j/--jobs must be at least 1".into());
+    }
+    let cancel = Arc::new(AtomicBool::new(false));
+    for signal in [SIGINT, SIGTERM] {
+        // A second Ctrl-C while the finished runs are being written ends at once.
+        signal_hook::flag::register_conditional_shutdown(signal, 130, Arc::clone(&cancel))?;
+        signal_hook::flag::register(signal, Arc::clone(&cancel))?;
+    }
+    Ok(Options {
+        out,
+        jobs,
+        force,
+        quiet,
+        cancel,
+        shard,
+    })
+}
+
+/// The `fit` report: the minimiser, how α was set, what was left out, and the map.
+fn fit_summary(
+    m: &Manifest,
+    rep: &Report,
+    map: &tissuegrowth::fit::ErrorMap,
+    out: &std::path::Path,
+) -> String {
+    let (na, nd) = (map.depletion_rate.len(), map.diffusivity.len());
+    let mut s = format!(
+        "fit          {}: {na} × {nd} grid (A × D), shapes {}, {} runs ({} computed, {} reused)\n",
+        m.name,
+        map.shapes.join(" "),
+        rep.total,
+        rep.computed,
+        rep.reused
+    );
+    s += &format!(
+        "interfaces   {}\n",
+        map.interfaces
+            .iter()
+            .map(|(sh, d)| format!("{sh} day {d}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    s += &format!("alpha        {:.4} mm^-3 ({})\n", map.alpha, map.alpha_rule);
+    s += &format!("kappa window {} mm\n", map.kappa_window);
+    let excluded: Vec<u8> = map.excluded.iter().copied().filter(|&c| c != 0).collect();
+    if !excluded.is_empty() {
+        use tissuegrowth::fit::objective::Excluded;
+        let mut parts = Vec::new();
+        for e in [Excluded::Closed, Excluded::Failed, Excluded::Missing] {
+            let n = excluded.iter().filter(|&&c| c == e.code()).count();
+            if n > 0 {
+                parts.push(format!("{n} {}", e.name()));
+            }
+        }
+        s += &format!(
+            "excluded     {} of {} grid points: {}\n",
+            excluded.len(),
+            na * nd,
+            parts.join("; ")
+        );
+    }
+    let at = |b: Option<(usize, usize)>| {
+        b.map_or("none".to_string(), |(i, j)| {
+            format!(
+                "A = {} /day, D = {:.4e} mm^2/day (ln D = {:.2})",
+                map.depletion_rate[i],
+                map.diffusivity[j],
+                map.diffusivity[j].ln()
+            )
+        })
+    };
+    s += &format!("minimum      {}", at(map.best));
+    if let Some(b) = map.best {
+        s += &format!(
+            ", eps = {:.4e} (alpha eps_pta = {:.4e}, eps_kappa = {:.4e})",
+            map.at(&map.epsilon, b),
+            map.alpha * map.at(&map.epsilon_pta, b),
+            map.at(&map.epsilon_kappa, b)
+        );
+    }
+    s += "\n";
+    s += &format!("  eps_pta alone   {}\n", at(map.best_pta));
+    s += &format!("  eps_kappa alone {}\n", at(map.best_kappa));
+    s += "eps over A (rows) and D (columns); * marks the minimum, - an excluded point\n";
+    s += &format!("{:>10}", "A \\ D");
+    for d in &map.diffusivity {
+        s += &format!(" {d:>10.3e}");
+    }
+    s += "\n";
+    for (i, a) in map.depletion_rate.iter().enumerate() {
+        s += &format!("{a:>10.4}");
+        for j in 0..nd {
+            let v = map.at(&map.epsilon, (i, j));
+            let mark = if map.best == Some((i, j)) { "*" } else { " " };
+            if v.is_finite() {
+                s += &format!(" {v:>9.3e}{mark}");
+            } else {
+                s += &format!(" {:>9} ", "-");
+            }
+        }
+        s += "\n";
+    }
+    s += &format!("output       {} (group /fit)\n", out.display());
+    s
 }
 
 /// The `check` report and whether everything is within bounds.

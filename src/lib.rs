@@ -4,9 +4,11 @@
 //!
 //! Rooms, one concept each: [`geometry`] (initial shapes), [`model`] (the paper's
 //! equations), [`numerics`] (schemes and their building blocks), [`simulation`] (one
-//! run, its diagnostics and outcome), [`experiment`] (YAML scenes and their validation).
+//! run, its diagnostics and outcome), [`experiment`] (YAML scenes and their validation),
+//! [`runner`] (sweeps), [`store`] (HDF5 files), [`fit`] (the (A, D) error map on measured data).
 
 pub mod experiment;
+pub mod fit;
 pub mod geometry;
 pub mod model;
 pub mod numerics;

@@ -21,6 +21,15 @@ pub enum Kind {
     Pore,
 }
 
+/// The parameterisation a shape name of the manifests (and of the stored `shape`
+/// attribute) uses: the three trench profiles are `Trench`, every other shape a pore.
+pub fn kind_of_shape(name: &str) -> Kind {
+    match name {
+        "cosine" | "flat" | "piecewise-linear" => Kind::Trench,
+        _ => Kind::Pore,
+    }
+}
+
 /// A closed or periodic substrate shape, `r(s)` on `[0, period)`.
 pub trait Shape {
     fn kind(&self) -> Kind;

@@ -14,10 +14,17 @@
 //!     s (s)                  interface parameter (x in mm or θ in rad); dimension scale
 //!     x, y, rho, eta, kappa, r (time, s)
 //!     N, L, tissue_area, cell_number_error (time)
+//!   fit/                     written by `tissuegrowth fit` (layout 2); attrs: alpha,
+//!                            best_*, kappa_window, the data files verbatim, …
+//!     depletion_rate (depletion_rate), diffusivity (diffusivity)   dimension scales
+//!     epsilon, epsilon_pta, epsilon_kappa, excluded (depletion_rate, diffusivity)
 //! ```
 
 /// Version of this layout, stored in the root attribute `layout_version`.
-pub const LAYOUT_VERSION: i64 = 1;
+/// 1: runs and summary. 2: adds the optional `/fit` group (nothing else changed).
+pub const LAYOUT_VERSION: i64 = 2;
+/// Oldest layout this build still reads (every later one only added to it).
+pub const OLDEST_READABLE: i64 = 1;
 /// Identifies files written by this tool.
 pub const TOOL: &str = "tissuegrowth";
 
@@ -26,6 +33,9 @@ pub const TIME: &str = "time";
 pub const S: &str = "s";
 pub const RUN: &str = "run";
 pub const ID: &str = "id";
+pub const FIT: &str = "fit";
+pub const FIT_A: &str = "depletion_rate";
+pub const FIT_D: &str = "diffusivity";
 
 /// Per-run fields over (time, s), with their units.
 pub const FIELDS: &[(&str, &str, &str)] = &[

@@ -10,11 +10,13 @@
 
 pub mod check;
 mod dimscale;
+mod fit;
 pub mod layout;
 mod read;
 mod record;
 mod write;
 
+pub use fit::write_fit;
 pub use read::{read_file, read_run_ids, StoreError};
 pub use record::{Attr, StoredRun};
 pub use write::{now_utc, write_file, write_part, FileInfo};

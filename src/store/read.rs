@@ -14,7 +14,7 @@ pub enum StoreError {
     Unreadable { path: String, reason: String },
     #[error("{path}: not a tissuegrowth result file ({reason})")]
     Foreign { path: String, reason: String },
-    #[error("{path}: written with layout version {found}, this tool reads {LAYOUT_VERSION}")]
+    #[error("{path}: written with layout version {found}, this tool reads {OLDEST_READABLE} to {LAYOUT_VERSION}")]
     Version { path: String, found: i64 },
     #[error("{path}: {what}: {reason}")]
     Hdf5 {
@@ -78,7 +78,7 @@ fn open(path: &Path) -> Result<File, StoreError> {
         .ok()
         .and_then(|a| a.as_f64())
     {
-        Some(v) if v as i64 == LAYOUT_VERSION => Ok(file),
+        Some(v) if (OLDEST_READABLE..=LAYOUT_VERSION).contains(&(v as i64)) => Ok(file),
         Some(v) => Err(StoreError::Version {
             path: p,
             found: v as i64,

@@ -23,12 +23,12 @@ pub struct FileInfo {
     pub tool_version: String,
 }
 
-fn text(s: &str) -> VarLenUnicode {
+pub(super) fn text(s: &str) -> VarLenUnicode {
     // HDF5 strings cannot hold NUL; nothing this tool writes should contain one.
     s.replace('\0', "\u{FFFD}").parse().unwrap_or_default()
 }
 
-fn put_attr(loc: &Location, name: &str, value: &Attr) -> Result<()> {
+pub(super) fn put_attr(loc: &Location, name: &str, value: &Attr) -> Result<()> {
     match value {
         Attr::Num(v) => loc.new_attr::<f64>().create(name)?.write_scalar(v),
         Attr::Int(v) => loc.new_attr::<i64>().create(name)?.write_scalar(v),
@@ -39,7 +39,7 @@ fn put_attr(loc: &Location, name: &str, value: &Attr) -> Result<()> {
     }
 }
 
-fn describe(ds: &hdf5::Dataset, units: &str, long_name: &str) -> Result<()> {
+pub(super) fn describe(ds: &hdf5::Dataset, units: &str, long_name: &str) -> Result<()> {
     put_attr(ds, "units", &Attr::Text(units.into()))?;
     put_attr(ds, "long_name", &Attr::Text(long_name.into()))
 }
@@ -127,7 +127,7 @@ fn write_summary(f: &Group, runs: &[StoredRun]) -> Result<()> {
     Ok(())
 }
 
-fn temporary(path: &Path) -> PathBuf {
+pub(super) fn temporary(path: &Path) -> PathBuf {
     let mut name = path
         .file_name()
         .map(|n| n.to_os_string())
@@ -138,7 +138,7 @@ fn temporary(path: &Path) -> PathBuf {
 
 /// Move a finished file into place in one rename; `durable` flushes it to disk first
 /// (and the directory after), so that it survives a power cut, not only a killed process.
-fn commit(tmp: &Path, path: &Path, durable: bool) -> std::io::Result<()> {
+pub(super) fn commit(tmp: &Path, path: &Path, durable: bool) -> std::io::Result<()> {
     if durable {
         std::fs::File::open(tmp)?.sync_all()?;
     }

@@ -2,6 +2,7 @@
 (h5netcdf, netCDF-4 dimension scales), with the documented names, dimensions and
 shapes, and holds the values the Rust side computed."""
 import re
+import shutil
 
 import h5py
 import numpy as np
@@ -53,7 +54,7 @@ def test_h5py_sees_the_documented_layout(sweep_file, tool):
     assert len(ids) == 4
     with h5py.File(path, "r") as f:
         assert f.attrs["tool"] == "tissuegrowth"
-        assert f.attrs["layout_version"] == 1
+        assert f.attrs["layout_version"] == 2
         assert f.attrs["manifest"] == SWEEP
         assert f.attrs["run_count"] == 4
         assert f.attrs["axes"] == "geometry=2 physics.diffusivity=2"
@@ -119,3 +120,23 @@ def test_values_are_what_the_solver_reported(tool, tmp_path):
     np.testing.assert_allclose(np.hypot(ds["x"], ds["y"]), radius[:, None] * np.ones((1, 128)), rtol=1e-6)
     np.testing.assert_allclose(ds["rho"], (0.016 * np.exp(-0.1 * t) / radius)[:, None] * np.ones((1, 128)), rtol=1e-6)
     np.testing.assert_allclose(ds["kappa"], -1 / np.hypot(ds["x"], ds["y"]), rtol=1e-9)
+
+
+def test_layout_1_files_are_still_read_and_unknown_newer_layouts_refused(sweep_file, tool, tmp_path):
+    """Layout 2 only added the optional /fit group: a layout-1 file is checked and resumed
+    as before; a file from a newer layout is refused by name, not misread."""
+    path, manifest = sweep_file
+    old = tmp_path / "old.h5"
+    shutil.copy(path, old)
+    with h5py.File(old, "r+") as f:
+        f.attrs["layout_version"] = 1
+    assert tool("check", old).returncode == 0
+    out = tool("run", manifest, "-o", old)
+    assert "computed     0 runs, reused 4" in out.stdout
+    newer = tmp_path / "newer.h5"
+    shutil.copy(path, newer)
+    with h5py.File(newer, "r+") as f:
+        f.attrs["layout_version"] = 3
+    proc = tool("check", newer, check=False)
+    assert proc.returncode == 2
+    assert "written with layout version 3, this tool reads 1 to 2" in proc.stderr

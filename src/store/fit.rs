@@ -1,0 +1,128 @@
+//! The error map of a fit, stored as group `/fit` of the manifest's result file.
+//!
+//! Written into a copy of the file that then replaces it in one rename, so the result
+//! file is never seen half-written; a second fit replaces the first.
+
+use super::dimscale;
+use super::layout::*;
+use super::record::Attr;
+use super::write::{commit, describe, put_attr, temporary};
+use crate::fit::data::Measurements;
+use crate::fit::ErrorMap;
+use hdf5::{File, Result};
+use ndarray::{Array2, ArrayView1};
+use std::path::Path;
+
+fn io(e: std::io::Error) -> hdf5::Error {
+    hdf5::Error::from(e.to_string())
+}
+
+/// Store `map` (and the data it was computed from, verbatim) as `/fit` of `path`.
+pub fn write_fit(path: &Path, map: &ErrorMap, data: &Measurements) -> Result<()> {
+    let tmp = temporary(path);
+    std::fs::copy(path, &tmp).map_err(io)?;
+    let result = (|| {
+        let f = File::open_rw(&tmp)?;
+        if f.link_exists(FIT) {
+            f.unlink(FIT)?;
+        }
+        let g = f.create_group(FIT)?;
+        let scale = |name: &str, v: &[f64], units: &str, long: &str| -> Result<hdf5::Dataset> {
+            let ds = g
+                .new_dataset_builder()
+                .with_data(ArrayView1::from(v))
+                .create(name)?;
+            dimscale::set_scale(&ds, name)?;
+            describe(&ds, units, long)?;
+            Ok(ds)
+        };
+        let a = scale(
+            FIT_A,
+            &map.depletion_rate,
+            "1/day",
+            "depletion rate of active cells A",
+        )?;
+        let d = scale(FIT_D, &map.diffusivity, "mm^2/day", "cell diffusivity D")?;
+        let shape = (map.depletion_rate.len(), map.diffusivity.len());
+        let grid = |name: &str, v: &[f64], units: &str, long: &str| -> Result<()> {
+            let arr = Array2::from_shape_vec(shape, v.to_vec())
+                .map_err(|e| hdf5::Error::from(e.to_string()))?;
+            let ds = g.new_dataset_builder().with_data(&arr).create(name)?;
+            describe(&ds, units, long)?;
+            dimscale::attach(&ds, &a, 0)?;
+            dimscale::attach(&ds, &d, 1)
+        };
+        grid(
+            "epsilon",
+            &map.epsilon,
+            "1/mm",
+            "total error alpha eps_pta + eps_kappa (NaN where excluded)",
+        )?;
+        grid(
+            "epsilon_pta",
+            &map.epsilon_pta,
+            "mm^2",
+            "sum over shapes and days of |A_T model - A_T data|",
+        )?;
+        grid(
+            "epsilon_kappa",
+            &map.epsilon_kappa,
+            "1/mm",
+            "sum over traced points of |kappa model - kappa data|^2 dl",
+        )?;
+        let arr = Array2::from_shape_vec(shape, map.excluded.clone())
+            .map_err(|e| hdf5::Error::from(e.to_string()))?;
+        let ds = g.new_dataset_builder().with_data(&arr).create("excluded")?;
+        describe(
+            &ds,
+            "1",
+            "0 compared; 1 pore closed before the traced interface's day; 2 numerical failure; 3 no run of a measured shape",
+        )?;
+        dimscale::attach(&ds, &a, 0)?;
+        dimscale::attach(&ds, &d, 1)?;
+        let text = |s: &str| Attr::Text(s.to_string());
+        let best = |b: Option<(usize, usize)>, v: &[f64]| {
+            b.map_or((f64::NAN, f64::NAN, f64::NAN), |(i, j)| {
+                (map.depletion_rate[i], map.diffusivity[j], map.at(v, (i, j)))
+            })
+        };
+        let (ba, bd, be) = best(map.best, &map.epsilon);
+        let (pa, pd, _) = best(map.best_pta, &map.epsilon_pta);
+        let (ka, kd, _) = best(map.best_kappa, &map.epsilon_kappa);
+        let interfaces: Vec<String> = map
+            .interfaces
+            .iter()
+            .map(|(s, d)| format!("{s}:{d}"))
+            .collect();
+        for (k, v) in [
+            ("alpha", Attr::Num(map.alpha)),
+            ("alpha_rule", text(&map.alpha_rule)),
+            ("kappa_window", Attr::Num(map.kappa_window)),
+            ("best_depletion_rate", Attr::Num(ba)),
+            ("best_diffusivity", Attr::Num(bd)),
+            ("best_epsilon", Attr::Num(be)),
+            ("best_pta_depletion_rate", Attr::Num(pa)),
+            ("best_pta_diffusivity", Attr::Num(pd)),
+            ("best_kappa_depletion_rate", Attr::Num(ka)),
+            ("best_kappa_diffusivity", Attr::Num(kd)),
+            ("shapes", text(&map.shapes.join(" "))),
+            ("area_days", text(&map.area_days.join(" "))),
+            ("interfaces", text(&interfaces.join(" "))),
+            ("areas_file", text(&data.areas_file)),
+            ("areas_csv", text(&data.areas_text)),
+            ("interface_file", text(&data.interface_file)),
+            ("interface_csv", text(&data.interface_text)),
+            ("created", text(&super::now_utc())),
+        ] {
+            put_attr(&g, k, &v)?;
+        }
+        f.close()
+    })();
+    match result {
+        Ok(()) => commit(&tmp, path, true).map_err(io),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}
