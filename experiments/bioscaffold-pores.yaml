@@ -12,7 +12,11 @@ geometry:
 physics:
   secretion_law: concave-only
   diffusivity: 0.0001
-numerics: {scheme: kt, integrator: ssp-rk3, cells: 512}
+# The numerics of bioscaffold-error-map.yaml, so that the figures and the fit agree.
+# IMEX-SSP2 steps at the hyperbolic limit whatever D is: under the concave-only law the
+# result depends on the step (concave-only-timestep.yaml measures how much), and an
+# explicit scheme's step would change with D and mix that into the D-dependence.
+numerics: {scheme: kt, integrator: imex-ssp2, cells: 256}
 time: {end: 21, output_times: [4, 7, 14, 21]}
 # The (A, D) combinations the paper compares; A = 0.1/day, D = 1e-4 mm^2/day is its best.
 cases:

@@ -5,6 +5,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+import fig_error_map
 import fig_length
 from tgplot import RESULTS, run, summary
 
@@ -48,12 +49,34 @@ def production_rate():
     return ds.attrs["kf0"] * float(ds.N[0]), ds.attrs["radius"]
 
 
+def error_map():
+    fit = xr.open_dataset(RESULTS / "bioscaffold-error-map.h5", group="fit", engine="h5netcdf")
+    made_at = fig_error_map.truth(fit.attrs["areas_csv"])
+    return fit.attrs, made_at, fit.sizes
+
+
+def timestep_spread():
+    """A_T(21 d) of each cornered pore over the forced steps and grids of the manifest."""
+    table = summary("concave-only-timestep")
+    out = {}
+    for rid, shape in zip(table.run.values, table["shape"].values):
+        ds = run("concave-only-timestep", rid)
+        out.setdefault(str(shape), []).append((float(ds.tissue_area[-1]), ds.attrs["forced_dt"], int(ds.attrs["cells"])))
+    return out
+
+
 def main():
     cf, n_circle = closed_form_agreement()
     lengths = final_lengths()
     _, _, _, best, _, smooth_from = fig_length.analyse()
     rate, r0 = production_rate()
     cells = worst_cell_errors()
+    fit, made_at, grid = error_map()
+    spread = timestep_spread()
+    made = f"made at A = {made_at[0]:g}, D = {made_at[1]:g}" if made_at else "measured"
+    spread_text = "; ".join(
+        f"{shape}: {min(v)[0]:.3f} ({min(v)[2]} cells, dt {min(v)[1]:g} d) to {max(v)[0]:.3f} mm² ({max(v)[2]} cells, dt {max(v)[1]:g} d)"
+        for shape, v in sorted(spread.items()))
     rows = [
         ("Circular pore follows R(t) = R0 √(1 − 2(v0/R0)(1 − e^{−At})/A) (fig2)", "indistinguishable",
          f"largest relative error {cf:.1e} over {n_circle} runs (D = 1e-4…1, A = 0, 0.1)", "—"),
@@ -65,6 +88,17 @@ def main():
          f"{smooth_from:.2g} mm²/day (criterion: dL/dt never > 1e-6 of L's range)", "fig_length.png"),
         ("Initial tissue production rate, circular bioscaffold pore (Sect. 3.2)", "≈ 0.051 mm²/day",
          f"kf0·N(0) = {rate:.4f} mm²/day for R0 = {r0} mm, v0 = {V0} mm/day", "fig_bioscaffolds.png"),
+        ("Error map ε = α ε_PTA + ε_κ over (A, D) is minimal at (appx errorcalc, fig3)",
+         "A ≈ 0.1/day, D ≈ e^−9.2 ≈ 1e-4 mm²/day (on the measured data, α ≈ 549.6)",
+         f"on the shipped synthetic data ({made}, noise in their header): A = {fit['best_depletion_rate']:g}/day, "
+         f"D = {fit['best_diffusivity']:.3g} mm²/day (ln D = {np.log(fit['best_diffusivity']):.2f}) "
+         f"on a {grid['depletion_rate']} × {grid['diffusivity']} grid; α = {fit['alpha']:.1f} mm⁻³ by the paper's rule; "
+         f"ε_PTA alone: A = {fit['best_pta_depletion_rate']:g}, D = {fit['best_pta_diffusivity']:.3g}; "
+         f"ε_κ alone: A = {fit['best_kappa_depletion_rate']:g}, D = {fit['best_kappa_diffusivity']:.3g}",
+         "fig_error_map.png"),
+        ("Concave-only law on straight-sided pores: A_T(21 d) at A = 0.1, D = 1e-4 over time steps 0.1…0.001 day and 128…512 cells",
+         "not discussed", f"{spread_text}: not converged; the figures use one fixed choice (IMEX-SSP2, 256 cells)",
+         "fig_bioscaffolds.png, fig_bioscaffolds2.png"),
         ("Worst cell-number error over all runs (the sweep's and the nightly files)", "3 % (finite differences, triangle, D = 0.005)",
          ", ".join(f"{s}: {e:.1e}" for s, e in sorted(cells.items())), "check"),
     ]

@@ -1,8 +1,11 @@
 # The "measurements" of experiments/data/bidan-synthetic-*.csv: the four bioscaffold pores
 # of bioscaffold-pores.yaml run at a KNOWN (A, D) = (0.1 /day, 1e-4 mm^2/day), the paper's
-# best fit, by a finer solver than the error map uses (512 cells, SSP-RK3 against 256
-# cells, IMEX-SSP2) so that the fit is not handed its own discretisation. The noise is
-# added by scripts/make_synthetic_data.py (`make synthetic-data`).
+# best fit, with the numerics of the error map (bioscaffold-error-map.yaml). Not a finer
+# solver: under the concave-only law the cornered pores' A_T(21 d) depends on the time
+# step as much as on A (square, 512 cells: 0.24 mm^2 with IMEX-SSP2's steps, 0.31 with
+# SSP-RK3's, 0.52 at dt = 0.001 day; see README, Numerics), so data from another
+# discretisation would test that, not the fit. The noise is added by
+# scripts/make_synthetic_data.py (`make synthetic-data`).
 name: bidan-synthetic-truth
 geometry:
   - {shape: circle, radius: 0.5}
