@@ -35,7 +35,7 @@ def main():
     fig, axes = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True, sharey=True)
     for ax, (field, label) in zip(axes, parts):
         mesh = ax.pcolormesh(lnd, fit.depletion_rate, np.log10(field.where(ok)), shading="nearest", cmap="viridis")
-        fig.colorbar(mesh, ax=ax, label=f"log10 {label}")
+        fig.colorbar(mesh, ax=ax, label="log10 of the panel's quantity")
         if (~ok).any():
             ax.pcolormesh(lnd, fit.depletion_rate, np.where(ok, np.nan, 1.0), shading="nearest",
                           cmap="Greys", vmin=0, vmax=2)
