@@ -11,7 +11,7 @@ FIT_DATA := --data experiments/data/bidan-synthetic-areas.csv --interface experi
 MANIFESTS := $(filter-out $(FIT_MANIFEST),$(sort $(wildcard experiments/*.yaml)))
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep synthetic-data figures report nightly slurm-test test lint pytest bench clean
+.PHONY: all build deps sweep synthetic-data figures report charts nightly slurm-test test lint pytest bench clean
 
 all: build
 
@@ -57,6 +57,16 @@ figures: $(VENV)/.installed
 # The reproduction table, computed from the sweep's files: results/report.md.
 report: $(VENV)/.installed
 	$(VENV)/bin/python scripts/report.py
+
+# Work-precision charts and observed orders (experiments/accuracy/): every method on a
+# grid ladder for three scenes, one run at a time so wall times are not shared cores'.
+ACCURACY := $(sort $(wildcard experiments/accuracy/*.yaml))
+charts: build $(VENV)/.installed
+	@mkdir -p results
+	@set -e; for m in $(ACCURACY); do \
+	  echo "== $$m"; $(BIN) run $$m -j 1 --quiet; \
+	done
+	$(VENV)/bin/python scripts/charts.py
 
 # The unattended check: the short manifests of experiments/nightly/, recomputed, then
 # `tissuegrowth check` on each file with the bound its `# check-bound:` line states.

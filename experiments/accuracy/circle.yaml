@@ -1,0 +1,14 @@
+# Work-precision, scene 1 (make charts): the circular pore of fig2 against its closed
+# form R(t) = R0 sqrt(1 - 2 (v0/R0)(1 - e^{-At})/A), every method over a grid ladder.
+name: accuracy-circle
+geometry: {shape: circle, radius: 1.0}
+physics: {diffusivity: 0.01, depletion_rate: 0.1}
+numerics:
+  cells: [32, 64, 128, 256, 512, 1024]
+cases:
+  - {numerics.scheme: fd}
+  - {numerics.scheme: kt, numerics.integrator: euler}
+  - {numerics.scheme: kt, numerics.integrator: ssp-rk2}
+  - {numerics.scheme: kt, numerics.integrator: ssp-rk3}
+  - {numerics.scheme: kt, numerics.integrator: imex-ssp2}
+time: {end: 20, output_times: [20]}

@@ -1,0 +1,14 @@
+# Work-precision, scene 2 (make charts): the cosine trench of figCosine at D = 0.0075
+# against reference-cosine.yaml (4096 cells, SSP-RK3), every method over a grid ladder.
+name: accuracy-cosine
+geometry: {shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}
+physics: {diffusivity: 0.0075, depletion_rate: 0}
+numerics:
+  cells: [32, 64, 128, 256, 512, 1024]
+cases:
+  - {numerics.scheme: fd}
+  - {numerics.scheme: kt, numerics.integrator: euler}
+  - {numerics.scheme: kt, numerics.integrator: ssp-rk2}
+  - {numerics.scheme: kt, numerics.integrator: ssp-rk3}
+  - {numerics.scheme: kt, numerics.integrator: imex-ssp2}
+time: {end: 25, output_times: [25]}
