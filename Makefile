@@ -11,7 +11,7 @@ FIT_DATA := --data experiments/data/bidan-synthetic-areas.csv --interface experi
 MANIFESTS := $(filter-out $(FIT_MANIFEST),$(sort $(wildcard experiments/*.yaml)))
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep synthetic-data figures report charts nightly slurm-test test lint pytest bench clean
+.PHONY: all build deps sweep synthetic-data figures report charts stability nightly slurm-test test lint pytest bench clean
 
 all: build
 
@@ -67,6 +67,16 @@ charts: build $(VENV)/.installed
 	  echo "== $$m"; $(BIN) run $$m -j 1 --quiet; \
 	done
 	$(VENV)/bin/python scripts/charts.py
+
+# Stability maps (experiments/stability/): where each method fails over D, the step as
+# a multiple of its stability limit and the grid; and the concave-only law's flicker.
+STABILITY := $(sort $(wildcard experiments/stability/*.yaml))
+stability: build $(VENV)/.installed
+	@mkdir -p results
+	@set -e; for m in $(STABILITY); do \
+	  echo "== $$m"; $(BIN) run $$m --quiet | grep -v '^failures' || true; \
+	done
+	$(VENV)/bin/python scripts/stability_maps.py
 
 # The unattended check: the short manifests of experiments/nightly/, recomputed, then
 # `tissuegrowth check` on each file with the bound its `# check-bound:` line states.

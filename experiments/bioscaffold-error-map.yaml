@@ -16,6 +16,9 @@ physics:
   secretion_law: concave-only
   depletion_rate: [0.04, 0.06, 0.08, 0.1, 0.12, 0.14, 0.16, 0.18, 0.2]
   diffusivity: {start: 1e-6, stop: 1e-2, count: 9, spacing: log}
-numerics: {scheme: kt, integrator: imex-ssp2, cells: 256}
+# safety 0.4, not the default 0.8: at 0.8 the concave-only law's flicker on the square's
+# sides grows into a zigzag of rho (outcome `oscillating`) at D >= 1e-3 (the stability
+# map, `make stability`); at 0.4 every run of the error map completes.
+numerics: {scheme: kt, integrator: imex-ssp2, cells: 256, safety: 0.4}
 # The data days must be output times: the fit interpolates linearly between outputs.
 time: {end: 21, output_times: [4, 7, 10, 14, 17, 21]}

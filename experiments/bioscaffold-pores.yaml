@@ -16,7 +16,10 @@ physics:
 # IMEX-SSP2 steps at the hyperbolic limit whatever D is: under the concave-only law the
 # result depends on the step (concave-only-timestep.yaml measures how much), and an
 # explicit scheme's step would change with D and mix that into the D-dependence.
-numerics: {scheme: kt, integrator: imex-ssp2, cells: 256}
+# safety 0.4, not the default 0.8: at 0.8 the concave-only law's flicker on the square's
+# sides grows into a zigzag of rho (outcome `oscillating`) at D >= 1e-3 (the stability
+# map, `make stability`); at 0.4 every run of the error map completes.
+numerics: {scheme: kt, integrator: imex-ssp2, cells: 256, safety: 0.4}
 time: {end: 21, output_times: [4, 7, 14, 21]}
 # The (A, D) combinations the paper compares; A = 0.1/day, D = 1e-4 mm^2/day is its best.
 cases:

@@ -97,7 +97,7 @@ def main():
          f"ε_κ alone: A = {fit['best_kappa_depletion_rate']:g}, D = {fit['best_kappa_diffusivity']:.3g}",
          "fig_error_map.png"),
         ("Concave-only law on straight-sided pores: A_T(21 d) at A = 0.1, D = 1e-4 over time steps 0.1…0.001 day and 128…512 cells",
-         "not discussed", f"{spread_text}: not converged; the figures use one fixed choice (IMEX-SSP2, 256 cells)",
+         "not discussed", f"{spread_text}: not converged; the figures use one fixed choice (IMEX-SSP2, 256 cells, safety 0.4)",
          "fig_bioscaffolds.png, fig_bioscaffolds2.png"),
         ("Worst cell-number error over all runs (the sweep's and the nightly files)", "3 % (finite differences, triangle, D = 0.005)",
          ", ".join(f"{s}: {e:.1e}" for s, e in sorted(cells.items())), "check"),

@@ -558,6 +558,9 @@ fn run_summary(r: &StoredRun) -> String {
     if num("stability_violations") > 0.0 {
         s += &format!("WARNING      the forced dt exceeded the stability limit in {} steps: results may be noise\n", num("stability_violations"));
     }
+    if num("secretion_flicker_time").is_finite() {
+        s += &format!("WARNING      the concave-only law flickers from cell to cell (at up to {:.1} % of the cells, from t = {:.3} day): results depend on the time step\n", 100.0 * num("secretion_flicker_max"), num("secretion_flicker_time"));
+    }
     let last = |v: &[f64]| v.last().copied().unwrap_or(f64::NAN);
     s += &format!("final time   {:.6} day\n", last(&r.time));
     s += &format!(
@@ -589,8 +592,16 @@ fn summary(m: &Manifest, rep: &Report, out: &std::path::Path) -> String {
             rep.computed, rep.reused
         );
         s += &format!("failures     {}", rep.failures.len());
-        for (id, o) in &rep.failures {
+        // A stability map fails hundreds of runs on purpose; the file has them all.
+        const SHOWN: usize = 8;
+        for (id, o) in rep.failures.iter().take(SHOWN) {
             s += &format!(" {id}:{o}");
+        }
+        if rep.failures.len() > SHOWN {
+            s += &format!(
+                " … and {} more (outcomes in the file)",
+                rep.failures.len() - SHOWN
+            );
         }
         s += "\n";
         s += &format!("worst N err  {worst:.3e}\n");

@@ -53,14 +53,17 @@ fn paper_scenes() -> Vec<(String, Substrate, Physics, f64, f64, usize)> {
     v
 }
 
-fn runs(scheme: Scheme) -> Vec<(String, RunRecord)> {
+/// Every paper scene with `scheme`; `cell_error_limit` as the default unless given (the
+/// fd table measures its losses past the 1 % at which a run normally ends).
+fn runs(scheme: Scheme, cell_error_limit: Option<f64>) -> Vec<(String, RunRecord)> {
     paper_scenes()
         .into_iter()
         .map(|(name, substrate, physics, end, every, cells)| {
-            (
-                name,
-                run(&spec(substrate, physics, scheme, cells, end, every)),
-            )
+            let mut s = spec(substrate, physics, scheme, cells, end, every);
+            if let Some(limit) = cell_error_limit {
+                s.numerics.cell_error_limit = limit;
+            }
+            (name, run(&s))
         })
         .collect()
 }
@@ -68,7 +71,7 @@ fn runs(scheme: Scheme) -> Vec<(String, RunRecord)> {
 #[test]
 fn kt_conserves_cells_to_round_off_in_every_paper_scene() {
     let mut worst = 0.0f64;
-    for (name, rec) in runs(Scheme::Kt) {
+    for (name, rec) in runs(Scheme::Kt, None) {
         let err = rec.max_cell_error();
         println!(
             "kt {name:28} {:>16} at t={:7.3}  max cell error {err:.2e}  steps {}",
@@ -91,7 +94,7 @@ fn kt_conserves_cells_to_round_off_in_every_paper_scene() {
 #[test]
 fn fd_cell_error_is_measured_and_large_where_cusps_form() {
     let mut table = Vec::new();
-    for (name, rec) in runs(Scheme::Fd) {
+    for (name, rec) in runs(Scheme::Fd, Some(10.0)) {
         let err = rec.max_cell_error();
         println!(
             "fd {name:28} {:>16} at t={:7.3}  max cell error {err:.2e}",

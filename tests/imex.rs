@@ -39,14 +39,13 @@ fn imex_conserves_cells_in_the_paper_scenes() {
         ));
     }
     for (name, substrate, physics, end) in cases {
-        let rec = run(&imex(spec(
-            substrate,
-            physics,
-            Scheme::Kt,
-            256,
-            end,
-            end / 4.0,
-        )));
+        let mut s = imex(spec(substrate, physics, Scheme::Kt, 256, end, end / 4.0));
+        if s.physics.secretion_law.needs_curvature() {
+            // As the bioscaffold manifests: at the default 0.8 the concave-only flicker
+            // on the square's sides grows into an oscillation (tests/stability.rs).
+            s.numerics.safety = 0.4;
+        }
+        let rec = run(&s);
         assert!(
             matches!(rec.outcome, Outcome::Completed | Outcome::PoreClosed),
             "{name}: {}",

@@ -39,7 +39,10 @@ fn forced_step_beyond_the_stability_limit_is_reported_and_detected() {
     assert!(
         matches!(
             rec.outcome,
-            Outcome::NegativeDensity | Outcome::Unstable | Outcome::NonFinite
+            Outcome::Oscillating
+                | Outcome::NegativeDensity
+                | Outcome::Unstable
+                | Outcome::NonFinite
         ),
         "{}",
         rec.outcome.name()
@@ -80,15 +83,22 @@ fn fd_blow_up_in_a_cornered_pore_is_called_unstable() {
         .into_iter()
         .find(|(n, _)| *n == "square")
         .unwrap();
-    let rec = run(&spec(
+    let mut s = spec(
         square,
         concave_only(physics(1e-4, 0.0)),
         Scheme::Fd,
         256,
         21.0,
         7.0,
-    ));
+    );
+    // By default the drift in the cell number stops it first …
+    let drift = run(&s);
+    assert_eq!(drift.outcome, Outcome::NotConserved, "{}", drift.detail);
+    // … and with that check relaxed, the blow-up itself is named.
+    s.numerics.cell_error_limit = 1e3;
+    let rec = run(&s);
     assert_eq!(rec.outcome, Outcome::Unstable, "{}", rec.detail);
+    assert!(rec.outcome_time > drift.outcome_time);
     assert_kept_until_event(&rec);
     // The same scene on KT completes with cells conserved.
     let (_, square) = bioscaffolds()

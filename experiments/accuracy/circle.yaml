@@ -4,7 +4,10 @@ name: accuracy-circle
 geometry: {shape: circle, radius: 1.0}
 physics: {diffusivity: 0.01, depletion_rate: 0.1}
 numerics:
+  # fd loses cells beyond the default 1 % limit (outcome cells_not_conserved); here it
+  # runs on so that the charts show how far.
   cells: [32, 64, 128, 256, 512, 1024]
+  cell_error_limit: 1.0
 cases:
   - {numerics.scheme: fd}
   - {numerics.scheme: kt, numerics.integrator: euler}

@@ -4,7 +4,10 @@ name: accuracy-square
 geometry: {shape: square, perimeter: 9}
 physics: {diffusivity: 0.005, depletion_rate: 0}
 numerics:
+  # fd loses cells beyond the default 1 % limit (outcome cells_not_conserved); here it
+  # runs on so that the charts show how far.
   cells: [32, 64, 128, 256, 512, 1024]
+  cell_error_limit: 1.0
 cases:
   - {numerics.scheme: fd}
   - {numerics.scheme: kt, numerics.integrator: euler}

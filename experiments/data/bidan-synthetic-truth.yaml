@@ -16,5 +16,8 @@ physics:
   secretion_law: concave-only
   depletion_rate: 0.1
   diffusivity: 0.0001
-numerics: {scheme: kt, integrator: imex-ssp2, cells: 256}
+# safety 0.4, not the default 0.8: at 0.8 the concave-only law's flicker on the square's
+# sides grows into a zigzag of rho (outcome `oscillating`) at D >= 1e-3 (the stability
+# map, `make stability`); at 0.4 every run of the error map completes.
+numerics: {scheme: kt, integrator: imex-ssp2, cells: 256, safety: 0.4}
 time: {end: 21, output_times: [4, 7, 10, 14, 17, 21]}

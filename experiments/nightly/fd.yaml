@@ -11,5 +11,5 @@ geometry:
 physics:
   diffusivity: [0.0075, 0.1]
   depletion_rate: 0.1
-numerics: {scheme: fd, cells: 256}
+numerics: {scheme: fd, cells: 256, cell_error_limit: 0.05}
 time: {end: 10, output_interval: 2.5}

@@ -6,8 +6,8 @@ use crate::geometry::{PoreShape, Substrate, TrenchProfile};
 use crate::model::{Physics, SecretionLaw};
 use crate::numerics::Integrator;
 use crate::simulation::{
-    Numerics, RunSpec, Scheme, TimeSpec, DEFAULT_CLOSURE_FRACTION, DEFAULT_MAX_STEPS,
-    DEFAULT_SAFETY,
+    Numerics, RunSpec, Scheme, TimeSpec, DEFAULT_CELL_ERROR_LIMIT, DEFAULT_CLOSURE_FRACTION,
+    DEFAULT_MAX_STEPS, DEFAULT_SAFETY, MAX_SAFETY,
 };
 use std::f64::consts::TAU;
 
@@ -52,6 +52,7 @@ pub const NUMERICS_KEYS: &[&str] = &[
     "dt",
     "max_steps",
     "closure_fraction",
+    "cell_error_limit",
 ];
 pub const TIME_KEYS: &[&str] = &["end", "output_interval", "output_times"];
 /// Keys whose value is itself a list, so a list there is not a sweep axis.
@@ -404,11 +405,11 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
     let safety = p
         .positive(src, "numerics.safety")?
         .unwrap_or(DEFAULT_SAFETY);
-    if safety > 1.0 {
+    if safety > MAX_SAFETY {
         return Err(p.fail(
             src,
             "numerics.safety",
-            format!("is the fraction of the stability limit to use and must be ≤ 1, got {safety} (force a step with `dt` instead)"),
+            format!("is the fraction of the stability limit to use: ≤ 1 for results, up to {MAX_SAFETY} to map where a method fails; got {safety}"),
         ));
     }
     let dt = p.positive(src, "numerics.dt")?;
@@ -428,6 +429,9 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
             format!("must be < 1, got {closure_fraction}"),
         ));
     }
+    let cell_error_limit = p
+        .positive(src, "numerics.cell_error_limit")?
+        .unwrap_or(DEFAULT_CELL_ERROR_LIMIT);
     Ok(Numerics {
         scheme,
         integrator,
@@ -436,6 +440,7 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
         dt,
         max_steps,
         closure_fraction,
+        cell_error_limit,
     })
 }
 

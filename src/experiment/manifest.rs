@@ -544,6 +544,7 @@ fn describe(p: &Params, spec: &RunSpec) -> Vec<(String, String)> {
         ("numerics.dt".into(), nu.dt.map_or("adaptive".into(), num)),
         ("numerics.max_steps".into(), nu.max_steps.to_string()),
         ("numerics.closure_fraction".into(), num(nu.closure_fraction)),
+        ("numerics.cell_error_limit".into(), num(nu.cell_error_limit)),
         ("time.end".into(), num(spec.time.end)),
         (
             "time.outputs".into(),

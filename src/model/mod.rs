@@ -19,7 +19,7 @@ mod trench;
 pub use curvature::menger_curvature;
 pub use parameterisation::Parameterisation;
 pub use pore::Polar;
-pub use secretion::SecretionLaw;
+pub use secretion::{SecretionLaw, FLAT_CURVATURE};
 pub use trench::Cartesian;
 
 /// Cell physics of one run.

@@ -51,6 +51,9 @@ pub struct Health {
     /// `Σ eta_i` and `Σ g_i` over the cells (times Δs: N and L).
     pub eta_sum: f64,
     pub g_sum: f64,
+    /// Fraction of the cells where ρ has a strict local extremum of more than round-off
+    /// on both sides: near 1/2 for a grid-scale zigzag, a few cells in a resolved state.
+    pub zigzag_fraction: f64,
 }
 
 /// A time-stepping scheme bound to one run's state.
@@ -86,9 +89,25 @@ pub(crate) fn health_of(n: usize, cell: impl Fn(usize) -> CellState, polar: bool
         max_slope_ratio: 0.0,
         eta_sum: 0.0,
         g_sum: 0.0,
+        zigzag_fraction: 0.0,
+    };
+    // ρ of the two cells before the current one, to find extrema in one pass.
+    let (mut first, mut second) = (0.0, 0.0);
+    let (mut before, mut prev) = (0.0, 0.0);
+    let mut zigzags = 0usize;
+    let extremum = |a: f64, b: f64, c: f64| {
+        let tol = ZIGZAG_TOLERANCE * a.abs().max(b.abs()).max(c.abs());
+        let (l, r) = (b - a, c - b);
+        (l > tol && r < -tol) || (l < -tol && r > tol)
     };
     for i in 0..n {
         let c = cell(i);
+        match i {
+            0 => first = c.rho,
+            1 => second = c.rho,
+            _ => zigzags += usize::from(extremum(before, prev, c.rho)),
+        }
+        (before, prev) = (prev, c.rho);
         h.finite &= c.r.is_finite() && c.r_s.is_finite() && c.rho.is_finite() && c.eta.is_finite();
         h.min_rho = h.min_rho.min(c.rho);
         h.max_rho = h.max_rho.max(c.rho);
@@ -100,5 +119,16 @@ pub(crate) fn health_of(n: usize, cell: impl Fn(usize) -> CellState, polar: bool
         h.eta_sum += c.eta;
         h.g_sum += c.g;
     }
+    if n >= 3 {
+        // The periodic wrap: extrema at the last and the first cell.
+        zigzags += usize::from(extremum(before, prev, first));
+        zigzags += usize::from(extremum(prev, first, second));
+        h.zigzag_fraction = zigzags as f64 / n as f64;
+    }
     h
 }
+
+/// Relative size of a step in ρ that counts towards an oscillation: far above round-off
+/// (~1e-16 in a uniform state), and above the 0.2 % ripple the concave-only law leaves on
+/// flat sides (reported separately as flicker); an unstable step passes it within steps.
+const ZIGZAG_TOLERANCE: f64 = 1e-2;

@@ -45,6 +45,24 @@ impl Series {
     }
 }
 
+/// Fraction of the cells whose concave-only secretion state (on where κ < −flat) differs
+/// from both neighbours': the law switching on and off from cell to cell, where κ hovers
+/// about zero. Resolved activation fronts give a few such cells, flicker many.
+pub fn flicker_fraction(kappa: &[f64], flat: f64) -> f64 {
+    let n = kappa.len();
+    if n < 3 {
+        return 0.0;
+    }
+    let on = |i: usize| kappa[i] < -flat;
+    let isolated = (0..n)
+        .filter(|&i| {
+            let (l, r) = (on((i + n - 1) % n), on((i + 1) % n));
+            on(i) != l && on(i) != r
+        })
+        .count();
+    isolated as f64 / n as f64
+}
+
 /// Snapshot plus `(N, L, A_T)` of an interface.
 pub(super) fn measure(v: &InterfaceView, t: f64, layout: &Layout) -> (Snapshot, f64, f64, f64) {
     let p = layout.param;

@@ -47,6 +47,8 @@ pub struct Numerics {
     /// A pore counts as closed when its smallest radius falls below this fraction of
     /// its initial mean radius.
     pub closure_fraction: f64,
+    /// Largest relative cell-number error before the run ends as `cells_not_conserved`.
+    pub cell_error_limit: f64,
 }
 
 impl Numerics {
@@ -59,6 +61,7 @@ impl Numerics {
             dt: None,
             max_steps: DEFAULT_MAX_STEPS,
             closure_fraction: DEFAULT_CLOSURE_FRACTION,
+            cell_error_limit: DEFAULT_CELL_ERROR_LIMIT,
         }
     }
 }
@@ -66,6 +69,11 @@ impl Numerics {
 pub const DEFAULT_SAFETY: f64 = 0.8;
 pub const DEFAULT_MAX_STEPS: u64 = 20_000_000;
 pub const DEFAULT_CLOSURE_FRACTION: f64 = 1e-3;
+/// Relative cell-number error beyond which a run ends as `cells_not_conserved`: the
+/// paper's own scheme lost 3 %, and `kt` stays at round-off.
+pub const DEFAULT_CELL_ERROR_LIMIT: f64 = 0.01;
+/// Largest `safety` accepted: above 1 only to map where methods fail.
+pub const MAX_SAFETY: f64 = 16.0;
 /// `max rho / mean rho` beyond which a run is declared to have blown up.
 pub const BLOWUP_RATIO: f64 = 1e6;
 /// `|r_s| / R` beyond which the polar parameterisation is no longer usable (the tangent
@@ -120,7 +128,17 @@ pub struct SolverStatus {
     /// Steps whose forced `dt` exceeded the stability limit.
     pub stability_violations: u64,
     pub first_violation_time: Option<f64>,
+    /// Largest [`diagnostics::flicker_fraction`] seen (concave-only law; sampled every
+    /// [`FLICKER_CHECK_STEPS`] steps and at outputs), and when it first passed
+    /// [`FLICKER_FRACTION`].
+    pub flicker_max: f64,
+    pub flicker_time: Option<f64>,
 }
+
+/// Steps between two flicker checks (each costs one curvature evaluation).
+pub const FLICKER_CHECK_STEPS: u64 = 16;
+/// Fraction of isolated secretion states from which a run is reported as flickering.
+pub const FLICKER_FRACTION: f64 = 0.01;
 
 /// What a run produced.
 #[derive(Clone, Debug)]
@@ -274,6 +292,7 @@ pub fn run_cancellable(
         dt_min: f64::INFINITY,
         ..Default::default()
     };
+    let flickers = spec.physics.secretion_law.needs_curvature();
     let mut t = 0.0;
     let mut outcome = Outcome::Completed;
     let mut outcome_time = spec.time.end;
@@ -305,7 +324,8 @@ pub fn run_cancellable(
             status.dt_max = status.dt_max.max(info.dt);
             let ratio = info.dt / info.dt_limit;
             status.stability_ratio_max = status.stability_ratio_max.max(ratio);
-            if matches!(policy, StepPolicy::Fixed { .. }) && ratio > 1.0 {
+            // A step past the limit, forced or asked for with safety > 1.
+            if ratio > 1.0 + 1e-12 {
                 status.stability_violations += 1;
                 status.first_violation_time.get_or_insert(t);
             }
@@ -315,6 +335,7 @@ pub fn run_cancellable(
                 polar: layout.polar(),
                 closure_radius: r_mean0 * spec.numerics.closure_fraction,
                 slope0,
+                cell_error_limit: spec.numerics.cell_error_limit,
             };
             if let Some((o, why)) = outcome::judge(&h, &expect) {
                 solver.rollback();
@@ -324,8 +345,15 @@ pub fn run_cancellable(
                 break 'outputs;
             }
             t = t_new;
+            if flickers && status.steps % FLICKER_CHECK_STEPS == 0 {
+                let (snap, _, l, _) = record(&*solver, t);
+                note_flicker(&mut status, &snap.kappa, l, t);
+            }
         }
         let (snap, n, l, a) = record(&*solver, t);
+        if flickers {
+            note_flicker(&mut status, &snap.kappa, l, t);
+        }
         series.push(t, n, l, a, cell_error(n, n0, decay_rate, t));
         snapshots.push(snap);
     }
@@ -348,6 +376,14 @@ pub fn run_cancellable(
         wall_seconds: start.elapsed().as_secs_f64(),
         n0,
     })
+}
+
+fn note_flicker(status: &mut SolverStatus, kappa: &[f64], length: f64, t: f64) {
+    let f = diagnostics::flicker_fraction(kappa, crate::model::FLAT_CURVATURE / length);
+    status.flicker_max = status.flicker_max.max(f);
+    if f > FLICKER_FRACTION && status.flicker_time.is_none() {
+        status.flicker_time = Some(t);
+    }
 }
 
 /// `|N − N0 e^{−A t}| / (N0 e^{−A t})`.

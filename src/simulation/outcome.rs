@@ -16,6 +16,12 @@ pub enum Outcome {
     Unstable,
     /// The run used its step budget before the end time.
     StepLimit,
+    /// ρ oscillates from cell to cell over much of the interface (an unstable step
+    /// caught before it blows up).
+    Oscillating,
+    /// The cell number drifted from N0 e^{−At} by more than `numerics.cell_error_limit`
+    /// (a non-conservative scheme losing or making cells).
+    NotConserved,
 }
 
 impl Outcome {
@@ -27,6 +33,8 @@ impl Outcome {
             Outcome::NegativeDensity => "negative_density",
             Outcome::Unstable => "unstable",
             Outcome::StepLimit => "step_limit",
+            Outcome::Oscillating => "oscillating",
+            Outcome::NotConserved => "cells_not_conserved",
         }
     }
 }
@@ -51,7 +59,14 @@ pub(super) struct Expect {
     pub polar: bool,
     pub closure_radius: f64,
     pub slope0: f64,
+    /// Largest relative cell-number error a run may reach.
+    pub cell_error_limit: f64,
 }
+
+/// Fraction of zigzagging cells from which a run counts as oscillating: a grid-scale
+/// oscillation makes about every other cell an extremum (1/2); resolved states have a
+/// handful of extrema (the paper's scenes reach 0.03 at most, at shock corners).
+pub const OSCILLATION_FRACTION: f64 = 0.25;
 
 /// The first check the state fails, in order of severity, with the reason in words.
 pub(super) fn judge(h: &Health, x: &Expect) -> Option<(Outcome, String)> {
@@ -88,6 +103,27 @@ pub(super) fn judge(h: &Health, x: &Expect) -> Option<(Outcome, String)> {
         return Some((
             Outcome::Unstable,
             format!("the interface slope grew to {:.3e}", h.max_abs_slope),
+        ));
+    }
+    if h.zigzag_fraction > OSCILLATION_FRACTION {
+        return Some((
+            Outcome::Oscillating,
+            format!(
+                "ρ zigzags from cell to cell at {:.0} % of the cells",
+                100.0 * h.zigzag_fraction
+            ),
+        ));
+    }
+    let drift = (h.eta_sum - x.eta_sum) / x.eta_sum;
+    if drift.abs() > x.cell_error_limit {
+        return Some((
+            Outcome::NotConserved,
+            format!(
+                "the scheme has {} {:.2} % of the cells (limit {} %)",
+                if drift < 0.0 { "lost" } else { "made" },
+                100.0 * drift.abs(),
+                100.0 * x.cell_error_limit
+            ),
         ));
     }
     if x.polar && h.min_r <= x.closure_radius {

@@ -89,6 +89,7 @@ impl StoredRun {
             ("forced_dt".into(), Attr::Num(nu.dt.unwrap_or(f64::NAN))),
             ("max_steps".into(), Attr::Int(nu.max_steps as i64)),
             ("closure_fraction".into(), Attr::Num(nu.closure_fraction)),
+            ("cell_error_limit".into(), Attr::Num(nu.cell_error_limit)),
             ("end_time".into(), Attr::Num(spec.time.end)),
             ("outcome".into(), Attr::Text(rec.outcome.name().into())),
             ("outcome_time".into(), Attr::Num(rec.outcome_time)),
@@ -103,6 +104,11 @@ impl StoredRun {
             (
                 "stability_violations".into(),
                 Attr::Int(st.stability_violations as i64),
+            ),
+            ("secretion_flicker_max".into(), Attr::Num(st.flicker_max)),
+            (
+                "secretion_flicker_time".into(),
+                Attr::Num(st.flicker_time.unwrap_or(f64::NAN)),
             ),
             ("wall_seconds".into(), Attr::Num(rec.wall_seconds)),
             ("n0".into(), Attr::Num(rec.n0)),
