@@ -10,7 +10,7 @@ MANIFEST = """\
 name: checked
 geometry: [{shape: square, perimeter: 9}, {shape: cosine, mean: 2, amplitude: 0.5, wavenumber: 3}]
 physics: {diffusivity: 0.005, depletion_rate: 0.1}
-numerics: {scheme: [kt, fd], cells: 64}
+numerics: {scheme: [kt, fd], cells: 64, cell_error_limit: 1.0}  # fd runs on past 1 % for `check` to judge
 time: {end: 5, output_interval: 1}
 """
 
