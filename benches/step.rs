@@ -63,7 +63,7 @@ fn steps(c: &mut Criterion) {
         &cosine,
     );
     let square = PoreShape::regular_polygon(4, 2.25, 0.0);
-    bench_scheme(c, "square-pore", Polar, &square);
+    bench_scheme(c, "square-pore", Polar::WHOLE, &square);
 }
 
 criterion_group! {

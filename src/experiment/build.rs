@@ -53,6 +53,7 @@ pub const NUMERICS_KEYS: &[&str] = &[
     "max_steps",
     "closure_fraction",
     "cell_error_limit",
+    "symmetry",
 ];
 pub const TIME_KEYS: &[&str] = &["end", "output_interval", "output_times"];
 /// Keys whose value is itself a list, so a list there is not a sweep axis.
@@ -441,6 +442,7 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
         max_steps,
         closure_fraction,
         cell_error_limit,
+        symmetry: p.boolean(src, "numerics.symmetry")?.unwrap_or(false),
     })
 }
 

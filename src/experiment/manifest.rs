@@ -545,6 +545,7 @@ fn describe(p: &Params, spec: &RunSpec) -> Vec<(String, String)> {
         ("numerics.max_steps".into(), nu.max_steps.to_string()),
         ("numerics.closure_fraction".into(), num(nu.closure_fraction)),
         ("numerics.cell_error_limit".into(), num(nu.cell_error_limit)),
+        ("numerics.symmetry".into(), nu.symmetry.to_string()),
         ("time.end".into(), num(spec.time.end)),
         (
             "time.outputs".into(),

@@ -147,6 +147,20 @@ impl Params {
         }
     }
 
+    pub fn boolean(&self, src: Source, key: &str) -> Result<Option<bool>, SceneError> {
+        let Some(e) = self.entry(key) else {
+            return Ok(None);
+        };
+        match &e.value {
+            Value::Bool(b) => Ok(Some(*b)),
+            other => Err(src.error(
+                &e.origin,
+                key,
+                format!("expected true or false, got {}", show(other)),
+            )),
+        }
+    }
+
     /// The items of a list-valued parameter, each converted by `item`; `what` names the
     /// expected form in the error.
     fn list<T>(

@@ -10,6 +10,7 @@ mod pore;
 mod trench;
 
 pub use pore::{PoreShape, StarShapeError};
+
 pub use trench::TrenchProfile;
 
 /// Which parameterisation a shape uses (see `model`).
@@ -30,8 +31,38 @@ pub fn kind_of_shape(name: &str) -> Kind {
     }
 }
 
+/// How often a shape repeats itself within its period: `r(s + period/c) = r(s)` for every
+/// `c` that divides the order (any `c` for a circle or a flat trench).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Symmetry {
+    Any,
+    Order(usize),
+}
+
+impl Symmetry {
+    /// The largest number of copies `c` of one sector that make up `cells` cells, each
+    /// sector at least `min_cells` cells: `c` divides the order and `cells`.
+    pub fn copies(self, cells: usize, min_cells: usize) -> usize {
+        (1..=cells / min_cells.max(1))
+            .rev()
+            .find(|c| {
+                cells % c == 0
+                    && match self {
+                        Symmetry::Any => true,
+                        Symmetry::Order(n) => n % c == 0,
+                    }
+            })
+            .unwrap_or(1)
+    }
+}
+
 /// A closed or periodic substrate shape, `r(s)` on `[0, period)`.
 pub trait Shape {
+    /// The shape's own repetition within its period (a pore's rotational symmetry about
+    /// its centre, a trench's repeats along x).
+    fn symmetry(&self) -> Symmetry {
+        Symmetry::Order(1)
+    }
     fn kind(&self) -> Kind;
     fn period(&self) -> f64;
     /// The thickness function: `h(x)` or `R(θ)`.

@@ -4,7 +4,7 @@
 //! counter-clockwise about the centre, so `R(θ)` is exact (a ray intersection) and
 //! polygon corners are true corners.
 
-use super::{Kind, Shape};
+use super::{Kind, Shape, Symmetry};
 use std::f64::consts::{PI, TAU};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -58,6 +58,8 @@ pub struct PoreShape {
     pieces: Vec<Piece>,
     /// Vertices of the shape (absolute coordinates), for reporting.
     pub corners: Vec<[f64; 2]>,
+    /// Rotational symmetry about the centre, where the constructor knows it.
+    symmetry: Symmetry,
 }
 
 impl PoreShape {
@@ -71,6 +73,7 @@ impl PoreShape {
                 radius,
             }],
             corners: vec![],
+            symmetry: Symmetry::Any,
         }
     }
 
@@ -93,6 +96,7 @@ impl PoreShape {
                 },
             ],
             corners: vec![left, right],
+            symmetry: Symmetry::Order(1),
         }
     }
 
@@ -108,7 +112,10 @@ impl PoreShape {
                 [circumradius * a.cos(), circumradius * a.sin()]
             })
             .collect();
-        Self::polygon_about(&vertices, [0.0, 0.0]).expect("a regular polygon is star-shaped")
+        let mut shape =
+            Self::polygon_about(&vertices, [0.0, 0.0]).expect("a regular polygon is star-shaped");
+        shape.symmetry = Symmetry::Order(sides);
+        shape
     }
 
     /// Plus-shaped pore centred at the origin: two perpendicular rectangular arms of
@@ -131,7 +138,9 @@ impl PoreShape {
             [w, -a],
             [w, -w],
         ];
-        Self::polygon_about(&vertices, [0.0, 0.0])
+        let mut shape = Self::polygon_about(&vertices, [0.0, 0.0])?;
+        shape.symmetry = Symmetry::Order(4);
+        Ok(shape)
     }
 
     /// Any polygon that is star-shaped about `centre` (default: its area centroid).
@@ -203,6 +212,7 @@ impl PoreShape {
             starts,
             pieces,
             corners: vertices.to_vec(),
+            symmetry: Symmetry::Order(1),
         })
     }
 
@@ -294,6 +304,9 @@ fn centroid(v: &[[f64; 2]]) -> [f64; 2] {
 impl Shape for PoreShape {
     fn kind(&self) -> Kind {
         Kind::Pore
+    }
+    fn symmetry(&self) -> Symmetry {
+        self.symmetry
     }
     fn period(&self) -> f64 {
         TAU

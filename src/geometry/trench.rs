@@ -1,6 +1,6 @@
 //! Trench substrates: periodic height profiles `h(x)`.
 
-use super::{Kind, Shape};
+use super::{Kind, Shape, Symmetry};
 use std::f64::consts::PI;
 
 /// Initial height of a trench-like cavity, periodic on `[0, period)`.
@@ -23,6 +23,13 @@ pub enum TrenchProfile {
 impl Shape for TrenchProfile {
     fn kind(&self) -> Kind {
         Kind::Trench
+    }
+    fn symmetry(&self) -> Symmetry {
+        match self {
+            TrenchProfile::Cosine { wavenumber, .. } => Symmetry::Order(*wavenumber as usize),
+            TrenchProfile::Flat { .. } => Symmetry::Any,
+            TrenchProfile::PiecewiseLinear { .. } => Symmetry::Order(1),
+        }
     }
     fn period(&self) -> f64 {
         match self {

@@ -6,16 +6,24 @@
 /// curves sampled smoothly. Sign convention of the paper: traversing in the direction of
 /// increasing `s`, a left turn (tissue concave, cells crowd) is negative.
 ///
-/// `shift` is added to the first neighbour's coordinates when wrapping from the last
-/// point to the first (a trench's period along x; zero for a closed pore).
-pub fn menger_curvature(x: &[f64], y: &[f64], shift: [f64; 2], out: &mut [f64]) {
+/// `wrap(p, ±1)` gives the neighbour one period on (or back) from point `p` when the
+/// polyline wraps from its last point to its first: a shift along x for a trench, the
+/// identity for a whole pore, a rotation for one sector of a symmetric pore.
+pub fn menger_curvature(
+    x: &[f64],
+    y: &[f64],
+    wrap: impl Fn([f64; 2], f64) -> [f64; 2],
+    out: &mut [f64],
+) {
     let n = x.len();
     debug_assert!(n >= 3 && y.len() == n && out.len() == n);
+    let before = wrap([x[n - 1], y[n - 1]], -1.0);
+    let after = wrap([x[0], y[0]], 1.0);
     let at = |i: isize| -> [f64; 2] {
         if i < 0 {
-            [x[n - 1] - shift[0], y[n - 1] - shift[1]]
+            before
         } else if i as usize >= n {
-            [x[0] + shift[0], y[0] + shift[1]]
+            after
         } else {
             [x[i as usize], y[i as usize]]
         }
@@ -50,7 +58,7 @@ mod tests {
             .map(|i| r * (TAU * i as f64 / n as f64).sin())
             .collect();
         let mut k = vec![0.0; n];
-        menger_curvature(&x, &y, [0.0, 0.0], &mut k);
+        menger_curvature(&x, &y, |p, _| p, &mut k);
         for v in k {
             assert!((v + 1.0 / r).abs() < 1e-13);
         }
@@ -60,10 +68,12 @@ mod tests {
     fn straight_line_is_flat_and_valley_is_concave() {
         let x = [0.0, 1.0, 2.0, 3.0];
         let mut k = [0.0; 4];
-        menger_curvature(&x, &[1.0, 1.5, 2.0, 2.5], [4.0, 2.0], &mut k);
+        let shift = |p: [f64; 2], t: f64| [p[0] + 4.0 * t, p[1] + 2.0 * t];
+        menger_curvature(&x, &[1.0, 1.5, 2.0, 2.5], shift, &mut k);
         assert!(k.iter().all(|v| v.abs() < 1e-15));
         // h = x^2-like valley around x = 1: concave for the tissue below it.
-        menger_curvature(&x, &[1.0, 0.0, 1.0, 4.0], [4.0, 0.0], &mut k);
+        let shift = |p: [f64; 2], t: f64| [p[0] + 4.0 * t, p[1]];
+        menger_curvature(&x, &[1.0, 0.0, 1.0, 4.0], shift, &mut k);
         assert!(k[1] < 0.0);
     }
 }

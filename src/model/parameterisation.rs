@@ -20,8 +20,9 @@ pub trait Parameterisation: Send + Sync + Copy + 'static {
     fn metric(&self, r: f64, sigma: f64) -> f64;
     /// Interface point `γ(s)`, relative to the parameterisation's origin.
     fn point(&self, s: f64, r: f64) -> [f64; 2];
-    /// Shift of `γ` over one period of `s` (a trench repeats along x; a pore closes).
-    fn period_shift(&self) -> [f64; 2];
+    /// The point `γ(s ± period)` from `γ(s) = p`, `turns` = ±1: a trench repeats shifted
+    /// along x; a pore (or one sector of a symmetric pore) repeats rotated about its centre.
+    fn wrap(&self, p: [f64; 2], turns: f64) -> [f64; 2];
 
     /// Hyperbolic flux `(f_sigma, f_eta)`.
     fn flux(&self, r: f64, sigma: f64, eta: f64, kf: f64) -> (f64, f64);

@@ -8,12 +8,21 @@
 use super::parameterisation::{ParabolicFlux, Parameterisation};
 use std::f64::consts::TAU;
 
+/// `period` is 2π for a whole pore, 2π/c for one of c sectors of a pore with c-fold
+/// rotational symmetry (the formulas are local in θ; only the wrap knows the period).
 #[derive(Clone, Copy, Debug)]
-pub struct Polar;
+pub struct Polar {
+    pub period: f64,
+}
+
+impl Polar {
+    /// A whole pore.
+    pub const WHOLE: Polar = Polar { period: TAU };
+}
 
 impl Parameterisation for Polar {
     fn period(&self) -> f64 {
-        TAU
+        self.period
     }
     fn growth_sign(&self) -> f64 {
         -1.0
@@ -25,8 +34,13 @@ impl Parameterisation for Polar {
     fn point(&self, s: f64, r: f64) -> [f64; 2] {
         [r * s.cos(), r * s.sin()]
     }
-    fn period_shift(&self) -> [f64; 2] {
-        [0.0, 0.0]
+    fn wrap(&self, p: [f64; 2], turns: f64) -> [f64; 2] {
+        if self.period == TAU {
+            // A whole turn is the identity; rotating by 2π would only add round-off.
+            return p;
+        }
+        let (sin, cos) = (turns * self.period).sin_cos();
+        [p[0] * cos - p[1] * sin, p[0] * sin + p[1] * cos]
     }
 
     /// `sigma_t + [kf eta/R]_θ = 0`, `eta_t + [kf sigma eta²/(R(R²+sigma²))]_θ + … = 0`.
@@ -102,11 +116,30 @@ impl Parameterisation for Polar {
 mod tests {
     use super::*;
 
+    /// Wrapping by a period is the point one period on: a rotation for a sector, the
+    /// identity (exactly) for a whole pore.
+    #[test]
+    fn wrap_is_the_point_one_period_on() {
+        let sector = Polar { period: TAU / 6.0 };
+        for (s, r) in [(0.1, 1.2), (0.9, 0.4)] {
+            for turns in [-1.0, 1.0] {
+                let w = sector.wrap(sector.point(s, r), turns);
+                let q = sector.point(s + turns * sector.period, r);
+                assert!((w[0] - q[0]).abs() < 1e-15 && (w[1] - q[1]).abs() < 1e-15);
+            }
+            let p = Polar::WHOLE.point(s, r);
+            assert_eq!(Polar::WHOLE.wrap(p, 1.0), p);
+        }
+    }
+
     /// The closed-form spectral radius is the largest |eigenvalue| of the flux Jacobian,
     /// checked against a finite-difference Jacobian.
     #[test]
     fn spectral_radius_matches_numerical_jacobian() {
-        for &(p, r, sigma, eta) in &[(Polar, 1.3, 0.4, 0.02), (Polar, 0.7, -2.0, 0.5)] {
+        for &(p, r, sigma, eta) in &[
+            (Polar::WHOLE, 1.3, 0.4, 0.02),
+            (Polar::WHOLE, 0.7, -2.0, 0.5),
+        ] {
             let h = 1e-7;
             let f = |s: f64, e: f64| p.flux(r, s, e, 1.0);
             let (a11, a21) = {

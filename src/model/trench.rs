@@ -21,8 +21,8 @@ impl Parameterisation for Cartesian {
     fn point(&self, s: f64, r: f64) -> [f64; 2] {
         [s, r]
     }
-    fn period_shift(&self) -> [f64; 2] {
-        [self.period, 0.0]
+    fn wrap(&self, p: [f64; 2], turns: f64) -> [f64; 2] {
+        [p[0] + turns * self.period, p[1]]
     }
 
     /// `sigma_t + [−kf eta]_x = 0`, `eta_t + [−kf sigma eta²/(1+sigma²)]_x + … = 0`.

@@ -106,7 +106,12 @@ impl<P: Parameterisation> Solver for Fd<P> {
             self.ws.x[i] = x;
             self.ws.y[i] = y;
         }
-        menger_curvature(&self.ws.x, &self.ws.y, p.period_shift(), &mut self.ws.kappa);
+        menger_curvature(
+            &self.ws.x,
+            &self.ws.y,
+            |q, t| p.wrap(q, t),
+            &mut self.ws.kappa,
+        );
 
         // First pass: rates from the state at t, and the stable step they allow.
         let sgn = p.growth_sign();

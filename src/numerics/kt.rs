@@ -347,7 +347,7 @@ fn rhs<P: Parameterisation>(
         for (((x, y), &s), &r) in ws.x.iter_mut().zip(ws.y.iter_mut()).zip(&ws.s).zip(r) {
             [*x, *y] = p.point(s, r);
         }
-        menger_curvature(&ws.x, &ws.y, p.period_shift(), &mut ws.kappa);
+        menger_curvature(&ws.x, &ws.y, |q, t| p.wrap(q, t), &mut ws.kappa);
         for (k, kappa) in ws.kf[2..n + 2].iter_mut().zip(&ws.kappa) {
             *k = phys.secretion_law.kf(phys.kf0, *kappa, flat);
         }

@@ -77,7 +77,7 @@ pub(super) fn measure(v: &InterfaceView, t: f64, layout: &Layout) -> (Snapshot, 
         })
         .unzip();
     let mut kappa = vec![0.0; x.len()];
-    menger_curvature(&x, &y, p.period_shift(), &mut kappa);
+    menger_curvature(&x, &y, |q, t| p.wrap(q, t), &mut kappa);
     let ds = layout.grid.ds;
     let n: f64 = v.eta.iter().sum::<f64>() * ds;
     let l: f64 =

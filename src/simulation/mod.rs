@@ -49,6 +49,8 @@ pub struct Numerics {
     pub closure_fraction: f64,
     /// Largest relative cell-number error before the run ends as `cells_not_conserved`.
     pub cell_error_limit: f64,
+    /// Solve one sector of a symmetric scene and repeat it (see [`symmetry_copies`]).
+    pub symmetry: bool,
 }
 
 impl Numerics {
@@ -62,6 +64,7 @@ impl Numerics {
             max_steps: DEFAULT_MAX_STEPS,
             closure_fraction: DEFAULT_CLOSURE_FRACTION,
             cell_error_limit: DEFAULT_CELL_ERROR_LIMIT,
+            symmetry: false,
         }
     }
 }
@@ -190,10 +193,10 @@ impl Param {
             Param::Polar(p) => p.area_density(r0, r),
         }
     }
-    fn period_shift(self) -> [f64; 2] {
+    fn wrap(self, q: [f64; 2], turns: f64) -> [f64; 2] {
         match self {
-            Param::Cartesian(p) => p.period_shift(),
-            Param::Polar(p) => p.period_shift(),
+            Param::Cartesian(p) => p.wrap(q, turns),
+            Param::Polar(p) => p.wrap(q, turns),
         }
     }
 }
@@ -205,6 +208,8 @@ pub(crate) struct Layout {
     r0: Vec<f64>,
     param: Param,
     centre: [f64; 2],
+    /// Sectors the solver's state is repeated into (1: the solver holds it all).
+    copies: usize,
 }
 
 impl Layout {
@@ -213,26 +218,61 @@ impl Layout {
     }
 }
 
-/// Build the scheme a spec asks for, on its sampled initial shape.
+/// Smallest sector a symmetric scene is reduced to: the stencils reach two cells each way.
+pub const MIN_SECTOR_CELLS: usize = 8;
+
+/// How many copies of one sector make up the run's interface: 1 unless the manifest
+/// asks for `symmetry: true` and the shape repeats itself (a circle, a regular n-gon, a
+/// cross, a cosine of wavenumber k, a flat trench). The initial density is uniform, so the
+/// whole state keeps the shape's symmetry and one sector with periodic ends is exact.
+pub fn symmetry_copies(spec: &RunSpec) -> usize {
+    if !spec.numerics.symmetry {
+        return 1;
+    }
+    spec.substrate
+        .shape()
+        .symmetry()
+        .copies(spec.numerics.cells, MIN_SECTOR_CELLS)
+}
+
+/// Build the scheme a spec asks for, on its sampled initial shape: on one sector of
+/// `symmetry_copies` when the scene is reduced, while the layout (for the recorded
+/// outputs) always describes the whole interface.
 fn build(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
     let shape = spec.substrate.shape();
-    let grid = Grid::new(spec.numerics.cells, shape.period());
+    let copies = symmetry_copies(spec);
+    let full = Grid::new(spec.numerics.cells, shape.period());
+    let grid = Grid::new(spec.numerics.cells / copies, shape.period() / copies as f64);
     let init = sample(shape, &grid);
     let (solver, param) = match &spec.substrate {
         Substrate::Trench(_) => {
             let p = Cartesian {
-                period: shape.period(),
+                period: grid.period,
             };
-            (make(p, spec, &grid, &init), Param::Cartesian(p))
+            let whole = Cartesian {
+                period: full.period,
+            };
+            (make(p, spec, &grid, &init), Param::Cartesian(whole))
         }
-        Substrate::Pore(_) => (make(Polar, spec, &grid, &init), Param::Polar(Polar)),
+        Substrate::Pore(_) => {
+            let p = Polar {
+                period: grid.period,
+            };
+            (make(p, spec, &grid, &init), Param::Polar(Polar::WHOLE))
+        }
+    };
+    let r0 = if copies == 1 {
+        init.r
+    } else {
+        sample(shape, &full).r
     };
     let layout = Layout {
-        s: grid.centres(),
-        grid,
-        r0: init.r,
+        s: full.centres(),
+        grid: full,
+        r0,
         param,
         centre: shape.centre(),
+        copies,
     };
     (solver, layout)
 }
@@ -278,7 +318,21 @@ pub fn run_cancellable(
         },
     };
     let decay_rate = spec.physics.depletion_rate;
-    let record = |solver: &dyn Solver, t: f64| diagnostics::measure(&solver.view(t), t, &layout);
+    let record = |solver: &dyn Solver, t: f64| {
+        let v = solver.view(t);
+        if layout.copies == 1 {
+            diagnostics::measure(&v, t, &layout)
+        } else {
+            let tile = |x: &Vec<f64>| x.repeat(layout.copies);
+            let whole = crate::numerics::InterfaceView {
+                r: tile(&v.r),
+                r_s: tile(&v.r_s),
+                eta: tile(&v.eta),
+                rho: tile(&v.rho),
+            };
+            diagnostics::measure(&whole, t, &layout)
+        }
+    };
     let mut snapshots = Vec::new();
     let mut series = Series::default();
     // N0 is the discrete initial cell number, so the error measures the scheme alone.
@@ -331,7 +385,8 @@ pub fn run_cancellable(
             }
             let h = solver.health(t_new);
             let expect = outcome::Expect {
-                eta_sum: n0 * (-decay_rate * t_new).exp() / layout.grid.ds,
+                // The solver's sums run over one sector.
+                eta_sum: n0 * (-decay_rate * t_new).exp() / layout.grid.ds / layout.copies as f64,
                 polar: layout.polar(),
                 closure_radius: r_mean0 * spec.numerics.closure_fraction,
                 slope0,
@@ -424,6 +479,6 @@ pub fn estimate(spec: &RunSpec) -> Estimate {
     Estimate {
         dt0,
         steps,
-        cell_updates: steps * stages * spec.numerics.cells as f64,
+        cell_updates: steps * stages * (spec.numerics.cells / symmetry_copies(spec)) as f64,
     }
 }

@@ -90,6 +90,10 @@ impl StoredRun {
             ("max_steps".into(), Attr::Int(nu.max_steps as i64)),
             ("closure_fraction".into(), Attr::Num(nu.closure_fraction)),
             ("cell_error_limit".into(), Attr::Num(nu.cell_error_limit)),
+            (
+                "symmetry_copies".into(),
+                Attr::Int(crate::simulation::symmetry_copies(spec) as i64),
+            ),
             ("end_time".into(), Attr::Num(spec.time.end)),
             ("outcome".into(), Attr::Text(rec.outcome.name().into())),
             ("outcome_time".into(), Attr::Num(rec.outcome_time)),

@@ -1,0 +1,168 @@
+//! Symmetry reductions (`numerics.symmetry: true`): a scene that repeats itself is
+//! solved on one sector with periodic ends and repeated; the output is the whole
+//! interface, the same datasets, and agrees with the full solve to round-off.
+mod common;
+use common::*;
+use tissuegrowth::geometry::{PoreShape, Substrate};
+use tissuegrowth::numerics::Integrator;
+use tissuegrowth::simulation::{run, symmetry_copies, RunRecord, RunSpec, Scheme};
+
+fn reduced(mut s: RunSpec) -> RunSpec {
+    s.numerics.symmetry = true;
+    s
+}
+
+/// Largest difference between two records over every output and field, relative to
+/// the field's own scale.
+fn compare(name: &str, full: &RunRecord, red: &RunRecord) {
+    assert_eq!(full.outcome, red.outcome, "{name}");
+    assert!(
+        (full.outcome_time - red.outcome_time).abs() <= 1e-9 * full.outcome_time.max(1.0),
+        "{name}: outcome at {} vs {}",
+        full.outcome_time,
+        red.outcome_time
+    );
+    assert_eq!(full.snapshots.len(), red.snapshots.len(), "{name}");
+    assert_eq!(full.status.steps, red.status.steps, "{name}: same steps");
+    let mut worst = 0.0f64;
+    for (a, b) in full.snapshots.iter().zip(&red.snapshots) {
+        for (u, v) in [
+            (&a.x, &b.x),
+            (&a.y, &b.y),
+            (&a.r, &b.r),
+            (&a.rho, &b.rho),
+            (&a.eta, &b.eta),
+        ] {
+            assert_eq!(u.len(), v.len(), "{name}: whole interface");
+            let scale = u.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
+            for (p, q) in u.iter().zip(v) {
+                worst = worst.max((p - q).abs() / scale);
+            }
+        }
+    }
+    for (u, v) in [
+        (&full.series.n, &red.series.n),
+        (&full.series.length, &red.series.length),
+        (&full.series.tissue_area, &red.series.tissue_area),
+    ] {
+        let scale = u.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
+        for (p, q) in u.iter().zip(v) {
+            worst = worst.max((p - q).abs() / scale);
+        }
+    }
+    println!(
+        "{name:32} {:>12} steps {:>6}  largest relative difference {worst:.1e}  ({:.3} s → {:.3} s)",
+        red.outcome.name(),
+        red.status.steps,
+        full.wall_seconds,
+        red.wall_seconds
+    );
+    assert!(
+        worst < 1e-9,
+        "{name}: reduced and full differ by {worst:.2e}"
+    );
+}
+
+#[test]
+fn reduced_solves_agree_with_full_solves_in_the_paper_scenes() {
+    let cases: Vec<(&str, RunSpec, usize)> = vec![
+        (
+            "cosine k=3 D=0.0075 (kt)",
+            spec(cosine(), physics(0.0075, 0.0), Scheme::Kt, 384, 25.0, 5.0),
+            3,
+        ),
+        (
+            "cosine k=3 D=0.0075 (fd)",
+            spec(cosine(), physics(0.0075, 0.0), Scheme::Fd, 384, 10.0, 5.0),
+            3,
+        ),
+        (
+            "square D=0.005 (kt)",
+            spec(polygon9(4), physics(0.005, 0.0), Scheme::Kt, 256, 13.0, 6.5),
+            4,
+        ),
+        (
+            "hexagon D=1e-4 (imex)",
+            with_integrator(
+                spec(polygon9(6), physics(1e-4, 0.0), Scheme::Kt, 384, 26.0, 2.6),
+                Integrator::ImexSsp2,
+            ),
+            6,
+        ),
+        (
+            "triangle D=0.005, closes (kt)",
+            spec(polygon9(3), physics(0.005, 0.0), Scheme::Kt, 192, 30.0, 2.6),
+            3,
+        ),
+        (
+            "circle A=0.1 D=0.01 (kt)",
+            spec(circle(1.0), physics(0.01, 0.1), Scheme::Kt, 256, 20.0, 5.0),
+            32,
+        ),
+        (
+            "cross, concave-only (imex)",
+            with_integrator(
+                spec(
+                    Substrate::Pore(PoreShape::cross(0.75, 0.5).unwrap()),
+                    concave_only(physics(1e-4, 0.1)),
+                    Scheme::Kt,
+                    256,
+                    21.0,
+                    7.0,
+                ),
+                Integrator::ImexSsp2,
+            ),
+            4,
+        ),
+    ];
+    for (name, s, copies) in cases {
+        assert_eq!(symmetry_copies(&s), 1, "{name}: off unless asked");
+        let r = reduced(s.clone());
+        assert_eq!(symmetry_copies(&r), copies, "{name}");
+        compare(name, &run(&s), &run(&r));
+    }
+}
+
+#[test]
+fn scenes_without_the_symmetry_or_an_indivisible_grid_are_solved_whole() {
+    let semicircle = Substrate::Pore(PoreShape::semicircle(0.75));
+    let s = reduced(spec(
+        semicircle,
+        physics(1e-4, 0.1),
+        Scheme::Kt,
+        256,
+        1.0,
+        1.0,
+    ));
+    assert_eq!(symmetry_copies(&s), 1);
+    // 100 cells do not split into 3 periods of the cosine.
+    let s = reduced(spec(
+        cosine(),
+        physics(1e-3, 0.0),
+        Scheme::Kt,
+        100,
+        1.0,
+        1.0,
+    ));
+    assert_eq!(symmetry_copies(&s), 1);
+    // A square on 100 cells: 4 sectors of 25 cells.
+    let s = reduced(spec(
+        polygon9(4),
+        physics(1e-3, 0.0),
+        Scheme::Kt,
+        100,
+        1.0,
+        1.0,
+    ));
+    assert_eq!(symmetry_copies(&s), 4);
+    // A circle is any number of sectors of at least 8 cells.
+    let s = reduced(spec(
+        circle(1.0),
+        physics(1e-3, 0.0),
+        Scheme::Kt,
+        100,
+        1.0,
+        1.0,
+    ));
+    assert_eq!(symmetry_copies(&s), 10);
+}
