@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.colors import ListedColormap
 
-from tgplot import RESULTS, run, save, summary
+from tgplot import RESULTS, run_table, save
 
 OUTCOMES = ["completed", "oscillating", "negative_density", "unstable", "non_finite",
             "cells_not_conserved", "step_limit", "pore_closed"]
@@ -25,17 +25,13 @@ METHODS = ["fd", "kt/euler", "kt/ssp-rk2", "kt/ssp-rk3", "kt/imex-ssp2"]
 
 
 def table(name):
-    rows = []
-    for rid in summary(name).run.values:
-        ds = run(name, rid)
-        a = ds.attrs
-        rows.append({
-            "method": "fd" if a["scheme"] == "fd" else f"kt/{a['integrator']}", "cells": int(a["cells"]),
-            "D": float(a["diffusivity"]), "safety": float(a["safety"]), "outcome": str(a["outcome"]),
-            "shape": str(a["shape"]), "flicker": float(a["secretion_flicker_max"]),
-            "area": float(ds.tissue_area[-1]), "t_end": float(ds.time[-1]),
-        })
-    return pd.DataFrame(rows)
+    t = run_table(name, last=["tissue_area"])
+    return pd.DataFrame({
+        "method": np.where(t.scheme == "fd", "fd", "kt/" + t.integrator.astype(str)),
+        "cells": t.cells.astype(int), "D": t.diffusivity, "safety": t.safety,
+        "outcome": t.outcome.astype(str), "shape": t["shape"].astype(str),
+        "flicker": t.secretion_flicker_max, "area": t.tissue_area,
+    })
 
 
 def trench_map(df, md):

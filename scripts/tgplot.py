@@ -19,6 +19,22 @@ def summary(name):
     return xr.open_dataset(RESULTS / f"{name}.h5", engine="h5netcdf").set_index(run="id")
 
 
+def run_table(name, last=()):
+    """Every run's attributes of results/<name>.h5 as a pandas table (one row per run), with
+    the last value of each variable in `last` as an extra column. Read with h5py: opening
+    hundreds of groups through xarray costs ~0.3 s each, this a few ms."""
+    import h5py
+    import pandas as pd
+
+    rows = []
+    with h5py.File(RESULTS / f"{name}.h5", "r") as f:
+        for rid, g in f["runs"].items():
+            row = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in g.attrs.items()}
+            row.update({v: g[v][-1] for v in last})
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def run(name, run_id):
     return xr.open_dataset(RESULTS / f"{name}.h5", group=f"runs/{run_id}", engine="h5netcdf")
 

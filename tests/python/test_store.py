@@ -140,3 +140,26 @@ def test_layout_1_files_are_still_read_and_unknown_newer_layouts_refused(sweep_f
     proc = tool("check", newer, check=False)
     assert proc.returncode == 2
     assert "written with layout version 3, this tool reads 1 to 2" in proc.stderr
+
+
+def test_a_reduced_run_stores_the_whole_interface(tool, tmp_path):
+    """`numerics.symmetry: true` solves one sector, but the file holds the same datasets
+    over the whole interface as the full solve, agreeing to round-off."""
+    text = ("geometry: {shape: hexagon, perimeter: 9}\nphysics: {diffusivity: 0.005}\n"
+            "numerics: {scheme: kt, cells: 192, symmetry: %s}\ntime: {end: 5, output_interval: 1}\n")
+    for flag in ["false", "true"]:
+        (tmp_path / f"{flag}.yaml").write_text(text % flag)
+        tool("run", f"{flag}.yaml", "-o", f"{flag}.h5", "-q")
+    runs = {}
+    for flag in ["false", "true"]:
+        with h5py.File(tmp_path / f"{flag}.h5", "r") as f:
+            (rid,) = list(f["runs"])
+            g = f["runs"][rid]
+            runs[flag] = {k: g[k][()] for k in list(FIELDS) + list(SERIES)}
+            runs[flag]["copies"] = g.attrs["symmetry_copies"]
+    assert runs["false"]["copies"] == 1 and runs["true"]["copies"] == 6
+    for k in list(FIELDS) + list(SERIES):
+        assert runs["true"][k].shape == runs["false"][k].shape, k
+        # κ on the straight sides is round-off (±1e-13 /mm) in both.
+        atol = 1e-10 if k == "kappa" else 1e-13
+        np.testing.assert_allclose(runs["true"][k], runs["false"][k], rtol=1e-10, atol=atol, err_msg=k)
