@@ -504,15 +504,19 @@ fn plan(m: &Manifest) -> String {
                 )
             })
             .collect();
-        let scheme = format!(
-            "{}/{}",
-            r.spec.numerics.scheme.name(),
-            if r.spec.numerics.scheme == tissuegrowth::simulation::Scheme::Kt {
-                r.spec.numerics.integrator.name()
-            } else {
-                ""
-            }
-        );
+        let scheme = match r.spec.numerics.tolerance {
+            // The cost shown is the ladder's first grid: a lower bound.
+            Some(t) => format!("auto {t:.0e}"),
+            None => format!(
+                "{}/{}",
+                r.spec.numerics.scheme.name(),
+                if r.spec.numerics.scheme == tissuegrowth::simulation::Scheme::Kt {
+                    r.spec.numerics.integrator.name()
+                } else {
+                    ""
+                }
+            ),
+        };
         s += &format!(
             "{i:>5}  {:13}  {:9}  {:>6}  {:>11.3e}  {:>9.2}  {}\n",
             r.id,
@@ -539,6 +543,14 @@ fn run_summary(r: &StoredRun) -> String {
     };
     s += &format!("run          {}\n", r.id);
     s += &format!("scheme       {scheme}, {} cells\n", num("cells"));
+    if let Some(choice) = a("auto_choice").and_then(|v| v.as_text()) {
+        s += &format!(
+            "auto         {choice}: estimated error {:.2e} mm for tolerance {:.1e} ({})\n",
+            num("auto_error_estimate"),
+            num("auto_tolerance"),
+            if num("auto_met") == 1.0 { "met" } else { "NOT met" }
+        );
+    }
     s += &format!("outcome      {}", txt("outcome"));
     if txt("outcome") != "completed" {
         s += &format!(

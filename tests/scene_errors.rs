@@ -111,7 +111,7 @@ fn unknown_shape_scheme_law_and_key() {
         &with("scheme: kt", "scheme: weno"),
         "numerics.scheme",
         8,
-        &["weno", "kt or fd"],
+        &["weno", "kt, fd or auto"],
     );
     check(
         &with(

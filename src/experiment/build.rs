@@ -54,6 +54,7 @@ pub const NUMERICS_KEYS: &[&str] = &[
     "closure_fraction",
     "cell_error_limit",
     "symmetry",
+    "tolerance",
 ];
 pub const TIME_KEYS: &[&str] = &["end", "output_interval", "output_times"];
 /// Keys whose value is itself a list, so a list there is not a sweep axis.
@@ -353,25 +354,49 @@ fn physics(p: &Params, src: Source) -> Result<Physics, SceneError> {
 }
 
 fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
-    let scheme = match required(
+    let name = required(
         p,
         src,
         "numerics.scheme",
         p.text(src, "numerics.scheme")?,
         "",
-    )?
-    .as_str()
-    {
-        "kt" => Scheme::Kt,
+    )?;
+    let scheme = match name.as_str() {
+        "kt" | "auto" => Scheme::Kt,
         "fd" => Scheme::Fd,
         other => {
             return Err(p.fail(
                 src,
                 "numerics.scheme",
-                format!("unknown scheme \"{other}\"; expected kt or fd"),
+                format!("unknown scheme \"{other}\"; expected kt, fd or auto"),
             ))
         }
     };
+    let tolerance = p.positive(src, "numerics.tolerance")?;
+    if name == "auto" {
+        // The tool picks the method, grid and step; asking for them as well is a mistake.
+        for key in ["integrator", "cells", "dt", "safety", "symmetry"] {
+            let key = format!("numerics.{key}");
+            if p.has(&key) {
+                return Err(p.fail(src, &key, "is chosen by `scheme: auto`; give `tolerance` only (and `max_steps`, `closure_fraction`, `cell_error_limit` if needed)".into()));
+            }
+        }
+        let Some(tolerance) = tolerance else {
+            return Err(p.fail(src, "numerics.tolerance", "`scheme: auto` needs `tolerance`: the interface-position error to meet, in mm (mean over the interface of |r − r_exact| at every output)".into()));
+        };
+        let mut n = Numerics::auto(tolerance);
+        n.max_steps = p.count(src, "numerics.max_steps")?.unwrap_or(n.max_steps);
+        n.closure_fraction = p
+            .positive(src, "numerics.closure_fraction")?
+            .unwrap_or(n.closure_fraction);
+        n.cell_error_limit = p
+            .positive(src, "numerics.cell_error_limit")?
+            .unwrap_or(n.cell_error_limit);
+        return Ok(n);
+    }
+    if tolerance.is_some() {
+        return Err(p.fail(src, "numerics.tolerance", format!("applies to `scheme: auto` only; scheme `{name}` runs the grid and step it is given")));
+    }
     let integrator = match (scheme, p.text(src, "numerics.integrator")?.as_deref()) {
         (_, None) => Integrator::SspRk3,
         (Scheme::Fd, Some(_)) => {
@@ -443,6 +468,7 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
         closure_fraction,
         cell_error_limit,
         symmetry: p.boolean(src, "numerics.symmetry")?.unwrap_or(false),
+        tolerance: None,
     })
 }
 

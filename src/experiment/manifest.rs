@@ -530,7 +530,18 @@ fn describe(p: &Params, spec: &RunSpec) -> Vec<(String, String)> {
             "physics.secretion_law".into(),
             ph.secretion_law.name().into(),
         ),
-        ("numerics.scheme".into(), nu.scheme.name().into()),
+        (
+            "numerics.scheme".into(),
+            if nu.tolerance.is_some() {
+                "auto".into()
+            } else {
+                nu.scheme.name().into()
+            },
+        ),
+        (
+            "numerics.tolerance".into(),
+            nu.tolerance.map_or("none".into(), num),
+        ),
         (
             "numerics.integrator".into(),
             if nu.scheme == crate::simulation::Scheme::Kt {

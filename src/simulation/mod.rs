@@ -1,6 +1,7 @@
 //! One run: build the scheme for a spec, step it to the output times, record
 //! diagnostics, and stop at the first event with a named outcome.
 
+pub mod auto;
 mod diagnostics;
 mod outcome;
 
@@ -51,6 +52,9 @@ pub struct Numerics {
     pub cell_error_limit: f64,
     /// Solve one sector of a symmetric scene and repeat it (see [`symmetry_copies`]).
     pub symmetry: bool,
+    /// `scheme: auto`: the interface-position error to meet (mm); the other fields are
+    /// then the starting point of [`auto::run_auto`]'s search.
+    pub tolerance: Option<f64>,
 }
 
 impl Numerics {
@@ -65,7 +69,17 @@ impl Numerics {
             closure_fraction: DEFAULT_CLOSURE_FRACTION,
             cell_error_limit: DEFAULT_CELL_ERROR_LIMIT,
             symmetry: false,
+            tolerance: None,
         }
+    }
+
+    /// `scheme: auto` with `tolerance` (mm), from the start of its grid ladder.
+    pub fn auto(tolerance: f64) -> Self {
+        let mut n = Numerics::new(Scheme::Kt, auto::START_CELLS);
+        n.integrator = Integrator::ImexSsp2;
+        n.symmetry = true;
+        n.tolerance = Some(tolerance);
+        n
     }
 }
 
@@ -155,6 +169,12 @@ pub struct RunRecord {
     pub status: SolverStatus,
     pub wall_seconds: f64,
     pub n0: f64,
+    /// The numerics this record was computed with (for `auto`: what it picked).
+    pub numerics: Numerics,
+    /// Cells of the solved sector (`numerics.cells` unless reduced by symmetry).
+    pub sector_cells: usize,
+    /// What `scheme: auto` picked and why.
+    pub auto: Option<auto::AutoInfo>,
 }
 
 impl RunRecord {
@@ -309,6 +329,9 @@ pub fn run_cancellable(
     spec: &RunSpec,
     cancel: &std::sync::atomic::AtomicBool,
 ) -> Option<RunRecord> {
+    if spec.numerics.tolerance.is_some() {
+        return auto::run_auto(spec, cancel);
+    }
     let start = Instant::now();
     let (mut solver, layout) = build(spec);
     let policy = match spec.numerics.dt {
@@ -430,6 +453,9 @@ pub fn run_cancellable(
         status,
         wall_seconds: start.elapsed().as_secs_f64(),
         n0,
+        numerics: spec.numerics.clone(),
+        sector_cells: spec.numerics.cells / layout.copies,
+        auto: None,
     })
 }
 

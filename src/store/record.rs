@@ -63,7 +63,8 @@ impl StoredRun {
             }
         }
         let ph = &spec.physics;
-        let nu = &spec.numerics;
+        // What the run was computed with: for `scheme: auto`, what it picked.
+        let nu = &rec.numerics;
         let st = &rec.status;
         attrs.extend([
             ("id".into(), Attr::Text(planned.id.clone())),
@@ -92,7 +93,7 @@ impl StoredRun {
             ("cell_error_limit".into(), Attr::Num(nu.cell_error_limit)),
             (
                 "symmetry_copies".into(),
-                Attr::Int(crate::simulation::symmetry_copies(spec) as i64),
+                Attr::Int((nu.cells / rec.sector_cells.max(1)) as i64),
             ),
             ("end_time".into(), Attr::Num(spec.time.end)),
             ("outcome".into(), Attr::Text(rec.outcome.name().into())),
@@ -118,6 +119,16 @@ impl StoredRun {
             ("n0".into(), Attr::Num(rec.n0)),
             ("max_cell_error".into(), Attr::Num(rec.max_cell_error())),
         ]);
+        if let Some(a) = &rec.auto {
+            attrs.extend([
+                ("auto_tolerance".into(), Attr::Num(a.tolerance)),
+                ("auto_choice".into(), Attr::Text(a.choice.clone())),
+                ("auto_reason".into(), Attr::Text(a.reason.clone())),
+                ("auto_error_estimate".into(), Attr::Num(a.error_estimate)),
+                ("auto_met".into(), Attr::Int(i64::from(a.met))),
+                ("auto_ladder".into(), Attr::Text(a.ladder.clone())),
+            ]);
+        }
         let grid = crate::geometry::Grid::new(nu.cells, spec.substrate.shape().period());
         let flat = |f: &dyn Fn(&crate::simulation::Snapshot) -> &Vec<f64>| {
             rec.snapshots

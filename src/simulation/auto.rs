@@ -1,0 +1,180 @@
+//! `scheme: auto`: the cheapest method and grid that meet an error tolerance.
+//!
+//! What the work-precision charts and stability maps of `experiments/accuracy/` and
+//! `experiments/stability/` show, and this module therefore does:
+//! * on the paper's scenes the spatial error dominates, every `kt` integrator reaches the
+//!   same error per grid, and IMEX-SSP2 gets there in the least time (its step is bound
+//!   by the hyperbolic limit alone) — so IMEX-SSP2 first;
+//! * IMEX-SSP2 oscillates on coarse grids at high D (32 cells), never from 128 cells at
+//!   the default step — so the ladder starts at 128 cells; under the concave-only law
+//!   the step is halved (safety 0.4), where the flicker on straight sides otherwise grows
+//!   into an oscillation;
+//! * the symmetric scenes are solved on one sector (`symmetry`);
+//! * should a solve fail anyway, the same grid is solved with SSP-RK3.
+//!
+//! The grid doubles until the error estimated from the last two solves is within the
+//! tolerance (with a factor 2 to spare, [`ACCEPT`]): `|r_N − r_2N|` (mean over the coarse cells, largest over the outputs)
+//! divided by `2^p − 1`, `p` the order observed over the last three solves (clamped to
+//! [1, 3]; 1, the lowest the charts show for `kt`, until three solves exist).
+
+use super::{is_failure, run_cancellable, RunRecord, RunSpec};
+use crate::model::SecretionLaw;
+use crate::numerics::Integrator;
+use std::sync::atomic::AtomicBool;
+
+/// First grid of the ladder.
+pub const START_CELLS: usize = 128;
+/// Last grid of the ladder: past it the run is returned with `auto_met = false`.
+pub const MAX_CELLS: usize = 16384;
+const SAFETY: f64 = 0.8;
+/// A grid is accepted when the estimate is within this fraction of the tolerance: the
+/// observed order wanders between grids (1.1 to 1.5 on the trench), so the estimate
+/// itself can be low by tens of percent.
+pub const ACCEPT: f64 = 0.5;
+const CONCAVE_ONLY_SAFETY: f64 = 0.4;
+
+/// What `auto` picked and why, stored with the run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AutoInfo {
+    pub tolerance: f64,
+    /// `kt/imex-ssp2, 512 cells (3 sectors of 171), safety 0.8`.
+    pub choice: String,
+    pub reason: String,
+    /// Estimated interface-position error of the returned solve (mm).
+    pub error_estimate: f64,
+    pub met: bool,
+    /// Every solve of the ladder: `cells:integrator:outcome:seconds:difference`.
+    pub ladder: String,
+    /// Wall time of every solve together (the run's `wall_seconds` is this).
+    pub total_seconds: f64,
+}
+
+/// The interface-position difference between a solve and one on twice the cells: at
+/// every output both reached, the mean over the coarse cells of |r_N − r_2N|, r_2N
+/// averaged over the two fine cells of each coarse cell; the largest over the outputs.
+pub fn difference(coarse: &RunRecord, fine: &RunRecord) -> f64 {
+    let mut worst: f64 = 0.0;
+    for (a, b) in coarse.snapshots.iter().zip(&fine.snapshots) {
+        if (a.t - b.t).abs() > 1e-9 * a.t.abs().max(1.0) || b.r.len() != 2 * a.r.len() {
+            continue;
+        }
+        let mean =
+            a.r.iter()
+                .enumerate()
+                .map(|(i, r)| (r - 0.5 * (b.r[2 * i] + b.r[2 * i + 1])).abs())
+                .sum::<f64>()
+                / a.r.len() as f64;
+        worst = worst.max(mean);
+    }
+    worst
+}
+
+/// Run `spec` (whose `numerics.tolerance` is set) by the ladder above; `None` if
+/// cancelled.
+pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
+    let tolerance = spec.numerics.tolerance.expect("an auto spec");
+    let mut s = spec.clone();
+    s.numerics.tolerance = None;
+    s.numerics.symmetry = true;
+    s.numerics.integrator = Integrator::ImexSsp2;
+    let concave = spec.physics.secretion_law == SecretionLaw::ConcaveOnly;
+    s.numerics.safety = if concave { CONCAVE_ONLY_SAFETY } else { SAFETY };
+    let mut reason = String::from(
+        "kt/imex-ssp2: cheapest per error on the paper's scenes (work-precision charts)",
+    );
+    if concave {
+        reason +=
+            "; safety 0.4 under the concave-only law (flicker grows into an oscillation at 0.8)";
+    }
+    // Start on a multiple of the shape's order, so that every grid of the ladder splits
+    // into sectors (a cosine of wavenumber 3: 129, 258, 516, … cells).
+    let start = spec.numerics.cells.max(super::MIN_SECTOR_CELLS);
+    let mut cells = match spec.substrate.shape().symmetry() {
+        crate::geometry::Symmetry::Order(n) if n > 1 => start.div_ceil(n) * n,
+        _ => start,
+    };
+    let first = cells;
+    let mut ladder: Vec<String> = Vec::new();
+    let mut total = 0.0;
+    let mut prev: Option<RunRecord> = None;
+    let mut prev_diff: Option<f64> = None;
+    loop {
+        s.numerics.cells = cells;
+        let mut rec = run_cancellable(&s, cancel)?;
+        total += rec.wall_seconds;
+        let entry = |rec: &RunRecord, diff: f64| {
+            format!(
+                "{cells}:{}:{}:{:.3}:{diff:.3e}",
+                rec.numerics.integrator.name(),
+                rec.outcome.name(),
+                rec.wall_seconds
+            )
+        };
+        if is_failure(rec.outcome.name()) && s.numerics.integrator == Integrator::ImexSsp2 {
+            ladder.push(entry(&rec, f64::NAN));
+            reason += &format!(
+                "; imex-ssp2 ended `{}` at {cells} cells, so ssp-rk3 from there",
+                rec.outcome.name()
+            );
+            s.numerics.integrator = Integrator::SspRk3;
+            prev = None;
+            prev_diff = None;
+            continue;
+        }
+        let Some(coarse) = prev.take() else {
+            ladder.push(entry(&rec, f64::NAN));
+            if is_failure(rec.outcome.name()) {
+                return Some(finish(rec, tolerance, f64::NAN, &reason, ladder, total));
+            }
+            prev = Some(rec);
+            cells *= 2;
+            continue;
+        };
+        let diff = difference(&coarse, &rec);
+        ladder.push(entry(&rec, diff));
+        let order = prev_diff
+            .filter(|d| *d > 0.0 && diff > 0.0)
+            .map_or(1.0, |d| (d / diff).log2().clamp(1.0, 3.0));
+        let estimate = diff / (2f64.powf(order) - 1.0);
+        if estimate <= ACCEPT * tolerance || 2 * cells > MAX_CELLS || is_failure(rec.outcome.name())
+        {
+            rec.wall_seconds = total;
+            let why = format!(
+                "{reason}; grid doubled from {first} cells until |r_N - r_2N| / (2^p - 1) <= tolerance / 2, p = {order:.2}"
+            );
+            return Some(finish(rec, tolerance, estimate, &why, ladder, total));
+        }
+        prev_diff = Some(diff);
+        prev = Some(rec);
+        cells *= 2;
+    }
+}
+
+fn finish(
+    mut rec: RunRecord,
+    tolerance: f64,
+    estimate: f64,
+    reason: &str,
+    ladder: Vec<String>,
+    total: f64,
+) -> RunRecord {
+    let n = &rec.numerics;
+    let copies = n.cells / rec.sector_cells.max(1);
+    rec.wall_seconds = total;
+    rec.auto = Some(AutoInfo {
+        tolerance,
+        choice: format!(
+            "kt/{}, {} cells ({copies} sectors of {}), safety {}",
+            n.integrator.name(),
+            n.cells,
+            rec.sector_cells,
+            n.safety
+        ),
+        reason: reason.to_string(),
+        error_estimate: estimate,
+        met: estimate <= tolerance,
+        ladder: ladder.join(" "),
+        total_seconds: total,
+    });
+    rec
+}

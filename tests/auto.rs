@@ -1,0 +1,145 @@
+//! `scheme: auto` meets its tolerance: the true interface-position error of what it
+//! returns, against the closed form or a much finer reference, is within the tolerance.
+mod common;
+use common::*;
+use tissuegrowth::experiment::parse_manifest;
+use tissuegrowth::numerics::Integrator;
+use tissuegrowth::simulation::{run, Numerics, RunRecord, RunSpec, Scheme};
+
+/// Mean over the cells of |r − r_ref| at each output, the largest over the outputs; the
+/// reference interpolated (periodic, linear) to the run's cell centres.
+fn true_error(rec: &RunRecord, reference: &dyn Fn(usize, f64) -> f64) -> f64 {
+    let mut worst: f64 = 0.0;
+    for (k, snap) in rec.snapshots.iter().enumerate() {
+        let n = snap.r.len();
+        let mean = snap
+            .r
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (r - reference(k, (i as f64 + 0.5) / n as f64)).abs())
+            .sum::<f64>()
+            / n as f64;
+        worst = worst.max(mean);
+    }
+    worst
+}
+
+fn interpolate(values: &[f64], u: f64) -> f64 {
+    // `values` at cell centres (j + ½)/m of [0, 1), periodic.
+    let m = values.len();
+    let x = (u * m as f64 - 0.5).rem_euclid(m as f64);
+    let j = x.floor() as usize % m;
+    let w = x - x.floor();
+    values[j] + w * (values[(j + 1) % m] - values[j])
+}
+
+fn auto(mut s: RunSpec, tolerance: f64) -> RunSpec {
+    s.numerics = Numerics::auto(tolerance);
+    s
+}
+
+#[test]
+fn auto_meets_its_tolerance_in_three_scenes() {
+    // The circle against its closed form.
+    for tolerance in [1e-3, 1e-4] {
+        let (r0, a, t_end) = (1.0, 0.1, 20.0);
+        let s = auto(
+            spec(circle(r0), physics(0.01, a), Scheme::Kt, 8, t_end, 5.0),
+            tolerance,
+        );
+        let rec = run(&s);
+        let times: Vec<f64> = rec.snapshots.iter().map(|s| s.t).collect();
+        let exact = |k: usize, _u: f64| {
+            let t = times[k];
+            r0 * (1.0 - 2.0 * 0.016 / r0 * (1.0 - (-a * t).exp()) / a).sqrt()
+        };
+        let info = rec.auto.clone().expect("auto info");
+        let err = true_error(&rec, &exact);
+        println!(
+            "circle  tol {tolerance:.0e}: {} est {:.2e} true {err:.2e}",
+            info.choice, info.error_estimate
+        );
+        assert!(info.met && err <= tolerance, "circle: {err:.2e}");
+    }
+    // The cosine trench and the square pore against 8192-cell references, 4 to 8 times
+    // finer than what auto picks at this tolerance.
+    let tolerance = 1e-3;
+    for (name, substrate, d, end) in [
+        ("cosine", cosine(), 0.0075, 25.0),
+        ("square", polygon9(4), 0.005, 13.0),
+    ] {
+        let mut fine = with_integrator(
+            spec(
+                substrate.clone(),
+                physics(d, 0.0),
+                Scheme::Kt,
+                8192,
+                end,
+                end / 2.0,
+            ),
+            Integrator::ImexSsp2,
+        );
+        fine.numerics.symmetry = true;
+        let reference = run(&fine);
+        let rec = run(&auto(
+            spec(substrate, physics(d, 0.0), Scheme::Kt, 8, end, end / 2.0),
+            tolerance,
+        ));
+        let info = rec.auto.clone().expect("auto info");
+        let err = true_error(&rec, &|k, u| interpolate(&reference.snapshots[k].r, u));
+        println!(
+            "{name}  tol {tolerance:.0e}: {} est {:.2e} true {err:.2e} ({:.3} s)",
+            info.choice, info.error_estimate, rec.wall_seconds
+        );
+        assert!(info.met, "{name}: {}", info.ladder);
+        assert!(
+            rec.numerics.cells * 4 <= 8192,
+            "{name}: the reference is too close"
+        );
+        assert!(
+            err <= tolerance,
+            "{name}: true error {err:.2e} > {tolerance:.0e}"
+        );
+        assert_eq!(rec.numerics.integrator, Integrator::ImexSsp2);
+    }
+}
+
+#[test]
+fn auto_manifests_give_a_tolerance_and_nothing_it_chooses() {
+    let ok = parse_manifest(
+        "geometry: {shape: square, perimeter: 9}\nphysics: {diffusivity: 0.005}\nnumerics: {scheme: auto, tolerance: 1e-3}\ntime: {end: 1}\n",
+        "m.yaml",
+    )
+    .unwrap();
+    assert_eq!(ok.runs[0].spec.numerics.tolerance, Some(1e-3));
+    for (numerics, key, says) in [
+        ("{scheme: auto}", "numerics.tolerance", "needs `tolerance`"),
+        (
+            "{scheme: auto, tolerance: 1e-3, cells: 256}",
+            "numerics.cells",
+            "chosen by `scheme: auto`",
+        ),
+        (
+            "{scheme: auto, tolerance: 1e-3, integrator: euler}",
+            "numerics.integrator",
+            "chosen by",
+        ),
+        (
+            "{scheme: kt, cells: 64, tolerance: 1e-3}",
+            "numerics.tolerance",
+            "applies to `scheme: auto` only",
+        ),
+        ("{scheme: auto, tolerance: -1}", "numerics.tolerance", ""),
+    ] {
+        let text = format!("geometry: {{shape: square, perimeter: 9}}\nphysics: {{diffusivity: 0.005}}\nnumerics: {numerics}\ntime: {{end: 1}}\n");
+        let e = parse_manifest(&text, "m.yaml").unwrap_err();
+        assert_eq!(e.key, key, "{numerics}: {e}");
+        assert!(e.to_string().contains(says), "{numerics}: {e}");
+        // A key that is there is located; a missing one has no line to point at.
+        assert_eq!(
+            e.position.is_some(),
+            numerics.contains(&key[9..]),
+            "{numerics}: {e}"
+        );
+    }
+}
