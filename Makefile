@@ -11,7 +11,7 @@ FIT_DATA := --data experiments/data/bidan-synthetic-areas.csv --interface experi
 MANIFESTS := $(filter-out $(FIT_MANIFEST),$(sort $(wildcard experiments/*.yaml)))
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep synthetic-data figures report charts stability nightly slurm-test test lint pytest bench clean
+.PHONY: all build deps sweep synthetic-data figures report charts stability auto-cost nightly slurm-test test lint pytest bench clean
 
 all: build
 
@@ -77,6 +77,18 @@ stability: build $(VENV)/.installed
 	  echo "== $$m"; $(BIN) run $$m --quiet | grep -v '^failures' || true; \
 	done
 	$(VENV)/bin/python scripts/stability_maps.py
+
+# `scheme: auto` (experiments/auto/, tolerance 1e-3 mm) against the fixed choices of
+# the paper manifests, both one run at a time: results/auto-cost.md.
+AUTO_NAMES := circle-validation cosine-trench polygon-pores cosine-length-sweep
+auto-cost: build $(VENV)/.installed
+	@mkdir -p results/auto-cost
+	@set -e; for n in $(AUTO_NAMES); do \
+	  echo "== $$n: fixed, then auto"; \
+	  $(BIN) run experiments/$$n.yaml -o results/auto-cost/fixed-$$n.h5 -j 1 --quiet | grep 'sweep time'; \
+	  $(BIN) run experiments/auto/$$n.yaml -o results/auto-cost/auto-$$n.h5 -j 1 --quiet | grep 'sweep time'; \
+	done
+	$(VENV)/bin/python scripts/auto_cost.py
 
 # The unattended check: the short manifests of experiments/nightly/, recomputed, then
 # `tissuegrowth check` on each file with the bound its `# check-bound:` line states.
