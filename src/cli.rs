@@ -548,7 +548,11 @@ fn run_summary(r: &StoredRun) -> String {
             "auto         {choice}: estimated error {:.2e} mm for tolerance {:.1e} ({})\n",
             num("auto_error_estimate"),
             num("auto_tolerance"),
-            if num("auto_met") == 1.0 { "met" } else { "NOT met" }
+            if num("auto_met") == 1.0 {
+                "met"
+            } else {
+                "NOT met"
+            }
         );
     }
     s += &format!("outcome      {}", txt("outcome"));
