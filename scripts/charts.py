@@ -25,14 +25,17 @@ from tgplot import RESULTS, run, save, summary
 
 SCENES = {"circle": "circular pore vs closed form", "cosine": "cosine trench, D = 0.0075",
           "square": "square pore, D = 0.005"}
-METHODS = ["fd", "kt/euler", "kt/ssp-rk2", "kt/ssp-rk3", "kt/imex-ssp2"]
+METHODS = ["fd", "kt/euler", "kt/ssp-rk2", "kt/ssp-rk3", "kt/imex-ssp2", "kt/imex-ssp2+mc"]
 MEASURES = [("interface", "interface error, mean |r − r_ref| (mm)"),
             ("cells", "cell-number error (relative)"), ("area", "A_T error (relative)")]
 FLOOR = 1e-17  # plotted in place of an error of exactly zero
 
 
 def method(ds):
-    return "fd" if ds.attrs["scheme"] == "fd" else f"kt/{ds.attrs['integrator']}"
+    if ds.attrs["scheme"] == "fd":
+        return "fd"
+    mc = "+mc" if ds.attrs["reconstruction"] == "mc" else ""
+    return f"kt/{ds.attrs['integrator']}{mc}"
 
 
 def periodic_interp(s_ref, r_ref, period, s):

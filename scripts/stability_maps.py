@@ -21,13 +21,14 @@ from tgplot import RESULTS, run_table, save
 OUTCOMES = ["completed", "oscillating", "negative_density", "unstable", "non_finite",
             "cells_not_conserved", "step_limit", "pore_closed"]
 COLOURS = ["#4daf4a", "#ff7f00", "#e41a1c", "#7f0000", "#000000", "#984ea3", "#999999", "#377eb8"]
-METHODS = ["fd", "kt/euler", "kt/ssp-rk2", "kt/ssp-rk3", "kt/imex-ssp2"]
+METHODS = ["fd", "kt/euler", "kt/ssp-rk2", "kt/ssp-rk3", "kt/imex-ssp2", "kt/imex-ssp2+mc"]
 
 
 def table(name):
     t = run_table(name, last=["tissue_area"])
     return pd.DataFrame({
-        "method": np.where(t.scheme == "fd", "fd", "kt/" + t.integrator.astype(str)),
+        "method": np.where(t.scheme == "fd", "fd", "kt/" + t.integrator.astype(str)
+                           + np.where(t.reconstruction == "mc", "+mc", "")),
         "cells": t.cells.astype(int), "D": t.diffusivity, "safety": t.safety,
         "outcome": t.outcome.astype(str), "shape": t["shape"].astype(str),
         "flicker": t.secretion_flicker_max, "area": t.tissue_area,
@@ -36,7 +37,7 @@ def table(name):
 
 def trench_map(df, md):
     grids = sorted(df.cells.unique())
-    fig, axes = plt.subplots(len(METHODS), len(grids), figsize=(11, 14), constrained_layout=True,
+    fig, axes = plt.subplots(len(METHODS), len(grids), figsize=(11, 16.5), constrained_layout=True,
                              sharex=True, sharey=True)
     cmap = ListedColormap(COLOURS)
     md += ["## Cosine trench: outcome over D and step / stability limit", "",

@@ -113,3 +113,27 @@ fn fd_cell_error_is_measured_and_large_where_cusps_form() {
         .1;
     assert!(cusp > 1e-3, "fd cell error at D = 1e-4: {cusp:.2e}");
 }
+
+#[test]
+fn kt_with_the_mc_limiter_conserves_cells_too() {
+    use tissuegrowth::numerics::reconstruction::Limiter;
+    for (name, substrate, physics, end, every, cells) in paper_scenes() {
+        if physics.secretion_law.needs_curvature() {
+            continue; // auto keeps minmod there; the flicker was mapped with it
+        }
+        let mut s = spec(substrate, physics, Scheme::Kt, cells, end, every);
+        s.numerics.limiter = Limiter::Mc;
+        let rec = run(&s);
+        assert!(
+            matches!(rec.outcome, Outcome::Completed | Outcome::PoreClosed),
+            "{name}: {} {}",
+            rec.outcome.name(),
+            rec.detail
+        );
+        assert!(
+            rec.max_cell_error() <= 1e-10,
+            "{name}: {:.2e}",
+            rec.max_cell_error()
+        );
+    }
+}

@@ -14,4 +14,5 @@ cases:
   - {numerics.scheme: kt, numerics.integrator: ssp-rk2}
   - {numerics.scheme: kt, numerics.integrator: ssp-rk3}
   - {numerics.scheme: kt, numerics.integrator: imex-ssp2}
+  - {numerics.scheme: kt, numerics.integrator: imex-ssp2, numerics.reconstruction: mc}
 time: {end: 13, output_times: [13]}

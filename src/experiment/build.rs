@@ -4,6 +4,7 @@ use super::error::SceneError;
 use super::params::{show, Params, Source};
 use crate::geometry::{PoreShape, Substrate, TrenchProfile};
 use crate::model::{Physics, SecretionLaw};
+use crate::numerics::reconstruction::Limiter;
 use crate::numerics::Integrator;
 use crate::simulation::{
     Numerics, RunSpec, Scheme, TimeSpec, DEFAULT_CELL_ERROR_LIMIT, DEFAULT_CLOSURE_FRACTION,
@@ -55,6 +56,7 @@ pub const NUMERICS_KEYS: &[&str] = &[
     "cell_error_limit",
     "symmetry",
     "tolerance",
+    "reconstruction",
 ];
 pub const TIME_KEYS: &[&str] = &["end", "output_interval", "output_times"];
 /// Keys whose value is itself a list, so a list there is not a sweep axis.
@@ -375,7 +377,14 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
     let tolerance = p.positive(src, "numerics.tolerance")?;
     if name == "auto" {
         // The tool picks the method, grid and step; asking for them as well is a mistake.
-        for key in ["integrator", "cells", "dt", "safety", "symmetry"] {
+        for key in [
+            "integrator",
+            "cells",
+            "dt",
+            "safety",
+            "symmetry",
+            "reconstruction",
+        ] {
             let key = format!("numerics.{key}");
             if p.has(&key) {
                 return Err(p.fail(src, &key, "is chosen by `scheme: auto`; give `tolerance` only (and `max_steps`, `closure_fraction`, `cell_error_limit` if needed)".into()));
@@ -458,6 +467,24 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
     let cell_error_limit = p
         .positive(src, "numerics.cell_error_limit")?
         .unwrap_or(DEFAULT_CELL_ERROR_LIMIT);
+    let limiter = match (scheme, p.text(src, "numerics.reconstruction")?.as_deref()) {
+        (_, None) | (Scheme::Kt, Some("minmod")) => Limiter::Minmod,
+        (Scheme::Kt, Some("mc")) => Limiter::Mc,
+        (Scheme::Fd, Some(_)) => {
+            return Err(p.fail(
+                src,
+                "numerics.reconstruction",
+                "applies to `kt` only (`fd` is finite differences)".into(),
+            ))
+        }
+        (_, Some(other)) => {
+            return Err(p.fail(
+                src,
+                "numerics.reconstruction",
+                format!("unknown limiter \"{other}\"; expected minmod or mc"),
+            ))
+        }
+    };
     Ok(Numerics {
         scheme,
         integrator,
@@ -468,6 +495,7 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
         closure_fraction,
         cell_error_limit,
         symmetry: p.boolean(src, "numerics.symmetry")?.unwrap_or(false),
+        limiter,
         tolerance: None,
     })
 }

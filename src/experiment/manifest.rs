@@ -557,6 +557,7 @@ fn describe(p: &Params, spec: &RunSpec) -> Vec<(String, String)> {
         ("numerics.closure_fraction".into(), num(nu.closure_fraction)),
         ("numerics.cell_error_limit".into(), num(nu.cell_error_limit)),
         ("numerics.symmetry".into(), nu.symmetry.to_string()),
+        ("numerics.reconstruction".into(), nu.limiter.name().into()),
         ("time.end".into(), num(spec.time.end)),
         (
             "time.outputs".into(),

@@ -8,7 +8,7 @@
 //! Runge–Kutta stage, and `N(t) = e^{−A t} Σ zeta Δs = N0 e^{−A t}` to round-off.
 
 use super::integrators::{advance, Integrator, Stages};
-use super::reconstruction::{limited_slopes, pad_periodic};
+use super::reconstruction::{limited_slopes, pad_periodic, Limiter};
 use super::tridiagonal::{solve_periodic, CyclicWorkspace};
 use super::{health_of, CellState, Health, InterfaceView, Solver, StepInfo, StepPolicy};
 use crate::geometry::{Grid, Sampled};
@@ -64,6 +64,8 @@ struct Imex {
 
 #[derive(Clone, Debug)]
 struct Workspace {
+    /// Slope limiter of the reconstruction.
+    limiter: Limiter,
     s: Vec<f64>,
     /// `kf` per cell, padded like the state (`kf[i + 2]` is cell i's).
     kf: Vec<f64>,
@@ -102,6 +104,12 @@ fn max_of(v: &[f64]) -> f64 {
 }
 
 impl<P: Parameterisation> Kt<P> {
+    /// The same scheme with another slope limiter (minmod unless set).
+    pub fn with_limiter(mut self, limiter: Limiter) -> Self {
+        self.ws.limiter = limiter;
+        self
+    }
+
     /// Cells start with uniform density `rho0` on the discrete interface: `eta = rho0 g`.
     pub fn new(p: P, phys: Physics, grid: Grid, init: &Sampled, integrator: Integrator) -> Self {
         let n = grid.cells;
@@ -115,6 +123,7 @@ impl<P: Parameterisation> Kt<P> {
             * grid.ds;
         let z = vec![0.0; n];
         let ws = Workspace {
+            limiter: Limiter::Minmod,
             s: grid.centres(),
             kf: vec![phys.kf0; n + 3],
             kappa: z.clone(),
@@ -332,6 +341,7 @@ fn rhs<P: Parameterisation>(
     let n = grid.cells;
     let ds = grid.ds;
     let inv_ds = 1.0 / ds;
+    let limiter = ws.limiter;
     let (r, rest) = u.split_at(n);
     let (sigma, zeta) = rest.split_at(n);
     let decay = (-phys.depletion_rate * t).exp();
@@ -358,10 +368,10 @@ fn rhs<P: Parameterisation>(
     pad_periodic(r, &mut ws.pad_r);
     pad_periodic(sigma, &mut ws.pad_s);
     if P::FLUX_USES_R {
-        limited_slopes(&ws.pad_r, &mut ws.slope_r);
+        limited_slopes(&ws.pad_r, &mut ws.slope_r, limiter);
     }
-    limited_slopes(&ws.pad_s, &mut ws.slope_s);
-    limited_slopes(&ws.pad_e, &mut ws.slope_e);
+    limited_slopes(&ws.pad_s, &mut ws.slope_s, limiter);
+    limited_slopes(&ws.pad_e, &mut ws.slope_e, limiter);
 
     let d = phys.diffusivity;
     let mut sp = Speeds::default();

@@ -16,15 +16,45 @@ pub fn minmod(a: f64, b: f64) -> f64 {
     }
 }
 
+/// The slope limiter of the piecewise-linear reconstruction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Limiter {
+    /// minmod: the paper's; the most dissipative TVD limiter.
+    Minmod,
+    /// Monotonized central, `minmod(2a, 2b, (a + b)/2)`: still TVD, central where the
+    /// data are smooth, so 2–3× smaller errors at the same cost on the paper's scenes
+    /// (`make charts`).
+    Mc,
+}
+
+impl Limiter {
+    pub fn name(self) -> &'static str {
+        match self {
+            Limiter::Minmod => "minmod",
+            Limiter::Mc => "mc",
+        }
+    }
+}
+
 /// Limited slopes (as differences per cell) of a periodic array padded with two ghost
 /// cells on the left and one on the right: `padded[i + 2] = u[i]`.
 /// Writes `slope[k]` for cells `k − 1`, `k = 0..=n`, i.e. `slope[0]` is the last cell's.
-pub fn limited_slopes(padded: &[f64], slope: &mut [f64]) {
+pub fn limited_slopes(padded: &[f64], slope: &mut [f64], limiter: Limiter) {
     let n = padded.len() - 3;
     debug_assert_eq!(slope.len(), n + 1);
-    // Cell k − 1 sits at padded[k + 1].
-    for (s, w) in slope.iter_mut().zip(padded.windows(3)) {
-        *s = minmod(w[1] - w[0], w[2] - w[1]);
+    // Cell k − 1 sits at padded[k + 1]. One loop per limiter keeps each branch-free.
+    match limiter {
+        Limiter::Minmod => {
+            for (s, w) in slope.iter_mut().zip(padded.windows(3)) {
+                *s = minmod(w[1] - w[0], w[2] - w[1]);
+            }
+        }
+        Limiter::Mc => {
+            for (s, w) in slope.iter_mut().zip(padded.windows(3)) {
+                let (a, b) = (w[1] - w[0], w[2] - w[1]);
+                *s = minmod(minmod(2.0 * a, 2.0 * b), 0.5 * (a + b));
+            }
+        }
     }
 }
 
@@ -41,6 +71,20 @@ pub fn pad_periodic(u: &[f64], padded: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[test]
+    fn mc_is_central_where_smooth_and_limited_at_extrema() {
+        let padded = [0.0, 1.0, 2.0, 4.0, 4.0, 0.0];
+        let mut s = [0.0; 4];
+        limited_slopes(&padded, &mut s, Limiter::Mc);
+        // Centred (a + b)/2 where it is within twice each side, else 2 × the smaller.
+        assert_eq!(s, [1.0, 1.5, 0.0, 0.0]);
+        limited_slopes(&padded, &mut s, Limiter::Minmod);
+        assert_eq!(s, [1.0, 1.0, 0.0, 0.0]);
+        let steep = [0.0, 0.0, 0.1, 1.0, 1.0, 1.0];
+        limited_slopes(&steep, &mut s, Limiter::Mc);
+        assert_eq!(s[1], 0.2);
+    }
+
     #[test]
     fn minmod_picks_smaller_or_zero() {
         assert_eq!(minmod(1.0, 2.0), 1.0);

@@ -9,6 +9,9 @@
 //!   the default step — so the ladder starts at 128 cells; under the concave-only law
 //!   the step is halved (safety 0.4), where the flicker on straight sides otherwise grows
 //!   into an oscillation;
+//! * the MC limiter gives 2–3× smaller errors than minmod at the same cost on the
+//!   cosine and the square — so MC, except under the concave-only law, whose flicker on
+//!   straight sides was mapped with minmod only;
 //! * the symmetric scenes are solved on one sector (`symmetry`);
 //! * should a solve fail anyway, the same grid is solved with SSP-RK3.
 //!
@@ -19,6 +22,7 @@
 
 use super::{is_failure, run_cancellable, RunRecord, RunSpec};
 use crate::model::SecretionLaw;
+use crate::numerics::reconstruction::Limiter;
 use crate::numerics::Integrator;
 use std::sync::atomic::AtomicBool;
 
@@ -79,12 +83,18 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     s.numerics.integrator = Integrator::ImexSsp2;
     let concave = spec.physics.secretion_law == SecretionLaw::ConcaveOnly;
     s.numerics.safety = if concave { CONCAVE_ONLY_SAFETY } else { SAFETY };
+    s.numerics.limiter = if concave {
+        Limiter::Minmod
+    } else {
+        Limiter::Mc
+    };
     let mut reason = String::from(
         "kt/imex-ssp2: cheapest per error on the paper's scenes (work-precision charts)",
     );
     if concave {
-        reason +=
-            "; safety 0.4 under the concave-only law (flicker grows into an oscillation at 0.8)";
+        reason += "; minmod and safety 0.4 under the concave-only law (flicker grows into an oscillation at 0.8)";
+    } else {
+        reason += "; MC limiter: 2-3x smaller error than minmod at the same cost";
     }
     // Start on a multiple of the shape's order, so that every grid of the ladder splits
     // into sectors (a cosine of wavenumber 3: 129, 258, 516, … cells).
@@ -164,8 +174,9 @@ fn finish(
     rec.auto = Some(AutoInfo {
         tolerance,
         choice: format!(
-            "kt/{}, {} cells ({copies} sectors of {}), safety {}",
+            "kt/{}+{}, {} cells ({copies} sectors of {}), safety {}",
             n.integrator.name(),
+            n.limiter.name(),
             n.cells,
             rec.sector_cells,
             n.safety

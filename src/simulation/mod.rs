@@ -12,6 +12,7 @@ use crate::geometry::{sample, Grid, Substrate};
 use crate::model::{Cartesian, Parameterisation, Physics, Polar};
 use crate::numerics::fd::Fd;
 use crate::numerics::kt::Kt;
+use crate::numerics::reconstruction::Limiter;
 use crate::numerics::{Integrator, Solver, StepPolicy};
 use std::time::Instant;
 
@@ -52,6 +53,8 @@ pub struct Numerics {
     pub cell_error_limit: f64,
     /// Solve one sector of a symmetric scene and repeat it (see [`symmetry_copies`]).
     pub symmetry: bool,
+    /// Slope limiter of `kt`'s reconstruction.
+    pub limiter: Limiter,
     /// `scheme: auto`: the interface-position error to meet (mm); the other fields are
     /// then the starting point of [`auto::run_auto`]'s search.
     pub tolerance: Option<f64>,
@@ -69,6 +72,7 @@ impl Numerics {
             closure_fraction: DEFAULT_CLOSURE_FRACTION,
             cell_error_limit: DEFAULT_CELL_ERROR_LIMIT,
             symmetry: false,
+            limiter: Limiter::Minmod,
             tolerance: None,
         }
     }
@@ -304,13 +308,16 @@ fn make<P: Parameterisation>(
     init: &crate::geometry::Sampled,
 ) -> Box<dyn Solver> {
     match spec.numerics.scheme {
-        Scheme::Kt => Box::new(Kt::new(
-            p,
-            spec.physics.clone(),
-            grid.clone(),
-            init,
-            spec.numerics.integrator,
-        )),
+        Scheme::Kt => Box::new(
+            Kt::new(
+                p,
+                spec.physics.clone(),
+                grid.clone(),
+                init,
+                spec.numerics.integrator,
+            )
+            .with_limiter(spec.numerics.limiter),
+        ),
         Scheme::Fd => Box::new(Fd::new(p, spec.physics.clone(), grid.clone(), init)),
     }
 }

@@ -86,6 +86,14 @@ impl StoredRun {
                 }),
             ),
             ("cells".into(), Attr::Int(nu.cells as i64)),
+            (
+                "reconstruction".into(),
+                Attr::Text(if nu.scheme == Scheme::Kt {
+                    nu.limiter.name().into()
+                } else {
+                    "finite-differences".into()
+                }),
+            ),
             ("safety".into(), Attr::Num(nu.safety)),
             ("forced_dt".into(), Attr::Num(nu.dt.unwrap_or(f64::NAN))),
             ("max_steps".into(), Attr::Int(nu.max_steps as i64)),
