@@ -33,8 +33,13 @@ def final_lengths():
 
 
 def worst_cell_errors():
+    """Over the paper manifests' files (experiments/*.yaml) and the nightly ones; not the
+    accuracy and stability files, whose runs are pushed past their limits on purpose."""
+    experiments = Path(__file__).resolve().parents[1] / "experiments"
+    names = [m.stem for m in experiments.glob("*.yaml")]
+    paths = [RESULTS / f"{n}.h5" for n in names] + sorted((RESULTS / "nightly").glob("*.h5"))
     worst = {}
-    for path in sorted(RESULTS.glob("**/*.h5")):
+    for path in (p for p in paths if p.exists()):
         table = xr.open_dataset(path, engine="h5netcdf")
         for scheme in np.unique(table.scheme.values):
             err = float(table.max_cell_error.where(table.scheme == scheme).max())
