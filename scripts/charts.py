@@ -5,8 +5,8 @@ Scenes and references (experiments/accuracy/):
 * circle  -- circular pore, R0 = 1 mm, A = 0.1, D = 0.01, t = 20 d, against the closed form;
 * cosine  -- cosine trench of figCosine at D = 0.0075, t = 25 d, and
 * square  -- square pore of perimeter 9 mm at D = 0.005, t = 13 d, both against a
-             4096-cell SSP-RK3 run (reference-*.yaml), whose own error is estimated by
-             its difference from the 2048-cell run.
+             12288- and 16384-cell IMEX-SSP2 + MC run (reference-*.yaml), whose own
+             error is estimated by its difference from the run on half the cells.
 
 Error measures at the final time:
 * interface: mean over the cells of |r - r_ref| (r = h or R, mm), the reference
@@ -48,11 +48,11 @@ def reference(scene):
         return None, None
     table = summary(f"reference-{scene}")
     runs = {int(c): run(f"reference-{scene}", rid) for rid, c in zip(table.run.values, table.cells.values)}
-    fine, half = runs[4096], runs[2048]
+    half, fine = (runs[n] for n in sorted(runs))
     period = 2 * np.pi
     r = lambda s: periodic_interp(fine.s.values, fine.r[-1].values, period, s)
     own = float(np.mean(np.abs(half.r[-1].values - r(half.s.values))))
-    return (r, float(fine.tissue_area[-1])), own
+    return (r, float(fine.tissue_area[-1])), (own, fine.sizes["s"])
 
 
 def errors(scene):
@@ -99,8 +99,8 @@ def main():
     for i, (scene, title) in enumerate(SCENES.items()):
         rows, own = errors(scene)
         if own is not None:
-            refs.append(f"- {scene}: reference 4096 cells SSP-RK3; its own interface error, estimated as "
-                        f"|r_2048 − r_4096| (mean), is {own:.1e} mm.")
+            refs.append(f"- {scene}: reference {own[1]} cells, IMEX-SSP2 + MC; its own interface error, "
+                        f"estimated as the mean |r_{own[1] // 2} − r_{own[1]}|, is {own[0]:.1e} mm.")
         cells_of = {}
         for m in METHODS:
             sel = sorted((r for r in rows if r["method"] == m), key=lambda r: r["cells"])

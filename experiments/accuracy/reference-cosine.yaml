@@ -1,8 +1,9 @@
-# The reference solution of cosine.yaml: the same scene at 4096 cells with SSP-RK3 (the
-# accuracy manifests' finest grid is 1024). Its own error is estimated by the 2048-cell
-# run beside it; scripts/charts.py reports both.
+# The reference solution of cosine.yaml: the same scene at 12288 cells (12× the
+# accuracy manifests' finest grid), with the most accurate method of the charts
+# (IMEX-SSP2 + MC) on one period of the cosine (symmetry). Its own error is estimated by
+# the 6144-cell run beside it; scripts/charts.py reports both.
 name: reference-cosine
 geometry: {shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}
 physics: {diffusivity: 0.0075, depletion_rate: 0}
-numerics: {scheme: kt, integrator: ssp-rk3, cells: [2048, 4096]}
+numerics: {scheme: kt, integrator: imex-ssp2, reconstruction: mc, symmetry: true, cells: [6144, 12288]}
 time: {end: 25, output_times: [25]}

@@ -22,8 +22,8 @@ pub enum Limiter {
     /// minmod: the paper's; the most dissipative TVD limiter.
     Minmod,
     /// Monotonized central, `minmod(2a, 2b, (a + b)/2)`: still TVD, central where the
-    /// data are smooth, so 2–3× smaller errors at the same cost on the paper's scenes
-    /// (`make charts`).
+    /// data are smooth, so 1.4–2.4× smaller errors at the same cost on the paper's
+    /// scenes (`make charts`).
     Mc,
 }
 

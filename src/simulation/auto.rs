@@ -9,7 +9,7 @@
 //!   the default step — so the ladder starts at 128 cells; under the concave-only law
 //!   the step is halved (safety 0.4), where the flicker on straight sides otherwise grows
 //!   into an oscillation;
-//! * the MC limiter gives 2–3× smaller errors than minmod at the same cost on the
+//! * the MC limiter gives 1.4–2.4× smaller errors than minmod at the same cost on the
 //!   cosine and the square — so MC, except under the concave-only law, whose flicker on
 //!   straight sides was mapped with minmod only;
 //! * the symmetric scenes are solved on one sector (`symmetry`);
@@ -94,7 +94,7 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     if concave {
         reason += "; minmod and safety 0.4 under the concave-only law (flicker grows into an oscillation at 0.8)";
     } else {
-        reason += "; MC limiter: 2-3x smaller error than minmod at the same cost";
+        reason += "; MC limiter: 1.4-2.4x smaller error than minmod at the same cost";
     }
     // Start on a multiple of the shape's order, so that every grid of the ladder splits
     // into sectors (a cosine of wavenumber 3: 129, 258, 516, … cells).
