@@ -6,23 +6,18 @@
 use super::dimscale;
 use super::layout::*;
 use super::record::Attr;
-use super::write::{commit, describe, put_attr, temporary};
+use super::write::{describe, io, put_attr, replace_whole};
 use crate::fit::data::Measurements;
 use crate::fit::ErrorMap;
 use hdf5::{File, Result};
 use ndarray::{Array2, ArrayView1};
 use std::path::Path;
 
-fn io(e: std::io::Error) -> hdf5::Error {
-    hdf5::Error::from(e.to_string())
-}
-
 /// Store `map` (and the data it was computed from, verbatim) as `/fit` of `path`.
 pub fn write_fit(path: &Path, map: &ErrorMap, data: &Measurements) -> Result<()> {
-    let tmp = temporary(path);
-    std::fs::copy(path, &tmp).map_err(io)?;
-    let result = (|| {
-        let f = File::open_rw(&tmp)?;
+    replace_whole(path, |tmp| {
+        std::fs::copy(path, tmp).map_err(io)?;
+        let f = File::open_rw(tmp)?;
         if f.link_exists(FIT) {
             f.unlink(FIT)?;
         }
@@ -117,12 +112,5 @@ pub fn write_fit(path: &Path, map: &ErrorMap, data: &Measurements) -> Result<()>
             put_attr(&g, k, &v)?;
         }
         f.close()
-    })();
-    match result {
-        Ok(()) => commit(&tmp, path, true).map_err(io),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
-        }
-    }
+    })
 }

@@ -157,7 +157,7 @@ pub(super) fn commit(tmp: &Path, path: &Path, durable: bool) -> std::io::Result<
     Ok(())
 }
 
-fn io(e: std::io::Error) -> hdf5::Error {
+pub(super) fn io(e: std::io::Error) -> hdf5::Error {
     hdf5::Error::from(e.to_string())
 }
 
@@ -181,9 +181,8 @@ pub fn write_part(dir: &Path, run: &StoredRun) -> Result<PathBuf> {
 /// Write a whole result file atomically: a new file under a temporary name, then a
 /// rename over `path`, so readers only ever see a complete file.
 pub fn write_file(path: &Path, info: &FileInfo, runs: &[StoredRun]) -> Result<()> {
-    let tmp = temporary(path);
-    let result = (|| {
-        let f = File::create(&tmp)?;
+    replace_whole(path, |tmp| {
+        let f = File::create(tmp)?;
         put_attr(&f, "tool", &Attr::Text(TOOL.into()))?;
         put_attr(&f, "layout_version", &Attr::Int(LAYOUT_VERSION))?;
         put_attr(
@@ -212,8 +211,14 @@ pub fn write_file(path: &Path, info: &FileInfo, runs: &[StoredRun]) -> Result<()
             write_run(&g, run)?;
         }
         f.close()
-    })();
-    match result {
+    })
+}
+
+/// Replace `path` whole: `fill` writes the new file under a temporary name, which is
+/// then flushed and renamed over `path`, or removed if `fill` fails.
+pub(super) fn replace_whole(path: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let tmp = temporary(path);
+    match fill(&tmp) {
         Ok(()) => commit(&tmp, path, true).map_err(io),
         Err(e) => {
             let _ = std::fs::remove_file(&tmp);
