@@ -162,19 +162,11 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
             };
             let opts = sweep_options(output, &default_name, jobs, force, quiet, shard)?;
             let out = opts.out.clone();
-            let report = match sweep(&m, &opts) {
-                Err(e @ SweepError::Interrupted { .. }) => {
-                    eprintln!("tissuegrowth: {e}");
-                    return Ok(Status::Interrupted);
-                }
-                other => other?,
+            let Some(report) = sweep_unless_interrupted(&m, &opts)? else {
+                return Ok(Status::Interrupted);
             };
             print!("{}", summary(&m, &report, &out));
-            Ok(if report.failures.is_empty() {
-                Status::Ok
-            } else {
-                Status::RunFailed
-            })
+            Ok(status_of(&report))
         }
         Command::Fit {
             manifest,
@@ -192,12 +184,8 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
             let measured = tissuegrowth::fit::data::load(&data, &interface)?;
             let opts = sweep_options(output, &format!("{}.h5", m.name), jobs, false, quiet, None)?;
             let out = opts.out.clone();
-            let report = match sweep(&m, &opts) {
-                Err(e @ SweepError::Interrupted { .. }) => {
-                    eprintln!("tissuegrowth: {e}");
-                    return Ok(Status::Interrupted);
-                }
-                other => other?,
+            let Some(report) = sweep_unless_interrupted(&m, &opts)? else {
+                return Ok(Status::Interrupted);
             };
             let (_, runs) = tissuegrowth::store::read_file(&out)?;
             let fo = tissuegrowth::fit::FitOptions {
@@ -208,11 +196,7 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
             let map = tissuegrowth::fit::error_map(&runs, &measured, &fo)?;
             tissuegrowth::store::write_fit(&out, &map, &measured)?;
             print!("{}", fit_summary(&m, &report, &map, &out));
-            Ok(if report.failures.is_empty() {
-                Status::Ok
-            } else {
-                Status::RunFailed
-            })
+            Ok(status_of(&report))
         }
         Command::Plan { manifest } => {
             let m = load_manifest(&manifest)?;
@@ -267,6 +251,26 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
             print!("{text}");
             Ok(if ok { Status::Ok } else { Status::RunFailed })
         }
+    }
+}
+
+/// The sweep, or `None` when SIGINT/SIGTERM stopped it (the message says how to resume).
+fn sweep_unless_interrupted(m: &Manifest, opts: &Options) -> Result<Option<Report>, SweepError> {
+    match sweep(m, opts) {
+        Err(e @ SweepError::Interrupted { .. }) => {
+            eprintln!("tissuegrowth: {e}");
+            Ok(None)
+        }
+        other => other.map(Some),
+    }
+}
+
+/// Exit status of a finished sweep: a numerical failure in any run is exit 1.
+fn status_of(report: &Report) -> Status {
+    if report.failures.is_empty() {
+        Status::Ok
+    } else {
+        Status::RunFailed
     }
 }
 

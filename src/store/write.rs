@@ -127,7 +127,7 @@ fn write_summary(f: &Group, runs: &[StoredRun]) -> Result<()> {
     Ok(())
 }
 
-pub(super) fn temporary(path: &Path) -> PathBuf {
+fn temporary(path: &Path) -> PathBuf {
     let mut name = path
         .file_name()
         .map(|n| n.to_os_string())
@@ -138,7 +138,7 @@ pub(super) fn temporary(path: &Path) -> PathBuf {
 
 /// Move a finished file into place in one rename; `durable` flushes it to disk first
 /// (and the directory after), so that it survives a power cut, not only a killed process.
-pub(super) fn commit(tmp: &Path, path: &Path, durable: bool) -> std::io::Result<()> {
+fn commit(tmp: &Path, path: &Path, durable: bool) -> std::io::Result<()> {
     if durable {
         std::fs::File::open(tmp)?.sync_all()?;
     }
