@@ -150,51 +150,39 @@ pub fn error_map(
         s.dedup();
         s
     };
-    let mut shapes: Vec<String> = data
+    // Every measured row, areas and interface points alike: (file, line, shape, day).
+    let rows: Vec<(&str, usize, &str, f64)> = data
         .areas
         .iter()
-        .map(|a| a.shape.clone())
-        .chain(data.traces.iter().map(|t| t.shape.clone()))
+        .map(|a| (data.areas_file.as_str(), a.line, a.shape.as_str(), a.day))
+        .chain(data.traces.iter().map(|t| {
+            (
+                data.interface_file.as_str(),
+                t.line,
+                t.shape.as_str(),
+                t.day,
+            )
+        }))
         .collect();
+    let mut shapes: Vec<String> = rows.iter().map(|r| r.2.to_string()).collect();
     shapes.sort();
     shapes.dedup();
-    for a in &data.areas {
-        if !run_shapes.contains(&a.shape) {
-            return Err(FitError(format!(
-                "{}:{}: shape `{}` has no run in the manifest (its shapes: {})",
-                data.areas_file,
-                a.line,
-                a.shape,
-                run_shapes.join(", ")
-            )));
-        }
-    }
-    for t in &data.traces {
-        if !run_shapes.contains(&t.shape) {
-            return Err(FitError(format!(
-                "{}:{}: shape `{}` has no run in the manifest (its shapes: {})",
-                data.interface_file,
-                t.line,
-                t.shape,
-                run_shapes.join(", ")
-            )));
-        }
+    if let Some((file, line, shape, _)) = rows.iter().find(|r| !run_shapes.iter().any(|s| s == r.2))
+    {
+        return Err(FitError(format!(
+            "{file}:{line}: shape `{shape}` has no run in the manifest (its shapes: {})",
+            run_shapes.join(", ")
+        )));
     }
     // A day past a completed run's end cannot be compared; a run that stopped early
     // because its pore closed is handled per grid point.
     for r in runs.iter().filter(|r| shapes.contains(&shape_of(r))) {
         let end = num(r, "end_time");
-        let late = data
-            .areas
+        let shape = shape_of(r);
+        let late = rows
             .iter()
-            .map(|a| (a.day, a.line, &data.areas_file, &a.shape))
-            .chain(
-                data.traces
-                    .iter()
-                    .map(|t| (t.day, t.line, &data.interface_file, &t.shape)),
-            )
-            .find(|(day, _, _, shape)| **shape == shape_of(r) && *day > end * (1.0 + 1e-12));
-        if let Some((day, line, file, _)) = late {
+            .find(|(_, _, s, day)| *s == shape && *day > end * (1.0 + 1e-12));
+        if let Some((file, line, _, day)) = late {
             return Err(FitError(format!(
                 "{file}:{line}: day {day} is after the end time of run {} ({end} days); extend the manifest's `time.end`",
                 r.id

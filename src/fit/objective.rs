@@ -14,6 +14,7 @@
 //! the window keeps tracing noise of a few µm from dominating it.
 
 use crate::geometry::{kind_of_shape, Kind};
+use crate::model::menger;
 use crate::simulation::is_failure;
 use crate::store::layout::{FIELDS, SERIES};
 use crate::store::StoredRun;
@@ -197,19 +198,6 @@ pub fn windowed_curvature(p: &[[f64; 2]], closed: bool, k: usize) -> Vec<Option<
             Some(menger(p[a], p[i], p[c]))
         })
         .collect()
-}
-
-fn menger(p: [f64; 2], q: [f64; 2], r: [f64; 2]) -> f64 {
-    let (ax, ay) = (q[0] - p[0], q[1] - p[1]);
-    let (bx, by) = (r[0] - q[0], r[1] - q[1]);
-    let (cx, cy) = (r[0] - p[0], r[1] - p[1]);
-    let cross = ax * by - ay * bx;
-    let denom = ((ax * ax + ay * ay) * (bx * bx + by * by) * (cx * cx + cy * cy)).sqrt();
-    if denom > 0.0 {
-        -2.0 * cross / denom
-    } else {
-        0.0
-    }
 }
 
 fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {

@@ -29,17 +29,23 @@ pub fn menger_curvature(
         }
     };
     for (i, k) in out.iter_mut().enumerate() {
-        let (p, q, r) = (at(i as isize - 1), at(i as isize), at(i as isize + 1));
-        let (ax, ay) = (q[0] - p[0], q[1] - p[1]);
-        let (bx, by) = (r[0] - q[0], r[1] - q[1]);
-        let (cx, cy) = (r[0] - p[0], r[1] - p[1]);
-        let cross = ax * by - ay * bx;
-        // Lengths of mm-sized segments: plain square roots, no need for hypot's range care.
-        let denom = ((ax * ax + ay * ay) * (bx * bx + by * by) * (cx * cx + cy * cy))
-            .sqrt()
-            .max(f64::MIN_POSITIVE);
-        *k = -2.0 * cross / denom;
+        *k = menger(at(i as isize - 1), at(i as isize), at(i as isize + 1));
     }
+}
+
+/// Signed curvature of the circle through `p`, `q`, `r` (in that order), with the sign
+/// above; zero for coincident points.
+#[inline]
+pub fn menger(p: [f64; 2], q: [f64; 2], r: [f64; 2]) -> f64 {
+    let (ax, ay) = (q[0] - p[0], q[1] - p[1]);
+    let (bx, by) = (r[0] - q[0], r[1] - q[1]);
+    let (cx, cy) = (r[0] - p[0], r[1] - p[1]);
+    let cross = ax * by - ay * bx;
+    // Lengths of mm-sized segments: plain square roots, no need for hypot's range care.
+    let denom = ((ax * ax + ay * ay) * (bx * bx + by * by) * (cx * cx + cy * cy))
+        .sqrt()
+        .max(f64::MIN_POSITIVE);
+    -2.0 * cross / denom
 }
 
 #[cfg(test)]
