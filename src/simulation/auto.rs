@@ -49,8 +49,6 @@ pub struct AutoInfo {
     pub met: bool,
     /// Every solve of the ladder: `cells:integrator:outcome:seconds:difference`.
     pub ladder: String,
-    /// Wall time of every solve together (the run's `wall_seconds` is this).
-    pub total_seconds: f64,
 }
 
 /// The interface-position difference between a solve and one on twice the cells: at
@@ -110,7 +108,7 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     let mut prev_diff: Option<f64> = None;
     loop {
         s.numerics.cells = cells;
-        let mut rec = run_cancellable(&s, cancel)?;
+        let rec = run_cancellable(&s, cancel)?;
         total += rec.wall_seconds;
         let entry = |rec: &RunRecord, diff: f64| {
             format!(
@@ -148,7 +146,6 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
         let estimate = diff / (2f64.powf(order) - 1.0);
         if estimate <= ACCEPT * tolerance || 2 * cells > MAX_CELLS || is_failure(rec.outcome.name())
         {
-            rec.wall_seconds = total;
             let why = format!(
                 "{reason}; grid doubled from {first} cells until |r_N - r_2N| / (2^p - 1) <= tolerance / 2, p = {order:.2}"
             );
@@ -185,7 +182,6 @@ fn finish(
         error_estimate: estimate,
         met: estimate <= tolerance,
         ladder: ladder.join(" "),
-        total_seconds: total,
     });
     rec
 }
