@@ -1,7 +1,6 @@
 //! Runs that cannot finish say why, stop at the event, and keep what came before it.
 mod common;
 use common::*;
-use std::process::Command;
 use tissuegrowth::numerics::Integrator;
 use tissuegrowth::simulation::{run, Outcome, RunRecord, Scheme};
 
@@ -118,28 +117,19 @@ fn fd_blow_up_in_a_cornered_pore_is_called_unstable() {
 
 #[test]
 fn cli_warns_about_a_forced_unstable_step_and_exits_1() {
-    let dir = std::env::temp_dir().join(format!("tg-outcome-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("unstable.yaml");
-    std::fs::write(
-        &path,
+    let dir = Scratch::new("outcome");
+    let path = dir.write(
+        "unstable.yaml",
         "geometry: {shape: cosine, mean: 2, amplitude: 0.5, wavenumber: 3}\n\
          physics: {diffusivity: 1}\n\
          numerics: {scheme: kt, integrator: euler, cells: 128, dt: 0.0024}\n\
          time: {end: 10, output_interval: 1}\n",
-    )
-    .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_tissuegrowth"))
-        .current_dir(&dir)
-        .arg("run")
-        .arg(&path)
-        .output()
-        .unwrap();
+    );
+    let out = dir.run(&path);
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(1), "{text}");
     assert!(
         text.contains("WARNING") && text.contains("exceeded the stability limit"),
         "{text}"
     );
-    std::fs::remove_dir_all(&dir).ok();
 }

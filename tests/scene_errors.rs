@@ -1,6 +1,7 @@
 //! Bad scenes fail before any stepping, with an error naming the file, the line, the key
 //! and the offending value.
-use std::process::Command;
+mod common;
+use common::Scratch;
 use tissuegrowth::experiment::{parse_scene, SceneError};
 
 const GOOD: &str = "\
@@ -178,16 +179,9 @@ fn star_polygons_that_are_not() {
 /// The command line: exit status 2, the message on stderr, nothing on stdout.
 #[test]
 fn cli_reports_bad_scene_with_exit_status_2() {
-    let dir = std::env::temp_dir().join(format!("tg-scene-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("bad.yaml");
-    std::fs::write(&path, with("diffusivity: 0.005", "diffusivity: -2")).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_tissuegrowth"))
-        .current_dir(&dir)
-        .arg("run")
-        .arg(&path)
-        .output()
-        .unwrap();
+    let dir = Scratch::new("scene");
+    let path = dir.write("bad.yaml", &with("diffusivity: 0.005", "diffusivity: -2"));
+    let out = dir.run(&path);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
@@ -195,20 +189,10 @@ fn cli_reports_bad_scene_with_exit_status_2() {
         "{err}"
     );
     assert!(out.stdout.is_empty());
-    let missing = Command::new(env!("CARGO_BIN_EXE_tissuegrowth"))
-        .current_dir(&dir)
-        .arg("run")
-        .arg(dir.join("absent.yaml"))
-        .output()
-        .unwrap();
+    let missing = dir.run(&dir.0.join("absent.yaml"));
     assert_eq!(missing.status.code(), Some(2));
-    std::fs::write(&path, GOOD).unwrap();
-    let ok = Command::new(env!("CARGO_BIN_EXE_tissuegrowth"))
-        .current_dir(&dir)
-        .arg("run")
-        .arg(&path)
-        .output()
-        .unwrap();
+    let path = dir.write("bad.yaml", GOOD);
+    let ok = dir.run(&path);
     assert_eq!(
         ok.status.code(),
         Some(0),
@@ -220,5 +204,4 @@ fn cli_reports_bad_scene_with_exit_status_2() {
         text.contains("outcome      completed") && text.contains("N error"),
         "{text}"
     );
-    std::fs::remove_dir_all(&dir).ok();
 }

@@ -2,7 +2,6 @@
 //! (the maps of `make stability` show the regions; these pin one point of each).
 mod common;
 use common::*;
-use std::process::Command;
 use tissuegrowth::numerics::Integrator;
 use tissuegrowth::simulation::{run, Outcome, RunRecord, RunSpec, Scheme};
 
@@ -165,28 +164,19 @@ fn concave_only_flicker_on_straight_sides_is_reported_and_absent_on_a_circle() {
 
 #[test]
 fn cli_warns_about_flicker_and_a_step_past_the_limit() {
-    let dir = std::env::temp_dir().join(format!("tg-stability-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("square.yaml");
-    std::fs::write(
-        &path,
+    let dir = Scratch::new("stability");
+    let path = dir.write(
+        "square.yaml",
         "geometry: {shape: square, side: 1}\n\
          physics: {secretion_law: concave-only, diffusivity: 0.0001, depletion_rate: 0.1}\n\
          numerics: {scheme: kt, cells: 256, safety: 1.5}\n\
          time: {end: 7, output_interval: 7}\n",
-    )
-    .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_tissuegrowth"))
-        .current_dir(&dir)
-        .arg("run")
-        .arg(&path)
-        .output()
-        .unwrap();
+    );
+    let out = dir.run(&path);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         text.contains("WARNING      the concave-only law flickers"),
         "{text}"
     );
     assert!(text.contains("exceeded the stability limit"), "{text}");
-    std::fs::remove_dir_all(&dir).ok();
 }

@@ -75,3 +75,34 @@ pub fn concave_only(mut p: Physics) -> Physics {
     p.secretion_law = SecretionLaw::ConcaveOnly;
     p
 }
+
+/// A scratch directory for one test's files; `run` is `tissuegrowth run FILE` in it.
+/// Removed when dropped.
+pub struct Scratch(pub std::path::PathBuf);
+
+impl Scratch {
+    pub fn new(tag: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("tg-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("a scratch directory");
+        Scratch(dir)
+    }
+    pub fn write(&self, name: &str, text: &str) -> std::path::PathBuf {
+        let path = self.0.join(name);
+        std::fs::write(&path, text).expect("a scratch file");
+        path
+    }
+    pub fn run(&self, file: &std::path::Path) -> std::process::Output {
+        std::process::Command::new(env!("CARGO_BIN_EXE_tissuegrowth"))
+            .current_dir(&self.0)
+            .arg("run")
+            .arg(file)
+            .output()
+            .expect("the tissuegrowth binary runs")
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        std::fs::remove_dir_all(&self.0).ok();
+    }
+}
