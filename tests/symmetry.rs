@@ -1,11 +1,14 @@
 //! Symmetry reductions (`numerics.symmetry: true`): a scene that repeats itself is
-//! solved on one sector with periodic ends and repeated; the output is the whole
-//! interface, the same datasets, and agrees with the full solve to round-off.
+//! solved on one sector with periodic ends and repeated, and with `kt` on half of it,
+//! between two mirror lines, and reflected; the output is the whole interface, the same
+//! datasets, and agrees with the full solve to round-off.
 mod common;
 use common::*;
 use tissuegrowth::geometry::{PoreShape, Substrate};
 use tissuegrowth::numerics::Integrator;
-use tissuegrowth::simulation::{run, symmetry_copies, RunRecord, RunSpec, Scheme};
+use tissuegrowth::simulation::{
+    run, symmetry_copies, symmetry_reduction, Reduction, RunRecord, RunSpec, Scheme,
+};
 
 fn reduced(mut s: RunSpec) -> RunSpec {
     s.numerics.symmetry = true;
@@ -69,7 +72,7 @@ fn reduced_solves_agree_with_full_solves_in_the_paper_scenes() {
         (
             "cosine k=3 D=0.0075 (kt)",
             spec(cosine(), physics(0.0075, 0.0), Scheme::Kt, 384, 25.0, 5.0),
-            3,
+            6,
         ),
         (
             "cosine k=3 D=0.0075 (fd)",
@@ -79,7 +82,7 @@ fn reduced_solves_agree_with_full_solves_in_the_paper_scenes() {
         (
             "square D=0.005 (kt)",
             spec(polygon9(4), physics(0.005, 0.0), Scheme::Kt, 256, 13.0, 6.5),
-            4,
+            8,
         ),
         (
             "hexagon D=1e-4 (imex)",
@@ -87,12 +90,12 @@ fn reduced_solves_agree_with_full_solves_in_the_paper_scenes() {
                 spec(polygon9(6), physics(1e-4, 0.0), Scheme::Kt, 384, 26.0, 2.6),
                 Integrator::ImexSsp2,
             ),
-            6,
+            12,
         ),
         (
             "triangle D=0.005, closes (kt)",
             spec(polygon9(3), physics(0.005, 0.0), Scheme::Kt, 192, 30.0, 2.6),
-            3,
+            6,
         ),
         (
             "circle A=0.1 D=0.01 (kt)",
@@ -112,30 +115,80 @@ fn reduced_solves_agree_with_full_solves_in_the_paper_scenes() {
                 ),
                 Integrator::ImexSsp2,
             ),
-            4,
+            8,
+        ),
+        (
+            // Mirror only, about the vertical: the solved half starts a quarter turn on.
+            "semicircle, concave-only (imex)",
+            with_integrator(
+                spec(
+                    Substrate::Pore(PoreShape::semicircle(0.75)),
+                    concave_only(physics(1e-4, 0.1)),
+                    Scheme::Kt,
+                    256,
+                    21.0,
+                    7.0,
+                ),
+                Integrator::ImexSsp2,
+            ),
+            2,
         ),
     ];
     for (name, s, copies) in cases {
         assert_eq!(symmetry_copies(&s), 1, "{name}: off unless asked");
         let r = reduced(s.clone());
         assert_eq!(symmetry_copies(&r), copies, "{name}");
-        compare(name, &run(&s), &run(&r));
+        let red = run(&r);
+        compare(name, &run(&s), &red);
+        if r.numerics.scheme == Scheme::Kt {
+            assert!(
+                red.max_cell_error() < 1e-12,
+                "{name}: a sector conserves cells, {:.1e}",
+                red.max_cell_error()
+            );
+        }
     }
 }
 
 #[test]
 fn scenes_without_the_symmetry_or_an_indivisible_grid_are_solved_whole() {
+    // The semicircle has no rotation, and `fd` keeps periodic stencils: no mirror.
     let semicircle = Substrate::Pore(PoreShape::semicircle(0.75));
     let s = reduced(spec(
         semicircle,
         physics(1e-4, 0.1),
-        Scheme::Kt,
+        Scheme::Fd,
         256,
         1.0,
         1.0,
     ));
     assert_eq!(symmetry_copies(&s), 1);
-    // 100 cells do not split into 3 periods of the cosine.
+    // The mirror lines of this pentagon lie at odd multiples of π/10 from the x axis:
+    // on faces of 100 cells (20 cells of 10 in each half sector), not of 110 (5
+    // rotational sectors of 22 cells).
+    let pentagon = |cells| {
+        reduced(spec(
+            polygon9(5),
+            physics(1e-3, 0.0),
+            Scheme::Kt,
+            cells,
+            1.0,
+            1.0,
+        ))
+    };
+    let red = symmetry_reduction(&pentagon(100));
+    assert_eq!((red.copies, red.mirror, red.offset), (5, true, 65));
+    let s = reduced(spec(
+        polygon9(5),
+        physics(1e-3, 0.0),
+        Scheme::Kt,
+        110,
+        1.0,
+        1.0,
+    ));
+    let red = symmetry_reduction(&s);
+    assert_eq!((red.copies, red.mirror), (5, false));
+    // 100 cells do not split into 3 periods of the cosine, but into two mirror halves.
     let s = reduced(spec(
         cosine(),
         physics(1e-3, 0.0),
@@ -144,8 +197,9 @@ fn scenes_without_the_symmetry_or_an_indivisible_grid_are_solved_whole() {
         1.0,
         1.0,
     ));
-    assert_eq!(symmetry_copies(&s), 1);
-    // A square on 100 cells: 4 sectors of 25 cells.
+    let red = symmetry_reduction(&s);
+    assert_eq!((red.copies, red.mirror, red.offset), (1, true, 0));
+    // A square on 100 cells: 4 sectors of 25 cells (no even split), or 2 of 50 halved.
     let s = reduced(spec(
         polygon9(4),
         physics(1e-3, 0.0),
@@ -155,6 +209,17 @@ fn scenes_without_the_symmetry_or_an_indivisible_grid_are_solved_whole() {
         1.0,
     ));
     assert_eq!(symmetry_copies(&s), 4);
+    // The same square with `fd`: rotation only.
+    let mut s = s;
+    s.numerics.scheme = Scheme::Fd;
+    assert_eq!(
+        symmetry_reduction(&s),
+        Reduction {
+            copies: 4,
+            mirror: false,
+            offset: 0
+        }
+    );
     // A circle is any number of sectors of at least 8 cells.
     let s = reduced(spec(
         circle(1.0),

@@ -63,6 +63,12 @@ pub trait Shape {
     fn symmetry(&self) -> Symmetry {
         Symmetry::Order(1)
     }
+    /// One mirror line of the shape, `s_m` with `r(s_m + u) = r(s_m − u)` for every `u`,
+    /// where the shape is known to have one; with a symmetry of order `n` the others
+    /// follow every `period / 2n`.
+    fn mirror_axis(&self) -> Option<f64> {
+        None
+    }
     fn kind(&self) -> Kind;
     fn period(&self) -> f64;
     /// The thickness function: `h(x)` or `R(θ)`.
@@ -109,9 +115,17 @@ pub struct Sampled {
 }
 
 pub fn sample(shape: &dyn Shape, grid: &Grid) -> Sampled {
+    sample_from(shape, grid, 0.0)
+}
+
+/// [`sample`] of the shape shifted by `origin`: the grid's `s` is the shape's `origin + s`
+/// (one sector of a symmetric shape that starts at a mirror line).
+pub fn sample_from(shape: &dyn Shape, grid: &Grid, origin: f64) -> Sampled {
     let n = grid.cells;
-    let faces: Vec<f64> = (0..=n).map(|i| shape.r(i as f64 * grid.ds)).collect();
-    let r = (0..n).map(|i| shape.r(grid.centre(i))).collect();
+    let faces: Vec<f64> = (0..=n)
+        .map(|i| shape.r(origin + i as f64 * grid.ds))
+        .collect();
+    let r = (0..n).map(|i| shape.r(origin + grid.centre(i))).collect();
     let sigma = (0..n)
         .map(|i| (faces[i + 1] - faces[i]) / grid.ds)
         .collect();

@@ -60,6 +60,8 @@ pub struct PoreShape {
     pub corners: Vec<[f64; 2]>,
     /// Rotational symmetry about the centre, where the constructor knows it.
     symmetry: Symmetry,
+    /// Angle of one mirror line through the centre, where the constructor knows one.
+    mirror: Option<f64>,
 }
 
 impl PoreShape {
@@ -74,6 +76,7 @@ impl PoreShape {
             }],
             corners: vec![],
             symmetry: Symmetry::Any,
+            mirror: Some(0.0),
         }
     }
 
@@ -97,6 +100,8 @@ impl PoreShape {
             ],
             corners: vec![left, right],
             symmetry: Symmetry::Order(1),
+            // The vertical through the centroid.
+            mirror: Some(PI / 2.0),
         }
     }
 
@@ -115,6 +120,8 @@ impl PoreShape {
         let mut shape =
             Self::polygon_about(&vertices, [0.0, 0.0]).expect("a regular polygon is star-shaped");
         shape.symmetry = Symmetry::Order(sides);
+        // The ray through the first vertex (the others follow every π / sides).
+        shape.mirror = Some(start);
         shape
     }
 
@@ -140,6 +147,8 @@ impl PoreShape {
         ];
         let mut shape = Self::polygon_about(&vertices, [0.0, 0.0])?;
         shape.symmetry = Symmetry::Order(4);
+        // The x axis, along an arm.
+        shape.mirror = Some(0.0);
         Ok(shape)
     }
 
@@ -213,6 +222,7 @@ impl PoreShape {
             pieces,
             corners: vertices.to_vec(),
             symmetry: Symmetry::Order(1),
+            mirror: None,
         })
     }
 
@@ -307,6 +317,9 @@ impl Shape for PoreShape {
     }
     fn symmetry(&self) -> Symmetry {
         self.symmetry
+    }
+    fn mirror_axis(&self) -> Option<f64> {
+        self.mirror
     }
     fn period(&self) -> f64 {
         TAU

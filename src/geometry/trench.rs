@@ -31,6 +31,13 @@ impl Shape for TrenchProfile {
             TrenchProfile::PiecewiseLinear { .. } => Symmetry::Order(1),
         }
     }
+    fn mirror_axis(&self) -> Option<f64> {
+        match self {
+            // A crest of the cosine.
+            TrenchProfile::Cosine { .. } | TrenchProfile::Flat { .. } => Some(0.0),
+            TrenchProfile::PiecewiseLinear { .. } => None,
+        }
+    }
     fn period(&self) -> f64 {
         match self {
             TrenchProfile::Cosine { period, .. }

@@ -16,9 +16,22 @@ pub fn menger_curvature(
     out: &mut [f64],
 ) {
     let n = x.len();
-    debug_assert!(n >= 3 && y.len() == n && out.len() == n);
     let before = wrap([x[n - 1], y[n - 1]], -1.0);
     let after = wrap([x[0], y[0]], 1.0);
+    menger_curvature_between(x, y, before, after, out);
+}
+
+/// [`menger_curvature`] of an open polyline given the neighbours `before` its first
+/// point and `after` its last (on a sector between mirror lines: their reflections).
+pub fn menger_curvature_between(
+    x: &[f64],
+    y: &[f64],
+    before: [f64; 2],
+    after: [f64; 2],
+    out: &mut [f64],
+) {
+    let n = x.len();
+    debug_assert!(n >= 3 && y.len() == n && out.len() == n);
     let at = |i: isize| -> [f64; 2] {
         if i < 0 {
             before

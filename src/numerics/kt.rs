@@ -7,12 +7,13 @@
 //! factor: the fluxes telescope, `Σ zeta Δs` is constant to round-off in every
 //! Runge–Kutta stage, and `N(t) = e^{−A t} Σ zeta Δs = N0 e^{−A t}` to round-off.
 
+use super::boundary::{fill_ghosts, pad, Ends, Parity, GHOSTS};
 use super::integrators::{advance, Integrator, Stages};
-use super::reconstruction::{limited_slopes, pad_periodic, Limiter};
-use super::tridiagonal::{solve_periodic, CyclicWorkspace};
+use super::reconstruction::{limited_slopes, Limiter};
+use super::tridiagonal::{solve, solve_periodic, CyclicWorkspace};
 use super::{health_of, CellState, Health, InterfaceView, Solver, StepInfo, StepPolicy};
 use crate::geometry::{Grid, Sampled};
-use crate::model::{menger_curvature, Parameterisation, Physics};
+use crate::model::{menger_curvature_between, Parameterisation, Physics};
 
 /// Largest step, as a fraction of `r / |r_t|`, so a closing pore is resolved in time
 /// rather than stepped through zero radius.
@@ -66,8 +67,9 @@ struct Imex {
 struct Workspace {
     /// Slope limiter of the reconstruction.
     limiter: Limiter,
+    ends: Ends,
     s: Vec<f64>,
-    /// `kf` per cell, padded like the state (`kf[i + 2]` is cell i's).
+    /// `kf` per cell, padded like the state (`kf[i + 2]` is cell i's; see `boundary`).
     kf: Vec<f64>,
     kappa: Vec<f64>,
     x: Vec<f64>,
@@ -110,6 +112,12 @@ impl<P: Parameterisation> Kt<P> {
         self
     }
 
+    /// The same scheme on a sector bounded by mirror lines (periodic unless set).
+    pub fn with_ends(mut self, ends: Ends) -> Self {
+        self.ws.ends = ends;
+        self
+    }
+
     /// Cells start with uniform density `rho0` on the discrete interface: `eta = rho0 g`.
     pub fn new(p: P, phys: Physics, grid: Grid, init: &Sampled, integrator: Integrator) -> Self {
         let n = grid.cells;
@@ -124,21 +132,22 @@ impl<P: Parameterisation> Kt<P> {
         let z = vec![0.0; n];
         let ws = Workspace {
             limiter: Limiter::Minmod,
+            ends: Ends::Periodic,
             s: grid.centres(),
-            kf: vec![phys.kf0; n + 3],
+            kf: vec![phys.kf0; n + 2 * GHOSTS],
             kappa: z.clone(),
             x: z.clone(),
             y: z.clone(),
-            pad_r: vec![0.0; n + 3],
-            pad_s: vec![0.0; n + 3],
-            pad_e: vec![0.0; n + 3],
-            slope_r: vec![0.0; n + 1],
-            slope_s: vec![0.0; n + 1],
-            slope_e: vec![0.0; n + 1],
+            pad_r: vec![0.0; n + 2 * GHOSTS],
+            pad_s: vec![0.0; n + 2 * GHOSTS],
+            pad_e: vec![0.0; n + 2 * GHOSTS],
+            slope_r: vec![0.0; n + 2],
+            slope_s: vec![0.0; n + 2],
+            slope_e: vec![0.0; n + 2],
             flux_s: vec![0.0; n + 1],
             flux_e: vec![0.0; n + 1],
-            wave: vec![0.0; n],
-            diffusion: vec![0.0; n],
+            wave: vec![0.0; n + 1],
+            diffusion: vec![0.0; n + 1],
         };
         Kt {
             p,
@@ -184,8 +193,13 @@ impl<P: Parameterisation> Kt<P> {
         m.lower.resize(n, 0.0);
         m.diag.resize(n, 0.0);
         m.upper.resize(n, 0.0);
+        let mirror = self.ws.ends == Ends::Mirror;
         // Face k between cells k − 1 and k: flux = d (zeta_k − zeta_{k−1})/Δs − c (zeta_{k−1} + zeta_k)/2.
+        // No cells cross a mirror end: its face has no parabolic flux.
         let face = |k: usize| {
+            if mirror && (k == 0 || k == n) {
+                return (0.0, 0.0);
+            }
             let km = (k + n - 1) % n;
             let q = self.p.parabolic_flux(
                 self.phys.diffusivity,
@@ -199,7 +213,7 @@ impl<P: Parameterisation> Kt<P> {
         };
         let (mut dl, mut cl) = face(0);
         for i in 0..n {
-            let (dr, cr) = face((i + 1) % n);
+            let (dr, cr) = face(if mirror { i + 1 } else { (i + 1) % n });
             m.lower[i] = (dl + 0.5 * cl) * inv_ds;
             m.diag[i] = (-dr - 0.5 * cr - dl + 0.5 * cl) * inv_ds;
             m.upper[i] = (dr - 0.5 * cr) * inv_ds;
@@ -216,7 +230,11 @@ impl<P: Parameterisation> Kt<P> {
             m.upper[i] *= -gamma_dt;
             m.diag[i] = 1.0 - gamma_dt * m.diag[i];
         }
-        solve_periodic(&m.lower, &m.diag, &m.upper, zeta, &mut m.cyclic);
+        match self.ws.ends {
+            Ends::Periodic => solve_periodic(&m.lower, &m.diag, &m.upper, zeta, &mut m.cyclic),
+            // The end faces carry no flux, so the system is plainly tridiagonal.
+            Ends::Mirror => solve(&m.lower, &m.diag, &m.upper, zeta, &mut m.cyclic),
+        }
     }
 
     /// One IMEX-SSP2(2,2,2) step (Pareschi & Russo 2005), `gamma = 1 − 1/√2`:
@@ -341,7 +359,7 @@ fn rhs<P: Parameterisation>(
     let n = grid.cells;
     let ds = grid.ds;
     let inv_ds = 1.0 / ds;
-    let limiter = ws.limiter;
+    let (limiter, ends) = (ws.limiter, ws.ends);
     let (r, rest) = u.split_at(n);
     let (sigma, zeta) = rest.split_at(n);
     let decay = (-phys.depletion_rate * t).exp();
@@ -349,24 +367,31 @@ fn rhs<P: Parameterisation>(
     for (e, z) in ws.pad_e[2..n + 2].iter_mut().zip(zeta) {
         *e = decay * z;
     }
-    ws.pad_e[0] = ws.pad_e[n];
-    ws.pad_e[1] = ws.pad_e[n + 1];
-    ws.pad_e[n + 2] = ws.pad_e[2];
+    fill_ghosts(&mut ws.pad_e, ends, Parity::Even);
     let variable_kf = phys.secretion_law.needs_curvature();
     if variable_kf {
         for (((x, y), &s), &r) in ws.x.iter_mut().zip(ws.y.iter_mut()).zip(&ws.s).zip(r) {
             [*x, *y] = p.point(s, r);
         }
-        menger_curvature(&ws.x, &ws.y, |q, t| p.wrap(q, t), &mut ws.kappa);
+        let (before, after) = match ends {
+            Ends::Periodic => (
+                p.wrap([ws.x[n - 1], ws.y[n - 1]], -1.0),
+                p.wrap([ws.x[0], ws.y[0]], 1.0),
+            ),
+            // The neighbours across a mirror end are the end cells' reflections.
+            Ends::Mirror => (
+                p.point(-ws.s[0], r[0]),
+                p.point(2.0 * grid.period - ws.s[n - 1], r[n - 1]),
+            ),
+        };
+        menger_curvature_between(&ws.x, &ws.y, before, after, &mut ws.kappa);
         for (k, kappa) in ws.kf[2..n + 2].iter_mut().zip(&ws.kappa) {
             *k = phys.secretion_law.kf(phys.kf0, *kappa, flat);
         }
-        ws.kf[0] = ws.kf[n];
-        ws.kf[1] = ws.kf[n + 1];
-        ws.kf[n + 2] = ws.kf[2];
+        fill_ghosts(&mut ws.kf, ends, Parity::Even);
     }
-    pad_periodic(r, &mut ws.pad_r);
-    pad_periodic(sigma, &mut ws.pad_s);
+    pad(r, &mut ws.pad_r, ends, Parity::Even);
+    pad(sigma, &mut ws.pad_s, ends, Parity::Odd);
     if P::FLUX_USES_R {
         limited_slopes(&ws.pad_r, &mut ws.slope_r, limiter);
     }
@@ -375,18 +400,21 @@ fn rhs<P: Parameterisation>(
 
     let d = phys.diffusivity;
     let mut sp = Speeds::default();
-    // Face k lies between cells k − 1 (left, padded index k + 1) and k (right, k + 2).
+    // Face k lies between cells k − 1 (left, padded index k + 1) and k (right, k + 2),
+    // k = 0..=n: on a periodic grid face n repeats face 0 from the same numbers, so the
+    // fluxes telescope exactly.
     // Equal-length views let the compiler drop every bounds check in the face loop.
-    let (r_l, r_r) = (&ws.pad_r[1..n + 1], &ws.pad_r[2..n + 2]);
-    let (s_l, s_r) = (&ws.pad_s[1..n + 1], &ws.pad_s[2..n + 2]);
-    let (e_l, e_r) = (&ws.pad_e[1..n + 1], &ws.pad_e[2..n + 2]);
-    let (k_l, k_r) = (&ws.kf[1..n + 1], &ws.kf[2..n + 2]);
-    let (dr_l, dr_r) = (&ws.slope_r[0..n], &ws.slope_r[1..n + 1]);
-    let (ds_l, ds_r) = (&ws.slope_s[0..n], &ws.slope_s[1..n + 1]);
-    let (de_l, de_r) = (&ws.slope_e[0..n], &ws.slope_e[1..n + 1]);
-    let (flux_s, flux_e) = (&mut ws.flux_s[0..n], &mut ws.flux_e[0..n]);
-    let (wave, diffusion) = (&mut ws.wave[0..n], &mut ws.diffusion[0..n]);
-    for k in 0..n {
+    let m = n + 1;
+    let (r_l, r_r) = (&ws.pad_r[1..m + 1], &ws.pad_r[2..m + 2]);
+    let (s_l, s_r) = (&ws.pad_s[1..m + 1], &ws.pad_s[2..m + 2]);
+    let (e_l, e_r) = (&ws.pad_e[1..m + 1], &ws.pad_e[2..m + 2]);
+    let (k_l, k_r) = (&ws.kf[1..m + 1], &ws.kf[2..m + 2]);
+    let (dr_l, dr_r) = (&ws.slope_r[0..m], &ws.slope_r[1..m + 1]);
+    let (ds_l, ds_r) = (&ws.slope_s[0..m], &ws.slope_s[1..m + 1]);
+    let (de_l, de_r) = (&ws.slope_e[0..m], &ws.slope_e[1..m + 1]);
+    let (flux_s, flux_e) = (&mut ws.flux_s[0..m], &mut ws.flux_e[0..m]);
+    let (wave, diffusion) = (&mut ws.wave[0..m], &mut ws.diffusion[0..m]);
+    for k in 0..m {
         let (rl, rr) = if P::FLUX_USES_R {
             (r_l[k] + 0.5 * dr_l[k], r_r[k] - 0.5 * dr_r[k])
         } else {
@@ -418,8 +446,12 @@ fn rhs<P: Parameterisation>(
     // Reduced apart from the face loop, which then has no loop-carried dependency.
     sp.wave = max_of(wave);
     sp.diffusion = max_of(diffusion);
-    ws.flux_s[n] = ws.flux_s[0];
-    ws.flux_e[n] = ws.flux_e[0];
+    if ends == Ends::Mirror {
+        // The cell flux is odd under the reflection, so it vanishes at a mirror end; set
+        // it exactly, so that no round-off moves cells across it.
+        ws.flux_e[0] = 0.0;
+        ws.flux_e[n] = 0.0;
+    }
 
     let (dr, rest) = du.split_at_mut(n);
     let (dsig, dzeta) = rest.split_at_mut(n);

@@ -1,6 +1,7 @@
 //! Discretisations of the model: finite volumes (`kt`), finite differences (`fd`), and
 //! the pieces they are built from. Nothing here reads files or knows about threads.
 
+pub mod boundary;
 pub mod fd;
 pub mod integrators;
 pub mod kt;

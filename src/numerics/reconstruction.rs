@@ -36,12 +36,12 @@ impl Limiter {
     }
 }
 
-/// Limited slopes (as differences per cell) of a periodic array padded with two ghost
-/// cells on the left and one on the right: `padded[i + 2] = u[i]`.
-/// Writes `slope[k]` for cells `k − 1`, `k = 0..=n`, i.e. `slope[0]` is the last cell's.
+/// Limited slopes (as differences per cell) of an array padded with two ghost cells on
+/// each side (`padded[i + 2] = u[i]`, see `boundary`). Writes `slope[k]` for cell
+/// `k − 1`, `k = 0..=n + 1`: `slope[0]` is the left ghost's, `slope[n + 1]` the right one's.
 pub fn limited_slopes(padded: &[f64], slope: &mut [f64], limiter: Limiter) {
-    let n = padded.len() - 3;
-    debug_assert_eq!(slope.len(), n + 1);
+    let n = padded.len() - 4;
+    debug_assert_eq!(slope.len(), n + 2);
     // Cell k − 1 sits at padded[k + 1]. One loop per limiter keeps each branch-free.
     match limiter {
         Limiter::Minmod => {
@@ -56,16 +56,6 @@ pub fn limited_slopes(padded: &[f64], slope: &mut [f64], limiter: Limiter) {
             }
         }
     }
-}
-
-/// Copy a periodic array into `padded` (`padded[i + 2] = u[i mod n]`).
-pub fn pad_periodic(u: &[f64], padded: &mut [f64]) {
-    let n = u.len();
-    debug_assert_eq!(padded.len(), n + 3);
-    padded[0] = u[n - 2];
-    padded[1] = u[n - 1];
-    padded[2..n + 2].copy_from_slice(u);
-    padded[n + 2] = u[0];
 }
 
 #[cfg(test)]

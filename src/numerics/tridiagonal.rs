@@ -1,4 +1,5 @@
-//! Periodic (cyclic) tridiagonal solve, for implicit diffusion on a closed interface.
+//! Tridiagonal solves for implicit diffusion: periodic (cyclic) on a closed interface or
+//! a rotational sector, plain on a sector between mirror lines.
 
 /// Scratch space for [`solve_periodic`], reused between steps.
 #[derive(Clone, Debug, Default)]
@@ -39,6 +40,14 @@ pub fn solve_periodic(a: &[f64], b: &[f64], c: &[f64], d: &mut [f64], ws: &mut C
     }
 }
 
+/// Solve `a_i x_{i−1} + b_i x_i + c_i x_{i+1} = d_i` for `i = 0..n` with no wrap
+/// (`a[0]` and `c[n−1]` are ignored), by one Thomas sweep; same needs as
+/// [`solve_periodic`]. The solution overwrites `d`.
+pub fn solve(a: &[f64], b: &[f64], c: &[f64], d: &mut [f64], ws: &mut CyclicWorkspace) {
+    ws.c_prime.resize(d.len(), 0.0);
+    thomas(a, b, c, d, &mut ws.c_prime);
+}
+
 /// Non-periodic Thomas algorithm; `a[0]` and `c[n−1]` are ignored.
 fn thomas(a: &[f64], b: &[f64], c: &[f64], d: &mut [f64], c_prime: &mut [f64]) {
     let n = d.len();
@@ -57,6 +66,26 @@ fn thomas(a: &[f64], b: &[f64], c: &[f64], d: &mut [f64], c_prime: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn solves_a_plain_tridiagonal_system_ignoring_the_corners() {
+        let n = 9;
+        let a: Vec<f64> = (0..n).map(|i| -0.4 + 0.03 * i as f64).collect();
+        let c: Vec<f64> = (0..n).map(|i| -0.25 - 0.01 * (i % 2) as f64).collect();
+        let b: Vec<f64> = (0..n).map(|i| 1.2 + 0.05 * (i % 3) as f64).collect();
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.9).cos()).collect();
+        let mut d: Vec<f64> = (0..n)
+            .map(|i| {
+                let left = if i > 0 { a[i] * x[i - 1] } else { 0.0 };
+                let right = if i + 1 < n { c[i] * x[i + 1] } else { 0.0 };
+                left + b[i] * x[i] + right
+            })
+            .collect();
+        solve(&a, &b, &c, &mut d, &mut CyclicWorkspace::default());
+        for (got, want) in d.iter().zip(&x) {
+            assert!((got - want).abs() < 1e-13);
+        }
+    }
 
     #[test]
     fn solves_a_random_diagonally_dominant_cyclic_system() {

@@ -8,8 +8,9 @@ mod outcome;
 pub use diagnostics::{Series, Snapshot};
 pub use outcome::{is_failure, Outcome};
 
-use crate::geometry::{sample, Grid, Substrate};
+use crate::geometry::{sample, sample_from, Grid, Substrate, Symmetry};
 use crate::model::{Cartesian, Parameterisation, Physics, Polar};
+use crate::numerics::boundary::Ends;
 use crate::numerics::fd::Fd;
 use crate::numerics::kt::Kt;
 use crate::numerics::reconstruction::Limiter;
@@ -232,8 +233,8 @@ pub(crate) struct Layout {
     r0: Vec<f64>,
     param: Param,
     centre: [f64; 2],
-    /// Sectors the solver's state is repeated into (1: the solver holds it all).
-    copies: usize,
+    /// How the solver's sector unfolds into the whole interface.
+    reduction: Reduction,
 }
 
 impl Layout {
@@ -245,29 +246,126 @@ impl Layout {
 /// Smallest sector a symmetric scene is reduced to: the stencils reach two cells each way.
 pub const MIN_SECTOR_CELLS: usize = 8;
 
-/// How many copies of one sector make up the run's interface: 1 unless the manifest
-/// asks for `symmetry: true` and the shape repeats itself (a circle, a regular n-gon, a
-/// cross, a cosine of wavenumber k, a flat trench). The initial density is uniform, so the
-/// whole state keeps the shape's symmetry and one sector with periodic ends is exact.
-pub fn symmetry_copies(spec: &RunSpec) -> usize {
-    if !spec.numerics.symmetry {
-        return 1;
+/// How one solved sector makes up the whole interface of `cells` cells.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Reduction {
+    /// Rotational (or, along a trench, translational) copies of the unfolded sector.
+    pub copies: usize,
+    /// The solved cells are half of each copy, between two mirror lines; the other half
+    /// is their reflection.
+    pub mirror: bool,
+    /// The whole interface's face at which the solved cells start (a mirror line).
+    pub offset: usize,
+}
+
+impl Reduction {
+    pub const NONE: Reduction = Reduction {
+        copies: 1,
+        mirror: false,
+        offset: 0,
+    };
+    /// How many solved sectors make up the interface.
+    pub fn factor(self) -> usize {
+        self.copies * if self.mirror { 2 } else { 1 }
     }
-    spec.substrate
-        .shape()
-        .symmetry()
-        .copies(spec.numerics.cells, MIN_SECTOR_CELLS)
+
+    /// The whole interface's values from the solved sector's: reflected (negated, for
+    /// an odd field such as the slope) into its mirror half, repeated, and turned to
+    /// start at `offset`.
+    fn unfold(self, sector: &[f64], odd: bool) -> Vec<f64> {
+        if self.factor() == 1 {
+            return sector.to_vec();
+        }
+        let mut one = sector.to_vec();
+        if self.mirror {
+            let sign = if odd { -1.0 } else { 1.0 };
+            one.extend(sector.iter().rev().map(|v| sign * v));
+        }
+        let mut whole = one.repeat(self.copies);
+        whole.rotate_right(self.offset);
+        whole
+    }
+}
+
+/// How a run's interface is reduced: not at all unless the manifest asks for
+/// `symmetry: true` and the shape repeats itself (a circle, a regular n-gon, a cross, a
+/// cosine of wavenumber k, a flat trench) or has mirror lines (those and the semicircle).
+/// The initial density is uniform, so the whole state keeps the shape's symmetry and one
+/// sector with periodic or mirror ends is exact. Mirror ends are `kt`'s (the `fd` scheme
+/// keeps periodic stencils), and need a mirror line on a face of the grid; among the
+/// reductions that leave at least [`MIN_SECTOR_CELLS`] solved cells the largest wins.
+pub fn symmetry_reduction(spec: &RunSpec) -> Reduction {
+    if !spec.numerics.symmetry {
+        return Reduction::NONE;
+    }
+    let shape = spec.substrate.shape();
+    let cells = spec.numerics.cells;
+    let symmetry = shape.symmetry();
+    let order = match symmetry {
+        // Any rotation: as many copies as the cells allow; a mirror would gain nothing.
+        Symmetry::Any => {
+            return Reduction {
+                copies: symmetry.copies(cells, MIN_SECTOR_CELLS),
+                mirror: false,
+                offset: 0,
+            }
+        }
+        Symmetry::Order(n) => n.max(1),
+    };
+    // A mirror line on a face of the whole grid: one of s_m + k period / 2n.
+    let offset = shape
+        .mirror_axis()
+        .filter(|_| spec.numerics.scheme == Scheme::Kt)
+        .and_then(|axis| {
+            (0..2 * order).find_map(|k| {
+                let s = axis + k as f64 * shape.period() / (2 * order) as f64;
+                let face = s / shape.period() * cells as f64;
+                let j = face.round();
+                ((face - j).abs() < 1e-9).then(|| j.rem_euclid(cells as f64) as usize)
+            })
+        });
+    let mut best = Reduction::NONE;
+    for copies in (1..=cells / MIN_SECTOR_CELLS).filter(|c| cells % c == 0 && order % c == 0) {
+        let sector = cells / copies;
+        let candidate = match offset {
+            Some(offset) if sector % 2 == 0 && sector / 2 >= MIN_SECTOR_CELLS => Reduction {
+                copies,
+                mirror: true,
+                offset,
+            },
+            _ => Reduction {
+                copies,
+                mirror: false,
+                offset: 0,
+            },
+        };
+        if candidate.factor() > best.factor() {
+            best = candidate;
+        }
+    }
+    best
+}
+
+/// How many solved sectors make up the run's interface (see [`symmetry_reduction`]).
+pub fn symmetry_copies(spec: &RunSpec) -> usize {
+    symmetry_reduction(spec).factor()
 }
 
 /// Build the scheme a spec asks for, on its sampled initial shape: on one sector of
-/// `symmetry_copies` when the scene is reduced, while the layout (for the recorded
+/// [`symmetry_reduction`] when the scene is reduced, while the layout (for the recorded
 /// outputs) always describes the whole interface.
 fn build(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
     let shape = spec.substrate.shape();
-    let copies = symmetry_copies(spec);
+    let reduction = symmetry_reduction(spec);
+    let factor = reduction.factor();
     let full = Grid::new(spec.numerics.cells, shape.period());
-    let grid = Grid::new(spec.numerics.cells / copies, shape.period() / copies as f64);
-    let init = sample(shape, &grid);
+    let grid = Grid::new(spec.numerics.cells / factor, shape.period() / factor as f64);
+    let init = sample_from(shape, &grid, reduction.offset as f64 * full.ds);
+    let ends = if reduction.mirror {
+        Ends::Mirror
+    } else {
+        Ends::Periodic
+    };
     let (solver, param) = match &spec.substrate {
         Substrate::Trench(_) => {
             let p = Cartesian {
@@ -276,16 +374,19 @@ fn build(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
             let whole = Cartesian {
                 period: full.period,
             };
-            (make(p, spec, &grid, &init), Param::Cartesian(whole))
+            (make(p, spec, &grid, &init, ends), Param::Cartesian(whole))
         }
         Substrate::Pore(_) => {
             let p = Polar {
                 period: grid.period,
             };
-            (make(p, spec, &grid, &init), Param::Polar(Polar::WHOLE))
+            (
+                make(p, spec, &grid, &init, ends),
+                Param::Polar(Polar::WHOLE),
+            )
         }
     };
-    let r0 = if copies == 1 {
+    let r0 = if factor == 1 {
         init.r
     } else {
         sample(shape, &full).r
@@ -296,7 +397,7 @@ fn build(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
         r0,
         param,
         centre: shape.centre(),
-        copies,
+        reduction,
     };
     (solver, layout)
 }
@@ -306,6 +407,7 @@ fn make<P: Parameterisation>(
     spec: &RunSpec,
     grid: &Grid,
     init: &crate::geometry::Sampled,
+    ends: Ends,
 ) -> Box<dyn Solver> {
     match spec.numerics.scheme {
         Scheme::Kt => Box::new(
@@ -316,7 +418,8 @@ fn make<P: Parameterisation>(
                 init,
                 spec.numerics.integrator,
             )
-            .with_limiter(spec.numerics.limiter),
+            .with_limiter(spec.numerics.limiter)
+            .with_ends(ends),
         ),
         Scheme::Fd => Box::new(Fd::new(p, spec.physics.clone(), grid.clone(), init)),
     }
@@ -350,15 +453,15 @@ pub fn run_cancellable(
     let decay_rate = spec.physics.depletion_rate;
     let record = |solver: &dyn Solver, t: f64| {
         let v = solver.view(t);
-        if layout.copies == 1 {
+        let red = layout.reduction;
+        if red.factor() == 1 {
             diagnostics::measure(&v, t, &layout)
         } else {
-            let tile = |x: &Vec<f64>| x.repeat(layout.copies);
             let whole = crate::numerics::InterfaceView {
-                r: tile(&v.r),
-                r_s: tile(&v.r_s),
-                eta: tile(&v.eta),
-                rho: tile(&v.rho),
+                r: red.unfold(&v.r, false),
+                r_s: red.unfold(&v.r_s, true),
+                eta: red.unfold(&v.eta, false),
+                rho: red.unfold(&v.rho, false),
             };
             diagnostics::measure(&whole, t, &layout)
         }
@@ -416,7 +519,9 @@ pub fn run_cancellable(
             let h = solver.health(t_new);
             let expect = outcome::Expect {
                 // The solver's sums run over one sector.
-                eta_sum: n0 * (-decay_rate * t_new).exp() / layout.grid.ds / layout.copies as f64,
+                eta_sum: n0 * (-decay_rate * t_new).exp()
+                    / layout.grid.ds
+                    / layout.reduction.factor() as f64,
                 polar: layout.polar(),
                 closure_radius: r_mean0 * spec.numerics.closure_fraction,
                 slope0,
@@ -461,7 +566,7 @@ pub fn run_cancellable(
         wall_seconds: start.elapsed().as_secs_f64(),
         n0,
         numerics: spec.numerics.clone(),
-        sector_cells: spec.numerics.cells / layout.copies,
+        sector_cells: spec.numerics.cells / layout.reduction.factor(),
         auto: None,
     })
 }

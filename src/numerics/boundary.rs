@@ -1,0 +1,78 @@
+//! What lies beyond the ends of the solved cells (Clawpack's boundary conditions).
+//!
+//! A whole interface is periodic. One sector of a symmetric scene is periodic too when
+//! the scene repeats by a rotation (or a shift along x); when the sector is bounded by
+//! two mirror lines of the shape instead, each end is a reflection: `r` and `eta` are even
+//! about it, the slope `sigma = r_s` is odd, and no cells cross it.
+
+/// The ends of the solved cells.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Ends {
+    /// Cell `n` is cell `0` (a whole interface, or a rotational sector).
+    #[default]
+    Periodic,
+    /// Each end is a mirror line of the shape, at the outer face of the first and of the
+    /// last cell.
+    Mirror,
+}
+
+/// How a field behaves under the reflection at a mirror end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Parity {
+    /// `r`, `eta`, `kf`: the ghost is the reflected cell's value.
+    Even,
+    /// `sigma = r_s`: the ghost is minus it.
+    Odd,
+}
+
+/// Ghost cells on each side of the padded arrays: the limited slope of a cell next to
+/// an end reads one cell beyond it, and the face at the far end reads that cell's slope.
+pub const GHOSTS: usize = 2;
+
+/// Copy `u` into `padded` (`padded[i + 2] = u[i]`) and fill the two ghosts each side.
+pub fn pad(u: &[f64], padded: &mut [f64], ends: Ends, parity: Parity) {
+    let n = u.len();
+    debug_assert_eq!(padded.len(), n + 2 * GHOSTS);
+    padded[GHOSTS..n + GHOSTS].copy_from_slice(u);
+    fill_ghosts(padded, ends, parity);
+}
+
+/// Fill the ghosts of a padded array whose interior (`padded[2..n + 2]`) is set.
+pub fn fill_ghosts(padded: &mut [f64], ends: Ends, parity: Parity) {
+    let n = padded.len() - 2 * GHOSTS;
+    match ends {
+        Ends::Periodic => {
+            padded[0] = padded[n];
+            padded[1] = padded[n + 1];
+            padded[n + 2] = padded[2];
+            padded[n + 3] = padded[3];
+        }
+        Ends::Mirror => {
+            let sign = match parity {
+                Parity::Even => 1.0,
+                Parity::Odd => -1.0,
+            };
+            padded[0] = sign * padded[3];
+            padded[1] = sign * padded[2];
+            padded[n + 2] = sign * padded[n + 1];
+            padded[n + 3] = sign * padded[n];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn periodic_ghosts_wrap_and_mirror_ghosts_reflect() {
+        let u = [1.0, 2.0, 3.0, 4.0];
+        let mut p = [0.0; 8];
+        pad(&u, &mut p, Ends::Periodic, Parity::Odd);
+        assert_eq!(p, [3.0, 4.0, 1.0, 2.0, 3.0, 4.0, 1.0, 2.0]);
+        pad(&u, &mut p, Ends::Mirror, Parity::Even);
+        assert_eq!(p, [2.0, 1.0, 1.0, 2.0, 3.0, 4.0, 4.0, 3.0]);
+        pad(&u, &mut p, Ends::Mirror, Parity::Odd);
+        assert_eq!(p, [-2.0, -1.0, 1.0, 2.0, 3.0, 4.0, -4.0, -3.0]);
+    }
+}
