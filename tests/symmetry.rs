@@ -5,6 +5,7 @@
 mod common;
 use common::*;
 use tissuegrowth::geometry::{PoreShape, Substrate};
+use tissuegrowth::numerics::reconstruction::Limiter;
 use tissuegrowth::numerics::Integrator;
 use tissuegrowth::simulation::{
     run, symmetry_copies, symmetry_reduction, Reduction, RunRecord, RunSpec, Scheme,
@@ -95,6 +96,20 @@ fn reduced_solves_agree_with_full_solves_in_the_paper_scenes() {
         (
             "triangle D=0.005, closes (kt)",
             spec(polygon9(3), physics(0.005, 0.0), Scheme::Kt, 192, 30.0, 2.6),
+            6,
+        ),
+        (
+            // 22 solved cells: the oscillation check must not compare the two ends of a
+            // mirror sector as neighbours (it once stopped this run as `oscillating`).
+            "triangle 132 cells, closes (imex+mc)",
+            {
+                let mut s = with_integrator(
+                    spec(polygon9(3), physics(0.005, 0.0), Scheme::Kt, 132, 30.0, 1.0),
+                    Integrator::ImexSsp2,
+                );
+                s.numerics.limiter = Limiter::Mc;
+                s
+            },
             6,
         ),
         (

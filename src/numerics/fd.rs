@@ -207,6 +207,11 @@ impl<P: Parameterisation> Solver for Fd<P> {
                 g,
             }
         };
-        health_of(self.grid.cells, cell, self.p.growth_sign() < 0.0)
+        health_of(
+            self.grid.cells,
+            cell,
+            self.p.growth_sign() < 0.0,
+            super::boundary::Ends::Periodic,
+        )
     }
 }

@@ -553,6 +553,6 @@ impl<P: Parameterisation> Solver for Kt<P> {
                 g,
             }
         };
-        health_of(n, cell, self.p.growth_sign() < 0.0)
+        health_of(n, cell, self.p.growth_sign() < 0.0, self.ws.ends)
     }
 }

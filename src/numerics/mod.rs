@@ -80,7 +80,12 @@ pub(crate) struct CellState {
 
 /// Accumulates `Health` over the `n` cells that `cell` describes, without building a
 /// view: it runs after every step.
-pub(crate) fn health_of(n: usize, cell: impl Fn(usize) -> CellState, polar: bool) -> Health {
+pub(crate) fn health_of(
+    n: usize,
+    cell: impl Fn(usize) -> CellState,
+    polar: bool,
+    ends: boundary::Ends,
+) -> Health {
     let mut h = Health {
         finite: true,
         min_rho: f64::INFINITY,
@@ -121,9 +126,12 @@ pub(crate) fn health_of(n: usize, cell: impl Fn(usize) -> CellState, polar: bool
         h.g_sum += c.g;
     }
     if n >= 3 {
-        // The periodic wrap: extrema at the last and the first cell.
-        zigzags += usize::from(extremum(before, prev, first));
-        zigzags += usize::from(extremum(prev, first, second));
+        // The periodic wrap: extrema at the last and the first cell. Beyond a mirror end
+        // lies the end cell's own reflection, so no end cell is a strict extremum.
+        if ends == boundary::Ends::Periodic {
+            zigzags += usize::from(extremum(before, prev, first));
+            zigzags += usize::from(extremum(prev, first, second));
+        }
         h.zigzag_fraction = zigzags as f64 / n as f64;
     }
     h

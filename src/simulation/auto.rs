@@ -12,7 +12,8 @@
 //! * the MC limiter gives 1.4–2.4× smaller errors than minmod at the same cost on the
 //!   cosine and the square — so MC, except under the concave-only law, whose flicker on
 //!   straight sides was mapped with minmod only;
-//! * the symmetric scenes are solved on one sector (`symmetry`);
+//! * the symmetric scenes are solved on one sector (`symmetry`), between mirror lines
+//!   where the shape has them;
 //! * should a solve fail anyway, the same grid is solved with SSP-RK3.
 //!
 //! The grid doubles until the error estimated from the last two solves is within the
@@ -94,13 +95,22 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     } else {
         reason += "; MC limiter: 1.4-2.4x smaller error than minmod at the same cost";
     }
-    // Start on a multiple of the shape's order, so that every grid of the ladder splits
-    // into sectors (a cosine of wavenumber 3: 129, 258, 516, … cells).
+    // Start on the grid of [start, 2 start) that is cheapest once reduced (cost ∝
+    // solved cells × steps ∝ cells² / sectors); the ladder doubles it and so keeps the
+    // reduction: a cosine of wavenumber 3 splits into 6 mirror halves from 132 cells,
+    // a triangle's mirror lines fall on faces of multiples of 12 cells.
     let start = spec.numerics.cells.max(super::MIN_SECTOR_CELLS);
-    let mut cells = match spec.substrate.shape().symmetry() {
-        crate::geometry::Symmetry::Order(n) if n > 1 => start.div_ceil(n) * n,
-        _ => start,
+    let cost = |cells: usize| {
+        let mut t = s.clone();
+        t.numerics.cells = cells;
+        (cells * cells) as f64 / super::symmetry_copies(&t) as f64
     };
+    let mut cells = start;
+    for c in start..2 * start {
+        if cost(c) < cost(cells) {
+            cells = c;
+        }
+    }
     let first = cells;
     let mut ladder: Vec<String> = Vec::new();
     let mut total = 0.0;
