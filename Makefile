@@ -88,6 +88,7 @@ auto-cost: build $(VENV)/.installed
 	  $(BIN) run experiments/$$n.yaml -o results/auto-cost/fixed-$$n.h5 -j 1 --quiet | grep 'sweep time'; \
 	  $(BIN) run experiments/auto/$$n.yaml -o results/auto-cost/auto-$$n.h5 -j 1 --quiet | grep 'sweep time'; \
 	done
+	$(BIN) run experiments/auto/reference-length-sweep.yaml -o results/auto-cost/reference-length-sweep.h5 --quiet | grep 'sweep time'
 	$(VENV)/bin/python scripts/auto_cost.py
 
 # The unattended check: the short manifests of experiments/nightly/, recomputed, then

@@ -4,7 +4,9 @@ they are) and auto-<name>.h5 (experiments/auto/, tolerance 1e-3 mm), both run on
 at a time, and writes results/auto-cost.md: per manifest the summed wall time of each,
 whether auto met its tolerance in every run (its own estimate), and how far the fixed
 choice's interface is from auto's (mean |r_fixed - r_auto| over the interface, largest
-over the outputs and runs: about the fixed choice's error wherever auto's is smaller)."""
+over the outputs and runs: about the fixed choice's error wherever auto's is smaller).
+Then checks auto's error estimate where it accepted a grid on the asymptotic-range rule:
+the length sweep at D = 0.1 and 1 against reference-length-sweep.h5 (4x the cells)."""
 from pathlib import Path
 
 import h5py
@@ -40,6 +42,39 @@ def distance(fixed, auto):
     return worst
 
 
+def block_difference(coarse, fine):
+    """Mean over the coarse cells of |r_coarse - r_fine averaged over each coarse cell|
+    (the measure of `auto`'s estimate), largest over the given outputs."""
+    k = fine.shape[1] // coarse.shape[1]
+    blocks = fine.reshape(fine.shape[0], coarse.shape[1], k).mean(axis=2)
+    return float(np.abs(coarse - blocks).mean(axis=1).max())
+
+
+def check_estimates(auto_file, reference_file):
+    """Rows: D, auto's cells, its estimate, its distance to the reference, and the
+    reference's own error estimate (|r_ref/2 - r_ref|, order 1)."""
+    refs = {}
+    with h5py.File(reference_file, "r") as f:
+        for g in f["runs"].values():
+            refs[(float(g.attrs["diffusivity"]), int(g.attrs["cells"]))] = (g["time"][()], g["r"][()])
+    rows = []
+    auto = runs(auto_file)
+    for (d, cells) in sorted(refs):
+        finest = max(c for (dd, c) in refs if dd == d)
+        if cells != finest:
+            continue
+        t_ref, r_ref = refs[(d, cells)]
+        # The sweep's log-spaced D is 0.0999999999999999 where the reference says 0.1.
+        key = next(k for k in auto if np.isclose(k[1], d, rtol=1e-9))
+        a, t_auto, _, r_auto = auto[key]
+        rows_auto = [int(np.flatnonzero(np.isclose(t_auto, t))[0]) for t in t_ref]
+        distance_ = block_difference(r_auto[rows_auto], r_ref)
+        half = refs[(d, cells // 2)][1]
+        own = block_difference(half, r_ref)
+        rows.append((d, int(a["cells"]), float(a["auto_error_estimate"]), distance_, own))
+    return rows
+
+
 def main():
     lines = ["# `scheme: auto` against the fixed choices", "",
              "Computed by `scripts/auto_cost.py` (`make auto-cost`), every run one at a time on one core.", "",
@@ -62,6 +97,14 @@ def main():
         all_met &= met
     lines.append(f"| **all** | | {total_fixed:.2f} | {total_auto:.2f} | {total_auto / total_fixed:.2f} | "
                  f"{'yes' if all_met else 'NO'} | |")
+    lines += ["", "## Is the estimate an upper bound where auto trusted it most?", "",
+              "The length sweep at D = 0.1 and 1 stops at 8448 cells on the asymptotic-range rule "
+              "(estimate within the tolerance, observed order steady). Against a solve on 4x the cells, at t = 25, 50, 75, 100 d:", "",
+              "| D (mm²/d) | auto cells | auto estimate (mm) | \\|auto - reference\\| (mm) | reference's own estimate (mm) | true error at most (mm) |",
+              "|---|---|---|---|---|---|"]
+    for d, cells, est, dist, own in check_estimates(DIR / "auto-cosine-length-sweep.h5",
+                                                    DIR / "reference-length-sweep.h5"):
+        lines.append(f"| {d:g} | {cells} | {est:.2e} | {dist:.2e} | {own:.2e} | {dist + own:.2e} |")
     out = Path(RESULTS) / "auto-cost.md"
     out.write_text("\n".join(lines) + "\n")
     print("\n".join(lines))

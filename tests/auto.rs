@@ -61,19 +61,22 @@ fn auto_meets_its_tolerance_in_three_scenes() {
         );
         assert!(info.met && err <= tolerance, "circle: {err:.2e}");
     }
-    // The cosine trench and the square pore against 8192-cell references, 4 to 8 times
-    // finer than what auto picks at this tolerance.
+    // The cosine trench and the square pore against references at least 4 times finer
+    // than what auto picks at this tolerance; the cosine at D = 1 is accepted on the
+    // asymptotic-range rule (estimate 9.0e-4, order 1.01 steady), so its reference
+    // tests that rule.
     let tolerance = 1e-3;
-    for (name, substrate, d, end) in [
-        ("cosine", cosine(), 0.0075, 25.0),
-        ("square", polygon9(4), 0.005, 13.0),
+    for (name, substrate, d, end, reference_cells) in [
+        ("cosine", cosine(), 0.0075, 25.0, 8192),
+        ("square", polygon9(4), 0.005, 13.0, 8192),
+        ("cosine D=1", cosine(), 1.0, 50.0, 16896),
     ] {
         let mut fine = with_integrator(
             spec(
                 substrate.clone(),
                 physics(d, 0.0),
                 Scheme::Kt,
-                8192,
+                reference_cells,
                 end,
                 end / 2.0,
             ),
@@ -93,7 +96,7 @@ fn auto_meets_its_tolerance_in_three_scenes() {
         );
         assert!(info.met, "{name}: {}", info.ladder);
         assert!(
-            rec.numerics.cells * 4 <= 8192,
+            rec.numerics.cells * 4 <= reference_cells,
             "{name}: the reference is too close"
         );
         assert!(
@@ -102,6 +105,24 @@ fn auto_meets_its_tolerance_in_three_scenes() {
         );
         assert_eq!(rec.numerics.integrator, Integrator::ImexSsp2);
     }
+}
+
+#[test]
+fn auto_refines_past_a_grid_where_both_integrators_fail() {
+    // The triangle at D = 1e-4 oscillates as it nears closure on 132 cells with either
+    // integrator (a full solve does too), not on 264.
+    let rec = run(&auto(
+        spec(polygon9(3), physics(1e-4, 0.0), Scheme::Kt, 8, 26.0, 2.6),
+        1e-3,
+    ));
+    let info = rec.auto.clone().expect("auto info");
+    println!("{}\n{}", info.ladder, info.reason);
+    assert!(info.ladder.contains("132:imex-ssp2:oscillating"));
+    assert!(info.ladder.contains("132:ssp-rk3:oscillating"));
+    assert!(info.met, "{}", info.ladder);
+    assert_eq!(rec.outcome.name(), "completed");
+    assert_eq!(rec.numerics.integrator, Integrator::ImexSsp2);
+    assert!(info.reason.contains("so imex-ssp2 from 264 cells"));
 }
 
 #[test]

@@ -14,12 +14,21 @@
 //!   straight sides was mapped with minmod only;
 //! * the symmetric scenes are solved on one sector (`symmetry`), between mirror lines
 //!   where the shape has them;
-//! * should a solve fail anyway, the same grid is solved with SSP-RK3.
+//! * should a solve fail anyway, the same grid is solved with SSP-RK3, and should that
+//!   fail too, the ladder goes on from the next grid (a triangle at 132 cells oscillates
+//!   as it closes with either integrator, at 264 it does not).
 //!
 //! The grid doubles until the error estimated from the last two solves is within the
-//! tolerance (with a factor 2 to spare, [`ACCEPT`]): `|r_N − r_2N|` (mean over the coarse cells, largest over the outputs)
-//! divided by `2^p − 1`, `p` the order observed over the last three solves (clamped to
-//! [1, 3]; 1, the lowest the charts show for `kt`, until three solves exist).
+//! tolerance: the estimate is Richardson's, `|r_N − r_2N|` (mean over the coarse cells,
+//! largest over the outputs) divided by `2^p − 1`, `p` the order observed over the last
+//! three solves (clamped to [1/2, 3]; 1, the lowest the charts show for `kt` on a
+//! resolved scene, until three solves exist). A grid is accepted when
+//! * the estimate is within half the tolerance ([`ACCEPT`]), or
+//! * the estimate is within the tolerance and the ladder is in its asymptotic range: the
+//!   last two observed orders agree within [`ORDER_AGREEMENT`], so the estimate's own
+//!   model holds (checked against 33792-cell references of the length sweep, where the
+//!   estimate of the accepted 8448-cell solve was 8.5e-4 mm and its true error about
+//!   6–7e-4 mm; `make auto-cost` repeats the check).
 
 use super::{is_failure, run_cancellable, RunRecord, RunSpec};
 use crate::model::SecretionLaw;
@@ -30,12 +39,17 @@ use std::sync::atomic::AtomicBool;
 /// First grid of the ladder.
 pub const START_CELLS: usize = 128;
 /// Last grid of the ladder: past it the run is returned with `auto_met = false`.
-pub const MAX_CELLS: usize = 16384;
+pub const MAX_CELLS: usize = 32768;
 const SAFETY: f64 = 0.8;
 /// A grid is accepted when the estimate is within this fraction of the tolerance: the
 /// observed order wanders between grids (1.1 to 1.5 on the trench), so the estimate
 /// itself can be low by tens of percent.
 pub const ACCEPT: f64 = 0.5;
+/// Largest change between two successive observed orders for the ladder to count as
+/// asymptotic: the length sweep's high-D ladders show 1.009, 1.012, 1.006, 1.004.
+pub const ORDER_AGREEMENT: f64 = 0.1;
+const MIN_ORDER: f64 = 0.5;
+const MAX_ORDER: f64 = 3.0;
 const CONCAVE_ONLY_SAFETY: f64 = 0.4;
 
 /// What `auto` picked and why, stored with the run.
@@ -116,6 +130,7 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     let mut total = 0.0;
     let mut prev: Option<RunRecord> = None;
     let mut prev_diff: Option<f64> = None;
+    let mut prev_order: Option<f64> = None;
     loop {
         s.numerics.cells = cells;
         let rec = run_cancellable(&s, cancel)?;
@@ -137,12 +152,33 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
             s.numerics.integrator = Integrator::SspRk3;
             prev = None;
             prev_diff = None;
+            prev_order = None;
             continue;
         }
         let Some(coarse) = prev.take() else {
             ladder.push(entry(&rec, f64::NAN));
+            if is_failure(rec.outcome.name()) && 2 * cells <= MAX_CELLS {
+                // Both integrators failed on this grid: a coarse-grid failure (the
+                // stability maps show IMEX oscillating on coarse grids only), so refine.
+                reason += &format!(
+                    "; ssp-rk3 ended `{}` at {cells} cells too, so imex-ssp2 from {} cells",
+                    rec.outcome.name(),
+                    2 * cells
+                );
+                s.numerics.integrator = Integrator::ImexSsp2;
+                cells *= 2;
+                continue;
+            }
             if is_failure(rec.outcome.name()) {
-                return Some(finish(rec, tolerance, f64::NAN, &reason, ladder, total));
+                return Some(finish(
+                    rec,
+                    tolerance,
+                    f64::NAN,
+                    false,
+                    &reason,
+                    ladder,
+                    total,
+                ));
             }
             prev = Some(rec);
             cells *= 2;
@@ -150,18 +186,31 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
         };
         let diff = difference(&coarse, &rec);
         ladder.push(entry(&rec, diff));
-        let order = prev_diff
+        let observed = prev_diff
             .filter(|d| *d > 0.0 && diff > 0.0)
-            .map_or(1.0, |d| (d / diff).log2().clamp(1.0, 3.0));
+            .map(|d| (d / diff).log2());
+        let order = observed.map_or(1.0, |p| p.clamp(MIN_ORDER, MAX_ORDER));
         let estimate = diff / (2f64.powf(order) - 1.0);
-        if estimate <= ACCEPT * tolerance || 2 * cells > MAX_CELLS || is_failure(rec.outcome.name())
-        {
-            let why = format!(
-                "{reason}; grid doubled from {first} cells until |r_N - r_2N| / (2^p - 1) <= tolerance / 2, p = {order:.2}"
-            );
-            return Some(finish(rec, tolerance, estimate, &why, ladder, total));
+        let asymptotic = matches!(
+            (prev_order, observed),
+            (Some(a), Some(b)) if (a - b).abs() <= ORDER_AGREEMENT
+        );
+        let accepted = if estimate <= ACCEPT * tolerance {
+            Some("|r_N - r_2N| / (2^p - 1) <= tolerance / 2")
+        } else if estimate <= tolerance && asymptotic {
+            Some("|r_N - r_2N| / (2^p - 1) <= tolerance with p steady over the last four grids")
+        } else {
+            None
+        };
+        if accepted.is_some() || 2 * cells > MAX_CELLS || is_failure(rec.outcome.name()) {
+            let rule = accepted.unwrap_or("not met by the last grid of the ladder");
+            let why =
+                format!("{reason}; grid doubled from {first} cells until {rule}, p = {order:.2}");
+            let met = accepted.is_some();
+            return Some(finish(rec, tolerance, estimate, met, &why, ladder, total));
         }
         prev_diff = Some(diff);
+        prev_order = observed;
         prev = Some(rec);
         cells *= 2;
     }
@@ -171,6 +220,7 @@ fn finish(
     mut rec: RunRecord,
     tolerance: f64,
     estimate: f64,
+    met: bool,
     reason: &str,
     ladder: Vec<String>,
     total: f64,
@@ -190,7 +240,7 @@ fn finish(
         ),
         reason: reason.to_string(),
         error_estimate: estimate,
-        met: estimate <= tolerance,
+        met,
         ladder: ladder.join(" "),
     });
     rec

@@ -157,7 +157,8 @@ def test_a_reduced_run_stores_the_whole_interface(tool, tmp_path):
             g = f["runs"][rid]
             runs[flag] = {k: g[k][()] for k in list(FIELDS) + list(SERIES)}
             runs[flag]["copies"] = g.attrs["symmetry_copies"]
-    assert runs["false"]["copies"] == 1 and runs["true"]["copies"] == 6
+    # 6 rotational sectors, each solved as one mirror half: 12 solved sectors of 16 cells.
+    assert runs["false"]["copies"] == 1 and runs["true"]["copies"] == 12
     for k in list(FIELDS) + list(SERIES):
         assert runs["true"][k].shape == runs["false"][k].shape, k
         # κ on the straight sides is round-off (±1e-13 /mm) in both.
