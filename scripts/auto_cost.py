@@ -71,7 +71,8 @@ def check_estimates(auto_file, reference_file):
         distance_ = block_difference(r_auto[rows_auto], r_ref)
         half = refs[(d, cells // 2)][1]
         own = block_difference(half, r_ref)
-        rows.append((d, int(a["cells"]), float(a["auto_error_estimate"]), distance_, own))
+        rule = "steady order" if "p steady" in a["auto_reason"] else "half the tolerance"
+        rows.append((d, int(a["cells"]), rule, float(a["auto_error_estimate"]), distance_, own))
     return rows
 
 
@@ -98,13 +99,15 @@ def main():
     lines.append(f"| **all** | | {total_fixed:.2f} | {total_auto:.2f} | {total_auto / total_fixed:.2f} | "
                  f"{'yes' if all_met else 'NO'} | |")
     lines += ["", "## Is the estimate an upper bound where auto trusted it most?", "",
-              "The length sweep at D = 0.1 and 1 stops at 8448 cells on the asymptotic-range rule "
-              "(estimate within the tolerance, observed order steady). Against a solve on 4x the cells, at t = 25, 50, 75, 100 d:", "",
-              "| D (mm²/d) | auto cells | auto estimate (mm) | \\|auto - reference\\| (mm) | reference's own estimate (mm) | true error at most (mm) |",
-              "|---|---|---|---|---|---|"]
-    for d, cells, est, dist, own in check_estimates(DIR / "auto-cosine-length-sweep.h5",
-                                                    DIR / "reference-length-sweep.h5"):
-        lines.append(f"| {d:g} | {cells} | {est:.2e} | {dist:.2e} | {own:.2e} | {dist + own:.2e} |")
+              "The length sweep at D = 0.1 and 1 against a solve on 4x the cells "
+              "(experiments/auto/reference-length-sweep.yaml), at t = 25, 50, 75, 100 d. "
+              "'steady order': accepted with the estimate within the tolerance because the observed "
+              "order held over four grids; 'half the tolerance': the stricter rule.", "",
+              "| D (mm²/d) | auto cells | accepted on | auto estimate (mm) | \\|auto - reference\\| (mm) | reference's own estimate (mm) | true error at most (mm) |",
+              "|---|---|---|---|---|---|---|"]
+    for d, cells, rule, est, dist, own in check_estimates(DIR / "auto-cosine-length-sweep.h5",
+                                                          DIR / "reference-length-sweep.h5"):
+        lines.append(f"| {d:g} | {cells} | {rule} | {est:.2e} | {dist:.2e} | {own:.2e} | {dist + own:.2e} |")
     out = Path(RESULTS) / "auto-cost.md"
     out.write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
