@@ -80,7 +80,7 @@ stability: build $(VENV)/.installed
 
 # `scheme: auto` (experiments/auto/, tolerance 1e-3 mm) against the fixed choices of
 # the paper manifests, both one run at a time: results/auto-cost.md.
-AUTO_NAMES := circle-validation cosine-trench polygon-pores cosine-length-sweep
+AUTO_NAMES := circle-validation cosine-trench polygon-pores cosine-length-sweep bioscaffold-pores
 auto-cost: build $(VENV)/.installed
 	@mkdir -p results/auto-cost
 	@set -e; for n in $(AUTO_NAMES); do \

@@ -14,7 +14,11 @@ import numpy as np
 
 from tgplot import RESULTS
 
-MANIFESTS = ["circle-validation", "cosine-trench", "polygon-pores", "cosine-length-sweep"]
+MANIFESTS = ["circle-validation", "cosine-trench", "polygon-pores", "cosine-length-sweep",
+             "bioscaffold-pores"]
+# Under the concave-only law the straight-sided pores' results follow the time step, so
+# no method meets a tolerance there: shown, and left out of the total.
+OUTSIDE_TOTAL = {"bioscaffold-pores"}
 DIR = RESULTS / "auto-cost"
 
 
@@ -87,17 +91,25 @@ def main():
         fixed, auto = runs(DIR / f"fixed-{name}.h5"), runs(DIR / f"auto-{name}.h5")
         wf = sum(v[0]["wall_seconds"] for v in fixed.values())
         wa = sum(v[0]["wall_seconds"] for v in auto.values())
-        met = all(int(v[0]["auto_met"]) == 1 for v in auto.values())
+        n_met = sum(int(v[0]["auto_met"]) == 1 for v in auto.values())
+        met = n_met == len(auto)
         gap = max(distance(fixed[k], auto[k]) for k in fixed)
         a0 = next(iter(fixed.values()))[0]
         method = f"{a0['scheme']}/{a0['integrator']} {a0['cells']} cells"
-        lines.append(f"| {name} | {len(fixed)} | {method}, {wf:.2f} | {wa:.2f} | {wa / wf:.2f} | "
-                     f"{'yes' if met else 'NO'} | {gap:.1e} |")
+        label = f"{name} (not in the total)" if name in OUTSIDE_TOTAL else name
+        lines.append(f"| {label} | {len(fixed)} | {method}, {wf:.2f} | {wa:.2f} | {wa / wf:.2f} | "
+                     f"{'yes' if met else f'NO ({n_met} of {len(auto)})'} | {gap:.1e} |")
+        if name in OUTSIDE_TOTAL:
+            declined = sorted({k[0] for k, v in auto.items() if "flickers" in v[0]["auto_reason"]})
+            outside = (f"{name}: auto declines {', '.join(declined)} (the concave-only law flickers "
+                       "on straight sides, so the result follows the time step) and returns its first solve.")
+            continue
         total_fixed += wf
         total_auto += wa
         all_met &= met
-    lines.append(f"| **all** | | {total_fixed:.2f} | {total_auto:.2f} | {total_auto / total_fixed:.2f} | "
+    lines.append(f"| **all in the total** | | {total_fixed:.2f} | {total_auto:.2f} | {total_auto / total_fixed:.2f} | "
                  f"{'yes' if all_met else 'NO'} | |")
+    lines += ["", outside]
     lines += ["", "## Is the estimate an upper bound where auto trusted it most?", "",
               "The length sweep at D = 0.1 and 1 against a solve on 4x the cells "
               "(experiments/auto/reference-length-sweep.yaml), at t = 25, 50, 75, 100 d. "

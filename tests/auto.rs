@@ -126,6 +126,37 @@ fn auto_refines_past_a_grid_where_both_integrators_fail() {
 }
 
 #[test]
+fn auto_declines_the_concave_only_law_on_straight_sides() {
+    // The square flickers (its result follows the step), the circle does not.
+    for (name, substrate, met) in [
+        ("square", polygon9(4), false),
+        ("circle", circle(0.5), true),
+    ] {
+        let rec = run(&auto(
+            spec(
+                substrate,
+                concave_only(physics(1e-4, 0.1)),
+                Scheme::Kt,
+                8,
+                7.0,
+                7.0,
+            ),
+            1e-3,
+        ));
+        let info = rec.auto.clone().expect("auto info");
+        println!("{name}: {} | {}", info.ladder, info.reason);
+        assert_eq!(info.met, met, "{name}");
+        assert_eq!(info.reason.contains("flickers"), !met, "{name}");
+        if !met {
+            assert!(
+                info.error_estimate.is_nan() && !info.ladder.contains(' '),
+                "{name}: one solve"
+            );
+        }
+    }
+}
+
+#[test]
 fn auto_manifests_give_a_tolerance_and_nothing_it_chooses() {
     let ok = parse_manifest(
         "geometry: {shape: square, perimeter: 9}\nphysics: {diffusivity: 0.005}\nnumerics: {scheme: auto, tolerance: 1e-3}\ntime: {end: 1}\n",

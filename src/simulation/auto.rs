@@ -14,6 +14,9 @@
 //!   straight sides was mapped with minmod only;
 //! * the symmetric scenes are solved on one sector (`symmetry`), between mirror lines
 //!   where the shape has them;
+//! * under the concave-only law a scene with straight sides flickers (the stability
+//!   maps: 75–98 % of the cells): its result follows the time step, not the grid, so the
+//!   first solve is returned with `auto_met = false` and the reason;
 //! * should a solve fail anyway, the same grid is solved with SSP-RK3, and should that
 //!   fail too, the ladder goes on from the next grid (a triangle at 132 cells oscillates
 //!   as it closes with either integrator, at 264 it does not).
@@ -143,6 +146,19 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
                 rec.wall_seconds
             )
         };
+        if rec.status.flicker_max > super::FLICKER_FRACTION {
+            // The concave-only law switching on and off on flat sides: the active region
+            // then spreads about a cell per step, so the result follows the step, and a
+            // grid ladder at a fixed step ratio converges to the wrong limit.
+            ladder.push(entry(&rec, f64::NAN));
+            let why = format!(
+                "{reason}; the concave-only law flickers at {:.0} % of the cells at {cells} cells \
+                 (straight sides): the result depends on the time step, so no grid meets a \
+                 tolerance; returned as solved, not met",
+                100.0 * rec.status.flicker_max
+            );
+            return Some(finish(rec, tolerance, f64::NAN, false, &why, ladder, total));
+        }
         if is_failure(rec.outcome.name()) && s.numerics.integrator == Integrator::ImexSsp2 {
             ladder.push(entry(&rec, f64::NAN));
             reason += &format!(
