@@ -31,8 +31,14 @@ time: {end: 20, output_interval: 5}
 
 FIELDS = ["x", "y", "rho", "eta", "kappa", "r"]
 SERIES = ["N", "L", "tissue_area", "cell_number_error"]
-RUN_ATTRS = ["diffusivity", "depletion_rate", "kf0", "secretion_law", "rho0", "scheme", "cells",
-             "outcome", "outcome_time", "steps", "wall_seconds", "shape"]
+RUN_ATTRS = ["diffusivity", "depletion_rate", "kf0", "secretion_law", "rho0", "scheme", "integrator",
+             "reconstruction", "cells", "safety", "forced_dt", "max_steps", "closure_fraction",
+             "cell_error_limit", "symmetry_copies", "end_time", "outcome", "outcome_time",
+             "outcome_detail", "steps", "dt_min", "dt_max", "stability_ratio_max",
+             "stability_violations", "secretion_flicker_max", "secretion_flicker_time",
+             "wall_seconds", "n0", "max_cell_error", "id", "shape"]
+AUTO_ATTRS = ["auto_tolerance", "auto_choice", "auto_reason", "auto_error_estimate", "auto_met",
+              "auto_ladder"]
 
 
 def planned_ids(tool, manifest):
@@ -71,6 +77,7 @@ def test_h5py_sees_the_documented_layout(sweep_file, tool):
                 assert g[name].shape == (nt,)
             for name in RUN_ATTRS:
                 assert name in g.attrs, name
+            assert not any(name in g.attrs for name in AUTO_ATTRS)
             assert g.attrs["id"] == rid
 
 
@@ -164,3 +171,20 @@ def test_a_reduced_run_stores_the_whole_interface(tool, tmp_path):
         # κ on the straight sides is round-off (±1e-13 /mm) in both.
         atol = 1e-10 if k == "kappa" else 1e-13
         np.testing.assert_allclose(runs["true"][k], runs["false"][k], rtol=1e-10, atol=atol, err_msg=k)
+
+
+def test_an_auto_run_says_what_it_picked(tool, tmp_path):
+    """`scheme: auto` runs carry the documented auto_* attributes; fixed runs do not."""
+    (tmp_path / "a.yaml").write_text(
+        "geometry: {shape: square, perimeter: 9}\nphysics: {diffusivity: 0.005}\n"
+        "numerics: {scheme: auto, tolerance: 1e-2}\ntime: {end: 2, output_interval: 1}\n")
+    tool("run", "a.yaml", "-o", "a.h5", "-q")
+    with h5py.File(tmp_path / "a.h5", "r") as f:
+        (g,) = f["runs"].values()
+        for name in RUN_ATTRS + AUTO_ATTRS:
+            assert name in g.attrs, name
+        assert g.attrs["auto_tolerance"] == 1e-2 and g.attrs["auto_met"] == 1
+        assert 0 < g.attrs["auto_error_estimate"] <= 1e-2
+        # A square: 4 rotational sectors, each solved as a mirror half.
+        assert g.attrs["symmetry_copies"] == 8
+        assert g.attrs["cells"] == int(g.attrs["auto_ladder"].split()[-1].split(":")[0])
