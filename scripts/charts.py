@@ -14,6 +14,8 @@ Error measures at the final time:
 * cells: the run's largest relative cell-number error |N - N0 e^{-At}| / (N0 e^{-At});
 * A_T: |A_T - A_T,ref| / A_T,ref.
 Wall time: the run's own `wall_seconds` (the sweep runs with -j 1 for this).
+`scheme: auto` (accuracy-auto-*.yaml, four tolerances) is drawn as stars, its wall
+time the whole grid ladder's, with its true error against its tolerance in a table.
 
 Writes results/figures/work_precision.png and results/accuracy.md."""
 from pathlib import Path
@@ -55,12 +57,12 @@ def reference(scene):
     return (r, float(fine.tissue_area[-1])), (own, fine.sizes["s"])
 
 
-def errors(scene):
-    table = summary(f"accuracy-{scene}")
+def errors(scene, prefix="accuracy"):
+    table = summary(f"{prefix}-{scene}")
     ref, own = reference(scene)
     rows = []
     for rid in table.run.values:
-        ds = run(f"accuracy-{scene}", rid)
+        ds = run(f"{prefix}-{scene}", rid)
         t = float(ds.time[-1])
         if scene == "circle":
             a, r0 = ds.attrs["depletion_rate"], ds.attrs["radius"]
@@ -75,6 +77,9 @@ def errors(scene):
             "interface": float(np.mean(np.abs(ds.r[-1].values - r_ref))) if ok else np.nan,
             "cells_err": float(ds.attrs["max_cell_error"]) if ok else np.nan,
             "area": abs(float(ds.tissue_area[-1]) - area_ref) / area_ref if ok else np.nan,
+            "tolerance": float(ds.attrs.get("auto_tolerance", np.nan)),
+            "estimate": float(ds.attrs.get("auto_error_estimate", np.nan)),
+            "met": int(ds.attrs.get("auto_met", 0)),
         })
     return rows, own
 
@@ -96,6 +101,10 @@ def main():
     detail = ["", "| scene | method | cells | steps | wall (s) | interface (mm) | cells (rel.) | A_T (rel.) | outcome |",
               "|---|---|---|---|---|---|---|---|---|"]
     refs = []
+    autos = ["", "`scheme: auto`: what it picked at each tolerance, its own estimate, and its true interface "
+             "error at the final time (as above).", "",
+             "| scene | tolerance (mm) | cells | wall (s) | estimate (mm) | true error (mm) | auto_met | true error within tolerance |",
+             "|---|---|---|---|---|---|---|---|"]
     for i, (scene, title) in enumerate(SCENES.items()):
         rows, own = errors(scene)
         if own is not None:
@@ -121,11 +130,23 @@ def main():
             ps = order(rows, m)
             cells_of[m] = (f"{ps[-1]:.2f} [" + ", ".join(f"{p:.2f}" for p in ps) + "]") if ps else "—"
         md.append(f"| {scene} | " + " | ".join(cells_of[m] for m in METHODS) + " |")
+        auto_rows, _ = errors(scene, "accuracy-auto")
+        auto_rows.sort(key=lambda r: -r["tolerance"])
+        for j, (key, _) in enumerate(MEASURES):
+            k = "cells_err" if key == "cells" else key
+            axes[i, j].loglog([r["wall"] for r in auto_rows], [max(r[k], FLOOR) for r in auto_rows],
+                              "k*--", ms=9, lw=0.8, label="auto (tolerance 1e-2 … 3e-4 mm)")
+        for r in auto_rows:
+            axes[i, 0].annotate(f"{r['tolerance']:.0e}", (r["wall"], r["interface"]), fontsize=6,
+                                xytext=(4, 4), textcoords="offset points")
+            autos.append(f"| {scene} | {r['tolerance']:.0e} | {r['cells']} | {r['wall']:.2e} | {r['estimate']:.2e} | "
+                         f"{r['interface']:.2e} | {'yes' if r['met'] else 'no'} | "
+                         f"{'yes' if r['interface'] <= r['tolerance'] else 'NO'} |")
         axes[i, 0].legend(fontsize=7)
     fig.suptitle("Work-precision: error at the final time against wall time, grids of 32 to 1024 cells "
                  "(cell-number errors of exactly 0 drawn at 1e-17)")
     save(fig, "work_precision")
-    md += ["", "References:"] + refs + detail
+    md += autos + ["", "References:"] + refs + detail
     out = Path(RESULTS) / "accuracy.md"
     out.write_text("\n".join(md) + "\n")
     print("\n".join(md[:10 + len(SCENES)]))

@@ -122,7 +122,9 @@ fn auto_refines_past_a_grid_where_both_integrators_fail() {
     assert!(info.met, "{}", info.ladder);
     assert_eq!(rec.outcome.name(), "completed");
     assert_eq!(rec.numerics.integrator, Integrator::ImexSsp2);
-    assert!(info.reason.contains("so imex-ssp2 from 264 cells"));
+    assert!(info
+        .reason
+        .contains("ssp-rk3 ended `oscillating` at 132 cells, so imex-ssp2 from 264 cells"));
 }
 
 #[test]

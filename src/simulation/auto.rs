@@ -12,6 +12,8 @@
 //! * the MC limiter gives 1.4–2.4× smaller errors than minmod at the same cost on the
 //!   cosine and the square — so MC, except under the concave-only law, whose flicker on
 //!   straight sides was mapped with minmod only;
+//! * a scene that stays uniform along the interface (a circle, a flat trench) has no
+//!   spatial error at all, so SSP-RK3 instead, whose third order the charts' circle shows;
 //! * the symmetric scenes are solved on one sector (`symmetry`), between mirror lines
 //!   where the shape has them;
 //! * under the concave-only law a scene with straight sides flickers (the stability
@@ -96,7 +98,16 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     let mut s = spec.clone();
     s.numerics.tolerance = None;
     s.numerics.symmetry = true;
-    s.numerics.integrator = Integrator::ImexSsp2;
+    // A circle or a flat trench stays uniform along the interface: no spatial error, so
+    // the integrator's order decides (the charts' circle: SSP-RK3 at 1e-7 mm where
+    // IMEX-SSP2 is at 1e-4).
+    let uniform = spec.substrate.shape().symmetry() == crate::geometry::Symmetry::Any;
+    let first_choice = if uniform {
+        Integrator::SspRk3
+    } else {
+        Integrator::ImexSsp2
+    };
+    s.numerics.integrator = first_choice;
     let concave = spec.physics.secretion_law == SecretionLaw::ConcaveOnly;
     s.numerics.safety = if concave { CONCAVE_ONLY_SAFETY } else { SAFETY };
     s.numerics.limiter = if concave {
@@ -104,9 +115,11 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     } else {
         Limiter::Mc
     };
-    let mut reason = String::from(
-        "kt/imex-ssp2: cheapest per error on the paper's scenes (work-precision charts)",
-    );
+    let mut reason = String::from(if uniform {
+        "kt/ssp-rk3: the scene stays uniform along the interface, so only the time integrator errs, and its third order is cheapest (work-precision charts: circle)"
+    } else {
+        "kt/imex-ssp2: cheapest per error on the paper's scenes (work-precision charts)"
+    });
     if concave {
         reason += "; minmod and safety 0.4 under the concave-only law (flicker grows into an oscillation at 0.8)";
     } else {
@@ -159,7 +172,7 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
             );
             return Some(finish(rec, tolerance, f64::NAN, false, &why, ladder, total));
         }
-        if is_failure(rec.outcome.name()) && s.numerics.integrator == Integrator::ImexSsp2 {
+        if is_failure(rec.outcome.name()) && s.numerics.integrator != Integrator::SspRk3 {
             ladder.push(entry(&rec, f64::NAN));
             reason += &format!(
                 "; imex-ssp2 ended `{}` at {cells} cells, so ssp-rk3 from there",
@@ -177,11 +190,12 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
                 // Both integrators failed on this grid: a coarse-grid failure (the
                 // stability maps show IMEX oscillating on coarse grids only), so refine.
                 reason += &format!(
-                    "; ssp-rk3 ended `{}` at {cells} cells too, so imex-ssp2 from {} cells",
+                    "; ssp-rk3 ended `{}` at {cells} cells, so {} from {} cells",
                     rec.outcome.name(),
+                    first_choice.name(),
                     2 * cells
                 );
-                s.numerics.integrator = Integrator::ImexSsp2;
+                s.numerics.integrator = first_choice;
                 cells *= 2;
                 continue;
             }
