@@ -13,7 +13,8 @@
 //!   cosine and the square — so MC, except under the concave-only law, whose flicker on
 //!   straight sides was mapped with minmod only;
 //! * a scene that stays uniform along the interface (a circle, a flat trench) has no
-//!   spatial error at all, so SSP-RK3 instead, whose third order the charts' circle shows;
+//!   spatial error at all, so SSP-RK3 instead, whose third order the charts' circle shows,
+//!   from 8 cells (the grid then only sets the step);
 //! * the symmetric scenes are solved on one sector (`symmetry`), between mirror lines
 //!   where the shape has them;
 //! * under the concave-only law a scene with straight sides flickers (the stability
@@ -129,7 +130,13 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     // solved cells × steps ∝ cells² / sectors); the ladder doubles it and so keeps the
     // reduction: a cosine of wavenumber 3 splits into 6 mirror halves from 132 cells,
     // a triangle's mirror lines fall on faces of multiples of 12 cells.
-    let start = spec.numerics.cells.max(super::MIN_SECTOR_CELLS);
+    // A uniform scene has no spatial error, and its grid only sets the step (SSP-RK3's
+    // diffusion limit ∝ Δs²): the coarsest grid is the cheapest.
+    let start = if uniform {
+        super::MIN_SECTOR_CELLS
+    } else {
+        spec.numerics.cells.max(super::MIN_SECTOR_CELLS)
+    };
     let cost = |cells: usize| {
         let mut t = s.clone();
         t.numerics.cells = cells;
