@@ -142,7 +142,8 @@ def main():
             autos.append(f"| {scene} | {r['tolerance']:.0e} | {r['cells']} | {r['wall']:.2e} | {r['estimate']:.2e} | "
                          f"{r['interface']:.2e} | {'yes' if r['met'] else 'no'} | "
                          f"{'yes' if r['interface'] <= r['tolerance'] else 'NO'} |")
-        axes[i, 0].legend(fontsize=7)
+        # The cell-number panel is empty between the fd line and round-off.
+        axes[i, 1].legend(fontsize=7, loc="center right")
     fig.suptitle("Work-precision: error at the final time against wall time, grids of 32 to 1024 cells "
                  "(cell-number errors of exactly 0 drawn at 1e-17)")
     save(fig, "work_precision")
