@@ -8,7 +8,7 @@ use tissuegrowth::geometry::{PoreShape, Substrate};
 use tissuegrowth::numerics::reconstruction::Limiter;
 use tissuegrowth::numerics::Integrator;
 use tissuegrowth::simulation::{
-    run, symmetry_copies, symmetry_reduction, Reduction, RunRecord, RunSpec, Scheme,
+    run, symmetry_copies, symmetry_reduction, RunRecord, RunSpec, Scheme,
 };
 
 fn reduced(mut s: RunSpec) -> RunSpec {
@@ -67,6 +67,21 @@ fn compare(name: &str, full: &RunRecord, red: &RunRecord) {
     );
 }
 
+/// A bioscaffold pore as the paper's manifests run it: concave-only law, IMEX, 256 cells.
+fn bioscaffold(substrate: Substrate) -> RunSpec {
+    with_integrator(
+        spec(
+            substrate,
+            concave_only(physics(1e-4, 0.1)),
+            Scheme::Kt,
+            256,
+            21.0,
+            7.0,
+        ),
+        Integrator::ImexSsp2,
+    )
+}
+
 #[test]
 fn reduced_solves_agree_with_full_solves_in_the_paper_scenes() {
     let cases: Vec<(&str, RunSpec, usize)> = vec![
@@ -119,33 +134,13 @@ fn reduced_solves_agree_with_full_solves_in_the_paper_scenes() {
         ),
         (
             "cross, concave-only (imex)",
-            with_integrator(
-                spec(
-                    Substrate::Pore(PoreShape::cross(0.75, 0.5).unwrap()),
-                    concave_only(physics(1e-4, 0.1)),
-                    Scheme::Kt,
-                    256,
-                    21.0,
-                    7.0,
-                ),
-                Integrator::ImexSsp2,
-            ),
+            bioscaffold(Substrate::Pore(PoreShape::cross(0.75, 0.5).unwrap())),
             8,
         ),
         (
             // Mirror only, about the vertical: the solved half starts a quarter turn on.
             "semicircle, concave-only (imex)",
-            with_integrator(
-                spec(
-                    Substrate::Pore(PoreShape::semicircle(0.75)),
-                    concave_only(physics(1e-4, 0.1)),
-                    Scheme::Kt,
-                    256,
-                    21.0,
-                    7.0,
-                ),
-                Integrator::ImexSsp2,
-            ),
+            bioscaffold(Substrate::Pore(PoreShape::semicircle(0.75))),
             2,
         ),
     ];
@@ -165,84 +160,40 @@ fn reduced_solves_agree_with_full_solves_in_the_paper_scenes() {
     }
 }
 
+/// A short reduced run of `substrate` on `cells` cells: only its reduction is looked at.
+fn asked(substrate: Substrate, scheme: Scheme, cells: usize) -> RunSpec {
+    reduced(spec(substrate, physics(1e-3, 0.0), scheme, cells, 1.0, 1.0))
+}
+
 #[test]
 fn scenes_without_the_symmetry_or_an_indivisible_grid_are_solved_whole() {
+    let reduction = |s: &RunSpec| {
+        let r = symmetry_reduction(s);
+        (r.copies, r.mirror, r.offset)
+    };
     // The semicircle has no rotation, and `fd` keeps periodic stencils: no mirror.
     let semicircle = Substrate::Pore(PoreShape::semicircle(0.75));
-    let s = reduced(spec(
-        semicircle,
-        physics(1e-4, 0.1),
-        Scheme::Fd,
-        256,
-        1.0,
-        1.0,
-    ));
-    assert_eq!(symmetry_copies(&s), 1);
+    assert_eq!(symmetry_copies(&asked(semicircle, Scheme::Fd, 256)), 1);
     // The mirror lines of this pentagon lie at odd multiples of π/10 from the x axis:
     // on faces of 100 cells (20 cells of 10 in each half sector), not of 110 (5
     // rotational sectors of 22 cells).
-    let pentagon = |cells| {
-        reduced(spec(
-            polygon9(5),
-            physics(1e-3, 0.0),
-            Scheme::Kt,
-            cells,
-            1.0,
-            1.0,
-        ))
-    };
-    let red = symmetry_reduction(&pentagon(100));
-    assert_eq!((red.copies, red.mirror, red.offset), (5, true, 65));
-    let s = reduced(spec(
-        polygon9(5),
-        physics(1e-3, 0.0),
-        Scheme::Kt,
-        110,
-        1.0,
-        1.0,
-    ));
-    let red = symmetry_reduction(&s);
-    assert_eq!((red.copies, red.mirror), (5, false));
-    // 100 cells do not split into 3 periods of the cosine, but into two mirror halves.
-    let s = reduced(spec(
-        cosine(),
-        physics(1e-3, 0.0),
-        Scheme::Kt,
-        100,
-        1.0,
-        1.0,
-    ));
-    let red = symmetry_reduction(&s);
-    assert_eq!((red.copies, red.mirror, red.offset), (1, true, 0));
-    // A square on 100 cells: 4 sectors of 25 cells (no even split), or 2 of 50 halved.
-    let s = reduced(spec(
-        polygon9(4),
-        physics(1e-3, 0.0),
-        Scheme::Kt,
-        100,
-        1.0,
-        1.0,
-    ));
-    assert_eq!(symmetry_copies(&s), 4);
-    // The same square with `fd`: rotation only.
-    let mut s = s;
-    s.numerics.scheme = Scheme::Fd;
     assert_eq!(
-        symmetry_reduction(&s),
-        Reduction {
-            copies: 4,
-            mirror: false,
-            offset: 0
-        }
+        reduction(&asked(polygon9(5), Scheme::Kt, 100)),
+        (5, true, 65)
+    );
+    assert_eq!(
+        reduction(&asked(polygon9(5), Scheme::Kt, 110)),
+        (5, false, 0)
+    );
+    // 100 cells do not split into 3 periods of the cosine, but into two mirror halves.
+    assert_eq!(reduction(&asked(cosine(), Scheme::Kt, 100)), (1, true, 0));
+    // A square on 100 cells: 4 sectors of 25 cells (no even split), or 2 of 50 halved;
+    // with `fd`: rotation only.
+    assert_eq!(symmetry_copies(&asked(polygon9(4), Scheme::Kt, 100)), 4);
+    assert_eq!(
+        reduction(&asked(polygon9(4), Scheme::Fd, 100)),
+        (4, false, 0)
     );
     // A circle is any number of sectors of at least 8 cells.
-    let s = reduced(spec(
-        circle(1.0),
-        physics(1e-3, 0.0),
-        Scheme::Kt,
-        100,
-        1.0,
-        1.0,
-    ));
-    assert_eq!(symmetry_copies(&s), 10);
+    assert_eq!(symmetry_copies(&asked(circle(1.0), Scheme::Kt, 100)), 10);
 }
