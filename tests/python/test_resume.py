@@ -1,6 +1,7 @@
 """Long sweeps: a sweep killed with SIGKILL mid-way leaves no broken file, and running
 the same command again computes only the missing runs; --force recomputes; a changed
 manifest gets new ids and never reuses stale runs."""
+import contextlib
 import os
 import re
 import signal
@@ -135,13 +136,22 @@ def test_ctrl_c_saves_finished_runs_and_says_how_to_resume(binary, tool, tmp_pat
     assert count(r"reused (\d+)", out) == stored and count(r"computed\s+(\d+)", out) == 12 - stored
 
 
-def test_a_full_disk_stops_the_sweep_keeps_finished_runs_and_a_rerun_resumes(binary, tool, tmp_path):
-    disk = tmp_path / "disk"
-    disk.mkdir()
-    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", str(disk)], capture_output=True)
+@contextlib.contextmanager
+def tmpfs(path, options):
+    """A tmpfs mounted at `path` (created) with `options` for the body, unmounted after;
+    the test is skipped where this machine cannot mount one."""
+    path.mkdir()
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(path)], capture_output=True)
     if mounted.returncode != 0:
-        pytest.skip(f"cannot mount a small tmpfs here to fill: {mounted.stderr.decode().strip()}")
+        pytest.skip(f"cannot mount a tmpfs ({options}) here: {mounted.stderr.decode().strip()}")
     try:
+        yield path
+    finally:
+        subprocess.run(["umount", str(path)], capture_output=True)
+
+
+def test_a_full_disk_stops_the_sweep_keeps_finished_runs_and_a_rerun_resumes(binary, tool, tmp_path):
+    with tmpfs(tmp_path / "disk", "size=400k") as disk:
         manifest = tmp_path / "slow.yaml"
         manifest.write_text(SLOW.replace("end: 8", "end: 2"))
         proc = tool("run", manifest, "-o", disk / "slow.h5", "-j", "2", check=False)
@@ -157,8 +167,6 @@ def test_a_full_disk_stops_the_sweep_keeps_finished_runs_and_a_rerun_resumes(bin
         out = tool("run", manifest, "-o", disk / "slow.h5", "-j", "2").stdout
         assert count(r"reused (\d+)", out) == kept
         assert tool("check", disk / "slow.h5").returncode == 0
-    finally:
-        subprocess.run(["umount", str(disk)], capture_output=True)
 
 
 def test_a_bad_manifest_or_output_path_writes_nothing(tool, tmp_path):
@@ -190,12 +198,7 @@ def test_a_bad_manifest_or_output_path_writes_nothing(tool, tmp_path):
 
 
 def test_an_unwritable_output_fails_before_computing(tool, tmp_path):
-    ro = tmp_path / "ro"
-    ro.mkdir()
-    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "ro,size=1m", "tmpfs", str(ro)], capture_output=True)
-    if mounted.returncode != 0:
-        pytest.skip(f"cannot mount a read-only tmpfs here: {mounted.stderr.decode().strip()}")
-    try:
+    with tmpfs(tmp_path / "ro", "ro,size=1m") as ro:
         manifest = tmp_path / "m.yaml"
         manifest.write_text(SLOW)
         start = time.monotonic()
@@ -204,5 +207,3 @@ def test_an_unwritable_output_fails_before_computing(tool, tmp_path):
         assert "cannot write" in proc.stderr and "Read-only file system" in proc.stderr, proc.stderr
         assert proc.stderr.count("\n") == 1
         assert time.monotonic() - start < 2, "refused before computing the runs"
-    finally:
-        subprocess.run(["umount", str(ro)], capture_output=True)
