@@ -12,7 +12,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from tgplot import RESULTS
+from tgplot import RESULTS, periodic_interp
 
 MANIFESTS = ["circle-validation", "cosine-trench", "polygon-pores", "cosine-length-sweep",
              "bioscaffold-pores"]
@@ -41,7 +41,7 @@ def distance(fixed, auto):
         j = np.flatnonzero(np.isclose(ta, t, rtol=1e-9, atol=1e-12))
         if len(j) == 0:
             continue
-        ref = np.interp(sf, np.concatenate([sa - period, sa, sa + period]), np.tile(ra[j[0]], 3))
+        ref = periodic_interp(sa, ra[j[0]], period, sf)
         worst = max(worst, float(np.mean(np.abs(rf[i] - ref))))
     return worst
 

@@ -23,7 +23,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from tgplot import RESULTS, run, save, summary
+from tgplot import RESULTS, periodic_interp, run, save, summary
 
 SCENES = {"circle": "circular pore vs closed form", "cosine": "cosine trench, D = 0.0075",
           "square": "square pore, D = 0.005"}
@@ -38,10 +38,6 @@ def method(ds):
         return "fd"
     mc = "+mc" if ds.attrs["reconstruction"] == "mc" else ""
     return f"kt/{ds.attrs['integrator']}{mc}"
-
-
-def periodic_interp(s_ref, r_ref, period, s):
-    return np.interp(s, np.concatenate([s_ref - period, s_ref, s_ref + period]), np.tile(r_ref, 3))
 
 
 def reference(scene):

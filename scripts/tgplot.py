@@ -39,6 +39,11 @@ def run(name, run_id):
     return xr.open_dataset(RESULTS / f"{name}.h5", group=f"runs/{run_id}", engine="h5netcdf")
 
 
+def periodic_interp(s_ref, r_ref, period, s):
+    """r_ref (given at s_ref, periodic with `period`) interpolated linearly to s."""
+    return np.interp(s, np.concatenate([s_ref - period, s_ref, s_ref + period]), np.tile(r_ref, 3))
+
+
 def coloured_interfaces(ax, ds, norm, cmap="viridis", closed=False, lw=1.2):
     """Every stored interface of a run as a line coloured by rho; returns the collection."""
     segments, colours = [], []
