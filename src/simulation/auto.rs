@@ -142,10 +142,12 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
         t.numerics.cells = cells;
         (cells * cells) as f64 / super::symmetry_copies(&t) as f64
     };
-    let mut cells = start;
-    for c in start..2 * start {
-        if cost(c) < cost(cells) {
-            cells = c;
+    // The first of the cheapest.
+    let (mut cells, mut cheapest) = (start, cost(start));
+    for c in start + 1..2 * start {
+        let k = cost(c);
+        if k < cheapest {
+            (cells, cheapest) = (c, k);
         }
     }
     let first = cells;
