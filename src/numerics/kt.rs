@@ -8,9 +8,9 @@
 //! Runge–Kutta stage, and `N(t) = e^{−A t} Σ zeta Δs = N0 e^{−A t}` to round-off.
 
 use super::boundary::{fill_ghosts, pad, Ends, Parity, GHOSTS};
+use super::imex::{self, Matrix, Split};
 use super::integrators::{advance, Integrator, Stages};
 use super::reconstruction::{limited_slopes, Limiter};
-use super::tridiagonal::{solve, solve_periodic, CyclicWorkspace};
 use super::{health_of, CellState, Health, InterfaceView, Solver, StepInfo, StepPolicy};
 use crate::geometry::{Grid, Sampled};
 use crate::model::{menger_curvature_between, Parameterisation, Physics};
@@ -21,13 +21,13 @@ const SOURCE_FRACTION: f64 = 0.1;
 
 /// Speeds that bound the stable step, gathered while evaluating the right-hand side.
 #[derive(Clone, Copy, Debug, Default)]
-struct Speeds {
+pub(super) struct Speeds {
     /// Largest local wave speed at a face, `max(spectral radius) + |drift|`.
-    wave: f64,
+    pub(super) wave: f64,
     /// Largest `D/g²` at a face.
-    diffusion: f64,
+    pub(super) diffusion: f64,
     /// Largest `|r_t| / |r|`.
-    source: f64,
+    pub(super) source: f64,
 }
 
 pub struct Kt<P: Parameterisation> {
@@ -42,25 +42,9 @@ pub struct Kt<P: Parameterisation> {
     du: Vec<f64>,
     stages: Stages,
     ws: Workspace,
-    imex: Imex,
-}
-
-/// Buffers of the IMEX step.
-#[derive(Clone, Debug, Default)]
-struct Imex {
-    /// The hyperbolic part's physics: the same with D = 0.
-    hyperbolic: Option<Physics>,
-    u1: Vec<f64>,
-    h1: Vec<f64>,
-    h2: Vec<f64>,
-    p1: Vec<f64>,
-    b: Vec<f64>,
-    /// Stage 2's right-hand side before the solve, to recover P(U2) without a product.
-    b0: Vec<f64>,
-    lower: Vec<f64>,
-    diag: Vec<f64>,
-    upper: Vec<f64>,
-    cyclic: CyclicWorkspace,
+    /// The hyperbolic part's physics for IMEX: the same with D = 0.
+    hyperbolic: Physics,
+    imex: imex::Buffers,
 }
 
 #[derive(Clone, Debug)]
@@ -68,12 +52,7 @@ struct Workspace {
     /// Slope limiter of the reconstruction.
     limiter: Limiter,
     ends: Ends,
-    s: Vec<f64>,
-    /// `kf` per cell, padded like the state (`kf[i + 2]` is cell i's; see `boundary`).
-    kf: Vec<f64>,
-    kappa: Vec<f64>,
-    x: Vec<f64>,
-    y: Vec<f64>,
+    sec: Secretion,
     pad_r: Vec<f64>,
     pad_s: Vec<f64>,
     pad_e: Vec<f64>,
@@ -86,11 +65,69 @@ struct Workspace {
     diffusion: Vec<f64>,
 }
 
+/// The secretory rate per cell and what it is computed from: the interface points and
+/// their curvature (for a law that depends on it).
+#[derive(Clone, Debug)]
+pub(super) struct Secretion {
+    s: Vec<f64>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    kappa: Vec<f64>,
+    /// `kf` per cell, padded like the state (`kf[i + 2]` is cell i's; see `boundary`).
+    pub(super) kf: Vec<f64>,
+}
+
+impl Secretion {
+    /// `kf0` everywhere, as the constant law keeps it.
+    pub(super) fn new(grid: &Grid, kf0: f64) -> Self {
+        let n = grid.cells;
+        Secretion {
+            s: grid.centres(),
+            x: vec![0.0; n],
+            y: vec![0.0; n],
+            kappa: vec![0.0; n],
+            kf: vec![kf0; n + 2 * GHOSTS],
+        }
+    }
+
+    /// `kf` from the Menger curvature of the cell centres' points of thickness `r`.
+    pub(super) fn update<P: Parameterisation>(
+        &mut self,
+        p: &P,
+        phys: &Physics,
+        period: f64,
+        flat: f64,
+        ends: Ends,
+        r: &[f64],
+    ) {
+        let n = r.len();
+        for (((x, y), &s), &r) in self.x.iter_mut().zip(self.y.iter_mut()).zip(&self.s).zip(r) {
+            [*x, *y] = p.point(s, r);
+        }
+        let (before, after) = match ends {
+            Ends::Periodic => (
+                p.wrap([self.x[n - 1], self.y[n - 1]], -1.0),
+                p.wrap([self.x[0], self.y[0]], 1.0),
+            ),
+            // The neighbours across a mirror end are the end cells' reflections.
+            Ends::Mirror => (
+                p.point(-self.s[0], r[0]),
+                p.point(2.0 * period - self.s[n - 1], r[n - 1]),
+            ),
+        };
+        menger_curvature_between(&self.x, &self.y, before, after, &mut self.kappa);
+        for (k, kappa) in self.kf[2..n + 2].iter_mut().zip(&self.kappa) {
+            *k = phys.secretion_law.kf(phys.kf0, *kappa, flat);
+        }
+        fill_ghosts(&mut self.kf, ends, Parity::Even);
+    }
+}
+
 /// Largest element (at least 0), ignoring NaN: a state with NaNs is caught by the
 /// health check after the step, and the step size should stay finite until then.
 /// Eight independent lanes, so the reduction vectorises (a single running maximum is a
 /// loop-carried dependency the compiler may not reorder).
-fn max_of(v: &[f64]) -> f64 {
+pub(super) fn max_of(v: &[f64]) -> f64 {
     let mut lanes = [0.0f64; 8];
     let chunks = v.chunks_exact(8);
     let rest = chunks.remainder();
@@ -103,6 +140,20 @@ fn max_of(v: &[f64]) -> f64 {
         .iter()
         .chain(rest)
         .fold(0.0f64, |m, &x| if x > m { x } else { m })
+}
+
+/// `(stability, accuracy)` limits of the step for the speeds of a right-hand side.
+pub(super) fn step_limits(sp: Speeds, ds: f64) -> (f64, f64) {
+    // Forward Euler on the minmod KT scheme is TVD up to a Courant number of 1/2;
+    // central explicit diffusion is stable up to D dt/Δs² = 1/2. The sum of rates
+    // bounds the combined operator.
+    let stability = 1.0 / (2.0 * sp.wave / ds + 2.0 * sp.diffusion / (ds * ds));
+    let accuracy = if sp.source > 0.0 {
+        SOURCE_FRACTION / sp.source
+    } else {
+        f64::INFINITY
+    };
+    (stability, accuracy)
 }
 
 impl<P: Parameterisation> Kt<P> {
@@ -129,15 +180,10 @@ impl<P: Parameterisation> Kt<P> {
             .map(|i| p.metric(init.r[i], init.sigma[i]))
             .sum::<f64>()
             * grid.ds;
-        let z = vec![0.0; n];
         let ws = Workspace {
             limiter: Limiter::Minmod,
             ends: Ends::Periodic,
-            s: grid.centres(),
-            kf: vec![phys.kf0; n + 2 * GHOSTS],
-            kappa: z.clone(),
-            x: z.clone(),
-            y: z.clone(),
+            sec: Secretion::new(&grid, phys.kf0),
             pad_r: vec![0.0; n + 2 * GHOSTS],
             pad_s: vec![0.0; n + 2 * GHOSTS],
             pad_e: vec![0.0; n + 2 * GHOSTS],
@@ -148,6 +194,10 @@ impl<P: Parameterisation> Kt<P> {
             flux_e: vec![0.0; n + 1],
             wave: vec![0.0; n + 1],
             diffusion: vec![0.0; n + 1],
+        };
+        let hyperbolic = Physics {
+            diffusivity: 0.0,
+            ..phys.clone()
         };
         Kt {
             p,
@@ -160,36 +210,47 @@ impl<P: Parameterisation> Kt<P> {
             u,
             stages: Stages::default(),
             ws,
-            imex: Imex::default(),
+            hyperbolic,
+            imex: imex::Buffers::default(),
         }
     }
 
     fn limit(&self, sp: Speeds) -> (f64, f64) {
-        let ds = self.grid.ds;
-        // Forward Euler on the minmod KT scheme is TVD up to a Courant number of 1/2;
-        // central explicit diffusion is stable up to D dt/Δs² = 1/2. The sum of rates
-        // bounds the combined operator.
-        let stability = 1.0 / (2.0 * sp.wave / ds + 2.0 * sp.diffusion / (ds * ds));
-        let accuracy = if sp.source > 0.0 {
-            SOURCE_FRACTION / sp.source
-        } else {
-            f64::INFINITY
-        };
-        (stability, accuracy)
+        step_limits(sp, self.grid.ds)
     }
 }
 
-impl<P: Parameterisation> Kt<P> {
-    /// Coefficients of the parabolic operator `(P zeta)_i = lower_i zeta_{i−1} + diag_i
-    /// zeta_i + upper_i zeta_{i+1}`, the central parabolic flux of `rhs` written as a
-    /// matrix, from the thickness and slope of `u`. In flux form, so every column sums to
-    /// zero and an implicit solve conserves cells. Linear in `eta`, and so in `zeta`:
-    /// depletion's integrating factor passes through it unchanged.
-    fn parabolic_matrix(&mut self, u: &[f64]) {
+impl<P: Parameterisation> Split for Kt<P> {
+    fn zeta_start(&self) -> usize {
+        2 * self.grid.cells
+    }
+    fn ends(&self) -> Ends {
+        self.ws.ends
+    }
+    fn hyperbolic(&mut self, t: f64, u: &[f64], du: &mut [f64]) -> (f64, f64) {
+        let sp = rhs(
+            &self.p,
+            &self.hyperbolic,
+            &self.grid,
+            self.flat,
+            t,
+            u,
+            du,
+            &mut self.ws,
+        );
+        self.limit(Speeds {
+            diffusion: 0.0,
+            ..sp
+        })
+    }
+
+    /// The central parabolic flux of `rhs` written as a matrix, from the thickness and
+    /// slope of `u`. Linear in `eta`, and so in `zeta`: depletion's integrating factor
+    /// passes through it unchanged.
+    fn parabolic_matrix(&mut self, u: &[f64], m: &mut Matrix) {
         let n = self.grid.cells;
         let inv_ds = 1.0 / self.grid.ds;
         let (r, sigma) = (&u[..n], &u[n..2 * n]);
-        let m = &mut self.imex;
         m.lower.resize(n, 0.0);
         m.diag.resize(n, 0.0);
         m.upper.resize(n, 0.0);
@@ -220,127 +281,15 @@ impl<P: Parameterisation> Kt<P> {
             (dl, cl) = (dr, cr);
         }
     }
+}
 
-    /// Solve `(I − gamma dt P) x = b` for the zeta block in place.
-    fn implicit_solve(&mut self, gamma_dt: f64, zeta: &mut [f64]) {
-        let m = &mut self.imex;
-        let n = zeta.len();
-        for i in 0..n {
-            m.lower[i] *= -gamma_dt;
-            m.upper[i] *= -gamma_dt;
-            m.diag[i] = 1.0 - gamma_dt * m.diag[i];
-        }
-        match self.ws.ends {
-            Ends::Periodic => solve_periodic(&m.lower, &m.diag, &m.upper, zeta, &mut m.cyclic),
-            // The end faces carry no flux, so the system is plainly tridiagonal.
-            Ends::Mirror => solve(&m.lower, &m.diag, &m.upper, zeta, &mut m.cyclic),
-        }
-    }
-
-    /// One IMEX-SSP2(2,2,2) step (Pareschi & Russo 2005), `gamma = 1 − 1/√2`:
-    /// `U1 = u + gamma dt P(U1)`;
-    /// `U2 = u + dt H(U1) + dt [(1 − 2 gamma) P(U1) + gamma P(U2)]`;
-    /// `u+ = u + dt/2 [H(U1) + H(U2)] + dt/2 [P(U1) + P(U2)]`.
-    /// `P` acts on zeta only, so `U1` keeps `u`'s thickness and slope.
+impl<P: Parameterisation> Kt<P> {
     fn step_imex(&mut self, t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo {
-        let n = self.grid.cells;
-        let gamma = 1.0 - std::f64::consts::FRAC_1_SQRT_2;
-        let hyper = self
-            .imex
-            .hyperbolic
-            .get_or_insert_with(|| Physics {
-                diffusivity: 0.0,
-                ..self.phys.clone()
-            })
-            .clone();
-        // The hyperbolic limit at u sets the step; the parabolic one no longer binds.
-        let sp = rhs(
-            &self.p,
-            &hyper,
-            &self.grid,
-            self.flat,
-            t,
-            &self.u,
-            &mut self.du,
-            &mut self.ws,
-        );
-        let (stability, accuracy) = self.limit(Speeds {
-            diffusion: 0.0,
-            ..sp
-        });
-        let dt = match policy {
-            StepPolicy::Adaptive { safety } => (safety * stability).min(accuracy),
-            StepPolicy::Fixed { dt } => dt,
-        }
-        .min(max_dt);
-        let mut u1 = std::mem::take(&mut self.imex.u1);
-        let (mut h1, mut h2, mut p1, mut b) = (
-            std::mem::take(&mut self.imex.h1),
-            std::mem::take(&mut self.imex.h2),
-            std::mem::take(&mut self.imex.p1),
-            std::mem::take(&mut self.imex.b),
-        );
-        for v in [&mut u1, &mut h1, &mut h2, &mut b] {
-            v.resize(3 * n, 0.0);
-        }
-        p1.resize(n, 0.0);
-        // Stage 1.
-        u1.copy_from_slice(&self.u);
-        let u = std::mem::take(&mut self.u);
-        self.parabolic_matrix(&u);
-        self.implicit_solve(gamma * dt, &mut u1[2 * n..]);
-        for i in 0..n {
-            p1[i] = (u1[2 * n + i] - u[2 * n + i]) / (gamma * dt);
-        }
-        rhs(
-            &self.p,
-            &hyper,
-            &self.grid,
-            self.flat,
-            t,
-            &u1,
-            &mut h1,
-            &mut self.ws,
-        );
-        // Stage 2: explicit part, then the implicit solve with U2's own thickness and slope.
-        for i in 0..3 * n {
-            b[i] = u[i] + dt * h1[i];
-        }
-        for i in 0..n {
-            b[2 * n + i] += dt * (1.0 - 2.0 * gamma) * p1[i];
-        }
-        let mut rhs2 = std::mem::take(&mut self.imex.b0);
-        rhs2.clear();
-        rhs2.extend_from_slice(&b[2 * n..]);
-        self.parabolic_matrix(&b);
-        self.implicit_solve(gamma * dt, &mut b[2 * n..]);
-        rhs(
-            &self.p,
-            &hyper,
-            &self.grid,
-            self.flat,
-            t + dt,
-            &b,
-            &mut h2,
-            &mut self.ws,
-        );
-        // Final combination, written into `prev`, then swapped as in the explicit step.
-        for i in 0..3 * n {
-            self.prev[i] = u[i] + 0.5 * dt * (h1[i] + h2[i]);
-        }
-        for i in 0..n {
-            let p2 = (b[2 * n + i] - rhs2[i]) / (gamma * dt);
-            self.prev[2 * n + i] += 0.5 * dt * (p1[i] + p2);
-        }
-        self.u = u;
-        std::mem::swap(&mut self.u, &mut self.prev);
-        self.imex.u1 = u1;
-        self.imex.b0 = rhs2;
-        (self.imex.h1, self.imex.h2, self.imex.p1, self.imex.b) = (h1, h2, p1, b);
-        StepInfo {
-            dt,
-            dt_limit: stability,
-        }
+        let (mut u, mut prev) = (std::mem::take(&mut self.u), std::mem::take(&mut self.prev));
+        let mut buf = std::mem::take(&mut self.imex);
+        let info = imex::step(self, &mut buf, &mut u, &mut prev, t, policy, max_dt);
+        (self.u, self.prev, self.imex) = (u, prev, buf);
+        info
     }
 }
 
@@ -368,27 +317,8 @@ fn rhs<P: Parameterisation>(
         *e = decay * z;
     }
     fill_ghosts(&mut ws.pad_e, ends, Parity::Even);
-    let variable_kf = phys.secretion_law.needs_curvature();
-    if variable_kf {
-        for (((x, y), &s), &r) in ws.x.iter_mut().zip(ws.y.iter_mut()).zip(&ws.s).zip(r) {
-            [*x, *y] = p.point(s, r);
-        }
-        let (before, after) = match ends {
-            Ends::Periodic => (
-                p.wrap([ws.x[n - 1], ws.y[n - 1]], -1.0),
-                p.wrap([ws.x[0], ws.y[0]], 1.0),
-            ),
-            // The neighbours across a mirror end are the end cells' reflections.
-            Ends::Mirror => (
-                p.point(-ws.s[0], r[0]),
-                p.point(2.0 * grid.period - ws.s[n - 1], r[n - 1]),
-            ),
-        };
-        menger_curvature_between(&ws.x, &ws.y, before, after, &mut ws.kappa);
-        for (k, kappa) in ws.kf[2..n + 2].iter_mut().zip(&ws.kappa) {
-            *k = phys.secretion_law.kf(phys.kf0, *kappa, flat);
-        }
-        fill_ghosts(&mut ws.kf, ends, Parity::Even);
+    if phys.secretion_law.needs_curvature() {
+        ws.sec.update(p, phys, grid.period, flat, ends, r);
     }
     pad(r, &mut ws.pad_r, ends, Parity::Even);
     pad(sigma, &mut ws.pad_s, ends, Parity::Odd);
@@ -408,7 +338,7 @@ fn rhs<P: Parameterisation>(
     let (r_l, r_r) = (&ws.pad_r[1..m + 1], &ws.pad_r[2..m + 2]);
     let (s_l, s_r) = (&ws.pad_s[1..m + 1], &ws.pad_s[2..m + 2]);
     let (e_l, e_r) = (&ws.pad_e[1..m + 1], &ws.pad_e[2..m + 2]);
-    let (k_l, k_r) = (&ws.kf[1..m + 1], &ws.kf[2..m + 2]);
+    let (k_l, k_r) = (&ws.sec.kf[1..m + 1], &ws.sec.kf[2..m + 2]);
     let (dr_l, dr_r) = (&ws.slope_r[0..m], &ws.slope_r[1..m + 1]);
     let (ds_l, ds_r) = (&ws.slope_s[0..m], &ws.slope_s[1..m + 1]);
     let (de_l, de_r) = (&ws.slope_e[0..m], &ws.slope_e[1..m + 1]);
@@ -456,7 +386,7 @@ fn rhs<P: Parameterisation>(
     let (dr, rest) = du.split_at_mut(n);
     let (dsig, dzeta) = rest.split_at_mut(n);
     let grow = 1.0 / decay;
-    let kf = &ws.kf[2..n + 2];
+    let kf = &ws.sec.kf[2..n + 2];
     let eta = &ws.pad_e[2..n + 2];
     for i in 0..n {
         dr[i] = p.source(r[i], eta[i], kf[i]);

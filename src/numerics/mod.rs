@@ -3,6 +3,7 @@
 
 pub mod boundary;
 pub mod fd;
+pub(crate) mod imex;
 pub mod integrators;
 pub mod kt;
 pub mod quadrature;
