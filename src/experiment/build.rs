@@ -5,7 +5,7 @@ use super::params::{show, Params, Source};
 use crate::geometry::{PoreShape, Substrate, TrenchProfile};
 use crate::model::{Physics, SecretionLaw};
 use crate::numerics::reconstruction::Limiter;
-use crate::numerics::Integrator;
+use crate::numerics::{Front, Integrator};
 use crate::simulation::{
     Numerics, RunSpec, Scheme, TimeSpec, DEFAULT_CELL_ERROR_LIMIT, DEFAULT_CLOSURE_FRACTION,
     DEFAULT_MAX_STEPS, DEFAULT_SAFETY, MAX_SAFETY,
@@ -57,6 +57,7 @@ pub const NUMERICS_KEYS: &[&str] = &[
     "symmetry",
     "tolerance",
     "reconstruction",
+    "front",
 ];
 pub const TIME_KEYS: &[&str] = &["end", "output_interval", "output_times"];
 /// Keys whose value is itself a list, so a list there is not a sweep axis.
@@ -384,6 +385,7 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
             "safety",
             "symmetry",
             "reconstruction",
+            "front",
         ] {
             let key = format!("numerics.{key}");
             if p.has(&key) {
@@ -485,8 +487,30 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
             ))
         }
     };
+    let front = match (scheme, p.text(src, "numerics.front")?.as_deref()) {
+        (_, None) => Front::Slope,
+        (Scheme::Fd, Some(_)) => {
+            return Err(p.fail(
+                src,
+                "numerics.front",
+                "applies to `kt` only (`fd` updates the front by upwind differences already)"
+                    .into(),
+            ))
+        }
+        (_, Some(name)) => match Front::ALL.into_iter().find(|f| f.name() == name) {
+            Some(f) => f,
+            None => {
+                return Err(p.fail(
+                    src,
+                    "numerics.front",
+                    format!("unknown front update \"{name}\"; expected slope or hamilton-jacobi"),
+                ))
+            }
+        },
+    };
     Ok(Numerics {
         scheme,
+        front,
         integrator,
         cells: cells as usize,
         safety,

@@ -569,6 +569,11 @@ fn describe(p: &Params, spec: &RunSpec) -> Vec<(String, String)> {
                 .join(","),
         ),
     ]);
+    // Entered only when it is not the paper's, so that every earlier run keeps its id;
+    // a run on the new front has other numbers and must not resume an old one.
+    if nu.front != crate::numerics::Front::Slope {
+        out.push(("numerics.front".into(), nu.front.name().into()));
+    }
     out
 }
 

@@ -184,14 +184,14 @@ impl<P: Parameterisation> Solver for Fd<P> {
     fn view(&self, _t: f64) -> InterfaceView {
         let n = self.grid.cells;
         let r_s: Vec<f64> = (0..n).map(|i| self.central_slope(i).0).collect();
-        let eta = (0..n)
-            .map(|i| self.rho[i] * self.p.metric(self.r[i], r_s[i]))
-            .collect();
+        let g: Vec<f64> = (0..n).map(|i| self.p.metric(self.r[i], r_s[i])).collect();
+        let eta = (0..n).map(|i| self.rho[i] * g[i]).collect();
         InterfaceView {
             r: self.r.clone(),
             r_s,
             eta,
             rho: self.rho.clone(),
+            g,
         }
     }
 

@@ -463,10 +463,15 @@ impl<P: Parameterisation> Solver for Kt<P> {
         let r = self.u[..n].to_vec();
         let r_s = self.u[n..2 * n].to_vec();
         let eta: Vec<f64> = self.u[2 * n..].iter().map(|z| decay * z).collect();
-        let rho = (0..n)
-            .map(|i| eta[i] / self.p.metric(r[i], r_s[i]))
-            .collect();
-        InterfaceView { r, r_s, eta, rho }
+        let g: Vec<f64> = (0..n).map(|i| self.p.metric(r[i], r_s[i])).collect();
+        let rho = (0..n).map(|i| eta[i] / g[i]).collect();
+        InterfaceView {
+            r,
+            r_s,
+            eta,
+            rho,
+            g,
+        }
     }
 
     fn health(&self, t: f64) -> Health {

@@ -3,14 +3,38 @@
 
 pub mod boundary;
 pub mod fd;
+pub mod hamilton_jacobi;
 pub(crate) mod imex;
 pub mod integrators;
 pub mod kt;
+pub mod kt_hj;
 pub mod quadrature;
 pub mod reconstruction;
 pub mod tridiagonal;
 
 pub use integrators::Integrator;
+
+/// How `kt` advances the front (the thickness `r`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Front {
+    /// The paper's conservative system: the slope `sigma = r_s` is a conserved unknown of
+    /// its own and `r_t = kf eta`. At kinks `sigma` is smeared and the cells there lag.
+    #[default]
+    Slope,
+    /// `r` by an upwind Hamilton–Jacobi scheme from its own one-sided slopes, the cells'
+    /// geometry from `r` alone ([`kt_hj`]): no notch at kinks.
+    HamiltonJacobi,
+}
+
+impl Front {
+    pub const ALL: [Front; 2] = [Front::Slope, Front::HamiltonJacobi];
+    pub fn name(self) -> &'static str {
+        match self {
+            Front::Slope => "slope",
+            Front::HamiltonJacobi => "hamilton-jacobi",
+        }
+    }
+}
 
 /// How the time step is chosen.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,6 +62,8 @@ pub struct InterfaceView {
     pub r_s: Vec<f64>,
     pub eta: Vec<f64>,
     pub rho: Vec<f64>,
+    /// The metric `g = |γ_s|` of each cell as the scheme measures it (`L = Σ g Δs`).
+    pub g: Vec<f64>,
 }
 
 /// Cheap checks on the state after a step, for outcome detection.

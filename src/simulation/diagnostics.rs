@@ -80,12 +80,7 @@ pub(super) fn measure(v: &InterfaceView, t: f64, layout: &Layout) -> (Snapshot, 
     menger_curvature(&x, &y, |q, t| p.wrap(q, t), &mut kappa);
     let ds = layout.grid.ds;
     let n: f64 = v.eta.iter().sum::<f64>() * ds;
-    let l: f64 =
-        v.r.iter()
-            .zip(&v.r_s)
-            .map(|(&r, &rs)| p.metric(r, rs))
-            .sum::<f64>()
-            * ds;
+    let l: f64 = v.g.iter().sum::<f64>() * ds;
     let a: f64 = layout
         .r0
         .iter()

@@ -13,8 +13,9 @@ use crate::model::{Cartesian, Parameterisation, Physics, Polar};
 use crate::numerics::boundary::Ends;
 use crate::numerics::fd::Fd;
 use crate::numerics::kt::Kt;
+use crate::numerics::kt_hj::KtHj;
 use crate::numerics::reconstruction::Limiter;
-use crate::numerics::{Integrator, Solver, StepPolicy};
+use crate::numerics::{Front, Integrator, Solver, StepPolicy};
 use std::time::Instant;
 
 /// Which discretisation a run uses.
@@ -56,6 +57,8 @@ pub struct Numerics {
     pub symmetry: bool,
     /// Slope limiter of `kt`'s reconstruction.
     pub limiter: Limiter,
+    /// How `kt` advances the front.
+    pub front: Front,
     /// `scheme: auto`: the interface-position error to meet (mm); the other fields are
     /// then the starting point of [`auto::run_auto`]'s search.
     pub tolerance: Option<f64>,
@@ -74,6 +77,7 @@ impl Numerics {
             cell_error_limit: DEFAULT_CELL_ERROR_LIMIT,
             symmetry: false,
             limiter: Limiter::Minmod,
+            front: Front::Slope,
             tolerance: None,
         }
     }
@@ -200,12 +204,6 @@ enum Param {
 }
 
 impl Param {
-    fn metric(self, r: f64, r_s: f64) -> f64 {
-        match self {
-            Param::Cartesian(p) => p.metric(r, r_s),
-            Param::Polar(p) => p.metric(r, r_s),
-        }
-    }
     fn point(self, s: f64, r: f64) -> [f64; 2] {
         match self {
             Param::Cartesian(p) => p.point(s, r),
@@ -410,6 +408,17 @@ fn make<P: Parameterisation>(
     ends: Ends,
 ) -> Box<dyn Solver> {
     match spec.numerics.scheme {
+        Scheme::Kt if spec.numerics.front == Front::HamiltonJacobi => Box::new(
+            KtHj::new(
+                p,
+                spec.physics.clone(),
+                grid.clone(),
+                init,
+                spec.numerics.integrator,
+            )
+            .with_limiter(spec.numerics.limiter)
+            .with_ends(ends),
+        ),
         Scheme::Kt => Box::new(
             Kt::new(
                 p,
@@ -462,6 +471,7 @@ pub fn run_cancellable(
                 r_s: red.unfold(&v.r_s, true),
                 eta: red.unfold(&v.eta, false),
                 rho: red.unfold(&v.rho, false),
+                g: red.unfold(&v.g, false),
             };
             diagnostics::measure(&whole, t, &layout)
         }

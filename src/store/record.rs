@@ -127,6 +127,10 @@ impl StoredRun {
             ("n0".into(), Attr::Num(rec.n0)),
             ("max_cell_error".into(), Attr::Num(rec.max_cell_error())),
         ]);
+        if nu.front != crate::numerics::Front::Slope {
+            // Only where it is not the paper's, so runs of layout 2 read as before.
+            attrs.push(("front".into(), Attr::Text(nu.front.name().into())));
+        }
         if let Some(a) = &rec.auto {
             attrs.extend([
                 ("auto_tolerance".into(), Attr::Num(a.tolerance)),

@@ -1,0 +1,415 @@
+//! `kt` with a Hamilton–Jacobi front (`numerics.front: hamilton-jacobi`): the cells by
+//! the same conservative central finite volumes, the thickness by an upwind scheme from
+//! its own one-sided differences, and no separate slope unknown.
+//!
+//! Why: the paper's conservative system evolves the slope `sigma` as a conservation law
+//! of its own beside `r`. At a kink (a shock of `sigma`) the finite-volume `sigma` is
+//! smeared over a cell or two, and there `r_t = kf eta` and `rho = eta / g(sigma)` use the
+//! smeared slope's metric, which is too small: those cells lag, a notch that does not
+//! shrink with the grid. Here the geometry of every cell comes from `r` alone:
+//! - face slopes `sigma_f = (r_k − r_{k−1})/Δs` and metrics `g_f = g(r_f, sigma_f)`; a
+//!   cell's interface length is `Δs (g_{i−1/2} + g_{i+1/2})/2` (the polyline through the
+//!   cell centres), so `rho_i = eta_i / ḡ_i` and `L = Σ g_f Δs`;
+//! - `r_t = F(p*)`, `F` the front speed `|r_t|` at slope `p` for normal speed
+//!   `v = kf rho`, `p*` the Godunov slope of the ENO2 one-sided slopes of `r`
+//!   ([`super::hamilton_jacobi`]): second order where `r` is smooth, and at a kink the
+//!   speed of the envelope of the two sides' fronts;
+//! - the cell flux at a face is the paper's `f_eta` at `(r_f, sigma_f, rho g_f)` with `rho`
+//!   reconstructed (it is continuous through a kink, `eta` is not), the Rusanov
+//!   dissipation with the coupled system's spectral radius (so the front–cell waves are
+//!   damped as in `kt`), and the diffusive flux `D rho_s / g_f` (the paper's `q_eta`
+//!   written in `rho`: the arc-length derivative of the density).
+//!
+//! Cells are conserved to round-off as in `kt` (fluxes telescope; depletion by the
+//! integrating factor `zeta = e^{A t} eta`).
+
+use super::boundary::{fill_ghosts, pad, Ends, Parity, GHOSTS};
+use super::hamilton_jacobi::{eno2_slopes, godunov_slope};
+use super::imex::{self, Matrix, Split};
+use super::integrators::{advance, Integrator, Stages};
+use super::kt::{max_of, step_limits, Secretion, Speeds};
+use super::reconstruction::{limited_slopes, Limiter};
+use super::{health_of, CellState, Health, InterfaceView, Solver, StepInfo, StepPolicy};
+use crate::geometry::{Grid, Sampled};
+use crate::model::{Parameterisation, Physics};
+
+pub struct KtHj<P: Parameterisation> {
+    p: P,
+    phys: Physics,
+    hyperbolic: Physics,
+    grid: Grid,
+    integrator: Integrator,
+    flat: f64,
+    /// `[r | zeta]`, each of `grid.cells`.
+    u: Vec<f64>,
+    prev: Vec<f64>,
+    du: Vec<f64>,
+    stages: Stages,
+    ws: Workspace,
+    imex: imex::Buffers,
+}
+
+#[derive(Clone, Debug)]
+struct Workspace {
+    limiter: Limiter,
+    ends: Ends,
+    sec: Secretion,
+    pad_r: Vec<f64>,
+    pad_rho: Vec<f64>,
+    slope_rho: Vec<f64>,
+    /// `(r_k − r_{k−1})/Δs` at faces `k = −1 ..= n + 1` (index `k + 1`).
+    face_slope: Vec<f64>,
+    /// Metric at faces `0 ..= n`.
+    face_g: Vec<f64>,
+    flux: Vec<f64>,
+    wave: Vec<f64>,
+    diffusion: Vec<f64>,
+}
+
+impl Workspace {
+    fn new(grid: &Grid, kf0: f64) -> Self {
+        let n = grid.cells;
+        Workspace {
+            limiter: Limiter::Minmod,
+            ends: Ends::Periodic,
+            sec: Secretion::new(grid, kf0),
+            pad_r: vec![0.0; n + 2 * GHOSTS],
+            pad_rho: vec![0.0; n + 2 * GHOSTS],
+            slope_rho: vec![0.0; n + 2],
+            face_slope: vec![0.0; n + 3],
+            face_g: vec![0.0; n + 1],
+            flux: vec![0.0; n + 1],
+            wave: vec![0.0; n + 1],
+            diffusion: vec![0.0; n + 1],
+        }
+    }
+
+    /// Face slopes and metrics of the thickness `r`.
+    fn geometry<P: Parameterisation>(&mut self, p: &P, r: &[f64], inv_ds: f64) {
+        let n = r.len();
+        pad(r, &mut self.pad_r, self.ends, Parity::Even);
+        for (d, w) in self.face_slope.iter_mut().zip(self.pad_r.windows(2)) {
+            *d = (w[1] - w[0]) * inv_ds;
+        }
+        // Face k (0..=n) lies between padded k + 1 and k + 2; its slope is face_slope[k + 1].
+        for k in 0..=n {
+            let rf = 0.5 * (self.pad_r[k + 1] + self.pad_r[k + 2]);
+            self.face_g[k] = p.metric(rf, self.face_slope[k + 1]);
+        }
+    }
+}
+
+/// A cell's interface length per unit `s`: the mean of its two faces' metrics.
+#[inline(always)]
+fn cell_metric(face_g: &[f64], i: usize) -> f64 {
+    0.5 * (face_g[i] + face_g[i + 1])
+}
+
+impl<P: Parameterisation> KtHj<P> {
+    /// Cells start with uniform density `rho0` on the discrete interface: `eta = rho0 ḡ`.
+    pub fn new(p: P, phys: Physics, grid: Grid, init: &Sampled, integrator: Integrator) -> Self {
+        Self::build(
+            p,
+            phys,
+            grid,
+            init,
+            integrator,
+            Limiter::Minmod,
+            Ends::Periodic,
+        )
+    }
+
+    /// The same scheme with another slope limiter for `rho` (minmod unless set).
+    pub fn with_limiter(mut self, limiter: Limiter) -> Self {
+        self.ws.limiter = limiter;
+        self
+    }
+
+    /// The same scheme on a sector bounded by mirror lines (periodic unless set). The
+    /// initial cells depend on the ends (the metric of the end faces), so they are made
+    /// again.
+    pub fn with_ends(self, ends: Ends) -> Self {
+        let n = self.grid.cells;
+        let init = Sampled {
+            r: self.u[..n].to_vec(),
+            sigma: vec![0.0; n],
+        };
+        Self::build(
+            self.p,
+            self.phys,
+            self.grid,
+            &init,
+            self.integrator,
+            self.ws.limiter,
+            ends,
+        )
+    }
+
+    fn build(
+        p: P,
+        phys: Physics,
+        grid: Grid,
+        init: &Sampled,
+        integrator: Integrator,
+        limiter: Limiter,
+        ends: Ends,
+    ) -> Self {
+        let n = grid.cells;
+        let mut ws = Workspace::new(&grid, phys.kf0);
+        ws.limiter = limiter;
+        ws.ends = ends;
+        ws.geometry(&p, &init.r, 1.0 / grid.ds);
+        let mut u = Vec::with_capacity(2 * n);
+        u.extend_from_slice(&init.r);
+        u.extend((0..n).map(|i| phys.rho0 * cell_metric(&ws.face_g, i)));
+        let length = ws.face_g[..n].iter().sum::<f64>() * grid.ds;
+        let hyperbolic = Physics {
+            diffusivity: 0.0,
+            ..phys.clone()
+        };
+        KtHj {
+            p,
+            flat: crate::model::secretion::FLAT_CURVATURE / length,
+            phys,
+            hyperbolic,
+            grid,
+            integrator,
+            prev: u.clone(),
+            du: vec![0.0; 2 * n],
+            u,
+            stages: Stages::default(),
+            ws,
+            imex: imex::Buffers::default(),
+        }
+    }
+
+    /// Face metrics of the current state (for the view and the health check).
+    fn face_metrics(&self) -> (Vec<f64>, Vec<f64>) {
+        let n = self.grid.cells;
+        let mut ws = Workspace::new(&Grid::new(n, self.grid.period), self.phys.kf0);
+        ws.ends = self.ws.ends;
+        ws.geometry(&self.p, &self.u[..n], 1.0 / self.grid.ds);
+        (ws.face_slope, ws.face_g)
+    }
+}
+
+/// Right-hand side of the semi-discrete system at time `t`.
+#[allow(clippy::too_many_arguments)]
+fn rhs<P: Parameterisation>(
+    p: &P,
+    phys: &Physics,
+    grid: &Grid,
+    flat: f64,
+    t: f64,
+    u: &[f64],
+    du: &mut [f64],
+    ws: &mut Workspace,
+) -> Speeds {
+    let n = grid.cells;
+    let inv_ds = 1.0 / grid.ds;
+    let ends = ws.ends;
+    let (r, zeta) = u.split_at(n);
+    let decay = (-phys.depletion_rate * t).exp();
+    ws.geometry(p, r, inv_ds);
+    for (i, (rho, z)) in ws.pad_rho[GHOSTS..n + GHOSTS]
+        .iter_mut()
+        .zip(zeta)
+        .enumerate()
+    {
+        *rho = decay * z / cell_metric(&ws.face_g, i);
+    }
+    fill_ghosts(&mut ws.pad_rho, ends, Parity::Even);
+    if phys.secretion_law.needs_curvature() {
+        ws.sec.update(p, phys, grid.period, flat, ends, r);
+    }
+    limited_slopes(&ws.pad_rho, &mut ws.slope_rho, ws.limiter);
+
+    let d = phys.diffusivity;
+    let kf = &ws.sec.kf;
+    // Face k lies between cells k − 1 (padded k + 1) and k (padded k + 2), k = 0..=n.
+    for k in 0..=n {
+        let (rho_l, rho_r) = (ws.pad_rho[k + 1], ws.pad_rho[k + 2]);
+        let rl = rho_l + 0.5 * ws.slope_rho[k];
+        let rr = rho_r - 0.5 * ws.slope_rho[k + 1];
+        let (sigma, g) = (ws.face_slope[k + 1], ws.face_g[k]);
+        let r_f = 0.5 * (ws.pad_r[k + 1] + ws.pad_r[k + 2]);
+        let (el, er) = (rl * g, rr * g);
+        let (_, fl, al) = p.flux_and_speed(r_f, sigma, el, kf[k + 1]);
+        let (_, fr, ar) = p.flux_and_speed(r_f, sigma, er, kf[k + 2]);
+        let a = al.max(ar);
+        let diffusive = d * (rho_r - rho_l) * inv_ds / g;
+        ws.flux[k] = 0.5 * (fl + fr) - 0.5 * a * (er - el) - diffusive;
+        ws.wave[k] = a;
+        ws.diffusion[k] = d / (g * g);
+    }
+    let mut sp = Speeds {
+        wave: max_of(&ws.wave),
+        diffusion: max_of(&ws.diffusion),
+        source: 0.0,
+    };
+    if ends == Ends::Mirror {
+        // No cells cross a mirror line; set exactly, so that no round-off moves any.
+        ws.flux[0] = 0.0;
+        ws.flux[n] = 0.0;
+    }
+    let (dr, dzeta) = du.split_at_mut(n);
+    let grow = 1.0 / decay;
+    // `u = sign r` grows; its one-sided slopes are the sign times r's.
+    let sign = p.growth_sign();
+    for i in 0..n {
+        let fs = &ws.face_slope;
+        let (minus, plus) = eno2_slopes([fs[i], fs[i + 1], fs[i + 2], fs[i + 3]]);
+        let slope = godunov_slope(sign * minus, sign * plus);
+        let v = kf[i + GHOSTS] * ws.pad_rho[i + GHOSTS];
+        dr[i] = p.front_rate(v, r[i], slope);
+        dzeta[i] = -(ws.flux[i + 1] - ws.flux[i]) * (inv_ds * grow);
+    }
+    if P::CAN_CLOSE {
+        for i in 0..n {
+            ws.wave[i] = (dr[i] / r[i]).abs();
+        }
+        sp.source = max_of(&ws.wave[..n]);
+    }
+    sp
+}
+
+impl<P: Parameterisation> Split for KtHj<P> {
+    fn zeta_start(&self) -> usize {
+        self.grid.cells
+    }
+    fn ends(&self) -> Ends {
+        self.ws.ends
+    }
+    fn hyperbolic(&mut self, t: f64, u: &[f64], du: &mut [f64]) -> (f64, f64) {
+        let sp = rhs(
+            &self.p,
+            &self.hyperbolic,
+            &self.grid,
+            self.flat,
+            t,
+            u,
+            du,
+            &mut self.ws,
+        );
+        step_limits(sp, self.grid.ds)
+    }
+
+    /// Face k carries `D (rho_k − rho_{k−1}) / (Δs g_f)` with `rho = zeta e^{−At} / ḡ`;
+    /// linear in `zeta`, so depletion's factor passes through.
+    fn parabolic_matrix(&mut self, u: &[f64], m: &mut Matrix) {
+        let n = self.grid.cells;
+        let inv_ds = 1.0 / self.grid.ds;
+        self.ws.geometry(&self.p, &u[..n], inv_ds);
+        let g = &self.ws.face_g;
+        m.lower.resize(n, 0.0);
+        m.diag.resize(n, 0.0);
+        m.upper.resize(n, 0.0);
+        let mirror = self.ws.ends == Ends::Mirror;
+        let c = |k: usize| {
+            if mirror && (k == 0 || k == n) {
+                0.0
+            } else {
+                self.phys.diffusivity * inv_ds * inv_ds / g[k]
+            }
+        };
+        let gbar = |i: usize| cell_metric(g, i);
+        for i in 0..n {
+            let (left, right) = (c(i), c(i + 1));
+            let (im, ip) = ((i + n - 1) % n, (i + 1) % n);
+            m.lower[i] = left / gbar(im);
+            m.diag[i] = -(left + right) / gbar(i);
+            m.upper[i] = right / gbar(ip);
+        }
+    }
+}
+
+impl<P: Parameterisation> Solver for KtHj<P> {
+    fn scheme(&self) -> &'static str {
+        "kt"
+    }
+
+    fn step(&mut self, t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo {
+        if self.integrator == Integrator::ImexSsp2 {
+            let (mut u, mut prev) = (std::mem::take(&mut self.u), std::mem::take(&mut self.prev));
+            let mut buf = std::mem::take(&mut self.imex);
+            let info = imex::step(self, &mut buf, &mut u, &mut prev, t, policy, max_dt);
+            (self.u, self.prev, self.imex) = (u, prev, buf);
+            return info;
+        }
+        let sp = rhs(
+            &self.p,
+            &self.phys,
+            &self.grid,
+            self.flat,
+            t,
+            &self.u,
+            &mut self.du,
+            &mut self.ws,
+        );
+        let (stability, accuracy) = step_limits(sp, self.grid.ds);
+        let dt = match policy {
+            StepPolicy::Adaptive { safety } => (safety * stability).min(accuracy),
+            StepPolicy::Fixed { dt } => dt,
+        }
+        .min(max_dt);
+        let (p, phys, grid, flat, ws) = (&self.p, &self.phys, &self.grid, self.flat, &mut self.ws);
+        advance(
+            self.integrator,
+            t,
+            dt,
+            &self.u,
+            &self.du,
+            &mut self.prev,
+            &mut self.stages,
+            |t, u, du| {
+                rhs(p, phys, grid, flat, t, u, du, ws);
+            },
+        );
+        std::mem::swap(&mut self.u, &mut self.prev);
+        StepInfo {
+            dt,
+            dt_limit: stability,
+        }
+    }
+
+    fn rollback(&mut self) {
+        std::mem::swap(&mut self.u, &mut self.prev);
+    }
+
+    fn view(&self, t: f64) -> InterfaceView {
+        let n = self.grid.cells;
+        let decay = (-self.phys.depletion_rate * t).exp();
+        let (slope, g) = self.face_metrics();
+        let r = self.u[..n].to_vec();
+        let r_s = (0..n)
+            .map(|i| 0.5 * (slope[i + 1] + slope[i + 2]))
+            .collect();
+        let g: Vec<f64> = (0..n).map(|i| cell_metric(&g, i)).collect();
+        let eta: Vec<f64> = self.u[n..].iter().map(|z| decay * z).collect();
+        let rho = eta.iter().zip(&g).map(|(e, g)| e / g).collect();
+        InterfaceView {
+            r,
+            r_s,
+            eta,
+            rho,
+            g,
+        }
+    }
+
+    fn health(&self, t: f64) -> Health {
+        let v = self.view(t);
+        let cell = |i: usize| CellState {
+            r: v.r[i],
+            r_s: v.r_s[i],
+            eta: v.eta[i],
+            rho: v.rho[i],
+            g: v.g[i],
+        };
+        health_of(
+            self.grid.cells,
+            cell,
+            self.p.growth_sign() < 0.0,
+            self.ws.ends,
+        )
+    }
+}
