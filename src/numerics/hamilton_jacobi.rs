@@ -7,8 +7,19 @@
 //! moves the kink's cells at the speed of the smeared slope, too slowly; the Godunov
 //! Hamiltonian below takes the steeper one-sided slope there, which is the speed of the
 //! envelope of the two sides' fronts (the viscosity solution), and the flat one at a crest.
+//! [`super::kt_hj`] measures each cell's metric at that slope.
 
-use super::reconstruction::minmod;
+/// The smaller in magnitude: ENO's choice of stencil (unlike minmod it keeps a correction
+/// where the two differ in sign, as at an inflection of `u`, where minmod would drop the
+/// scheme to first order).
+#[inline(always)]
+fn smaller(a: f64, b: f64) -> f64 {
+    if a.abs() < b.abs() {
+        a
+    } else {
+        b
+    }
+}
 
 /// The slope `p*` at which the Godunov flux of `u_t = F(p)` (`F` even, convex, growing
 /// with `|p|`) is evaluated, from the one-sided slopes `p_minus`, `p_plus` of `u`:
@@ -24,14 +35,14 @@ pub fn godunov_slope(p_minus: f64, p_plus: f64) -> f64 {
 /// Second-order ENO one-sided slopes of `u` at a cell, from the face differences
 /// `d[k] = (u_k − u_{k−1})/Δs` of the faces `k = i − 1 ..= i + 2` around cell `i`
 /// (`d[1]` its left face, `d[2]` its right face): each one-sided slope is corrected by the
-/// smaller of the two second differences on its side, so the stencil never reaches across
+/// smaller (in magnitude) of the two second differences on its side, so the stencil never reaches across
 /// a kink.
 #[inline(always)]
 pub fn eno2_slopes(d: [f64; 4]) -> (f64, f64) {
     let (c_left, c_mid, c_right) = (d[1] - d[0], d[2] - d[1], d[3] - d[2]);
     (
-        d[1] + 0.5 * minmod(c_left, c_mid),
-        d[2] - 0.5 * minmod(c_mid, c_right),
+        d[1] + 0.5 * smaller(c_left, c_mid),
+        d[2] - 0.5 * smaller(c_mid, c_right),
     )
 }
 

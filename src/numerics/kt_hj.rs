@@ -1,24 +1,30 @@
 //! `kt` with a Hamilton–Jacobi front (`numerics.front: hamilton-jacobi`): the cells by
-//! the same conservative central finite volumes, the thickness by an upwind scheme from
-//! its own one-sided differences, and no separate slope unknown.
+//! the same conservative central finite volumes, the thickness by an upwind
+//! Hamilton–Jacobi scheme, and no separate slope unknown.
 //!
 //! Why: the paper's conservative system evolves the slope `sigma` as a conservation law
 //! of its own beside `r`. At a kink (a shock of `sigma`) the finite-volume `sigma` is
-//! smeared over a cell or two, and there `r_t = kf eta` and `rho = eta / g(sigma)` use the
-//! smeared slope's metric, which is too small: those cells lag, a notch that does not
-//! shrink with the grid. Here the geometry of every cell comes from `r` alone:
-//! - face slopes `sigma_f = (r_k − r_{k−1})/Δs` and metrics `g_f = g(r_f, sigma_f)`; a
-//!   cell's interface length is `Δs (g_{i−1/2} + g_{i+1/2})/2` (the polyline through the
-//!   cell centres), so `rho_i = eta_i / ḡ_i` and `L = Σ g_f Δs`;
-//! - `r_t = F(p*)`, `F` the front speed `|r_t|` at slope `p` for normal speed
-//!   `v = kf rho`, `p*` the Godunov slope of the ENO2 one-sided slopes of `r`
-//!   ([`super::hamilton_jacobi`]): second order where `r` is smooth, and at a kink the
-//!   speed of the envelope of the two sides' fronts;
+//! smeared over a cell or two, and the cells' flux and density there use the smeared
+//! slope: those cells lag, a notch that does not shrink with the grid. Here the geometry
+//! comes from `r` alone:
+//! - face slopes `sigma_f = (r_k − r_{k−1})/Δs` and metrics `g_f = g(r_f, sigma_f)`;
+//! - each cell's metric `ḡ_i = g(r_i, p*_i)` at its Godunov slope `p*` (of the ENO2
+//!   one-sided slopes, [`super::hamilton_jacobi`]): the steeper side at a kink, the flat
+//!   one at a crest, second order where `r` is smooth; `rho_i = eta_i / ḡ_i` and
+//!   `L = Σ ḡ_i Δs`;
+//! - the front moves by the Godunov Hamiltonian, `r_t = F(p*) = v ḡ` (trench) with
+//!   `v = kf rho`, which with that `rho` is the paper's `r_t = kf eta` (`R_t = −kf eta/R`
+//!   in a pore): the tissue area law `dA_T/dt = kf N` holds exactly in every cell;
 //! - the cell flux at a face is the paper's `f_eta` at `(r_f, sigma_f, rho g_f)` with `rho`
 //!   reconstructed (it is continuous through a kink, `eta` is not), the Rusanov
 //!   dissipation with the coupled system's spectral radius (so the front–cell waves are
 //!   damped as in `kt`), and the diffusive flux `D rho_s / g_f` (the paper's `q_eta`
 //!   written in `rho`: the arc-length derivative of the density).
+//!
+//! Tried and dropped (measured on the charts' cosine, D = 0.0075, 25 d): the polyline
+//! length `(g_{i−1/2} + g_{i+1/2})/2` as the cell metric with `r_t = v F(p*)` breaks the
+//! area law at kinks and converged at order 1.6; the mean of the two one-sided metrics
+//! blew up at D = 1. The Godunov metric converges at order 2.0 (mean and maximum).
 //!
 //! Cells are conserved to round-off as in `kt` (fluxes telescope; depletion by the
 //! integrating factor `zeta = e^{A t} eta`).
@@ -61,6 +67,8 @@ struct Workspace {
     face_slope: Vec<f64>,
     /// Metric at faces `0 ..= n`.
     face_g: Vec<f64>,
+    /// Metric of each cell, at its upwind (Godunov) slope.
+    cell_g: Vec<f64>,
     flux: Vec<f64>,
     wave: Vec<f64>,
     diffusion: Vec<f64>,
@@ -78,13 +86,15 @@ impl Workspace {
             slope_rho: vec![0.0; n + 2],
             face_slope: vec![0.0; n + 3],
             face_g: vec![0.0; n + 1],
+            cell_g: vec![0.0; n],
             flux: vec![0.0; n + 1],
             wave: vec![0.0; n + 1],
             diffusion: vec![0.0; n + 1],
         }
     }
 
-    /// Face slopes and metrics of the thickness `r`.
+    /// Face slopes and metrics of the thickness `r`, and each cell's metric at the
+    /// Godunov slope of its ENO2 one-sided slopes.
     fn geometry<P: Parameterisation>(&mut self, p: &P, r: &[f64], inv_ds: f64) {
         let n = r.len();
         pad(r, &mut self.pad_r, self.ends, Parity::Even);
@@ -96,13 +106,14 @@ impl Workspace {
             let rf = 0.5 * (self.pad_r[k + 1] + self.pad_r[k + 2]);
             self.face_g[k] = p.metric(rf, self.face_slope[k + 1]);
         }
+        // `u = sign r` grows; its one-sided slopes are the sign times r's.
+        let sign = p.growth_sign();
+        for (i, (g, &r)) in self.cell_g.iter_mut().zip(r).enumerate() {
+            let fs = &self.face_slope;
+            let (minus, plus) = eno2_slopes([fs[i], fs[i + 1], fs[i + 2], fs[i + 3]]);
+            *g = p.metric(r, godunov_slope(sign * minus, sign * plus));
+        }
     }
-}
-
-/// A cell's interface length per unit `s`: the mean of its two faces' metrics.
-#[inline(always)]
-fn cell_metric(face_g: &[f64], i: usize) -> f64 {
-    0.5 * (face_g[i] + face_g[i + 1])
 }
 
 impl<P: Parameterisation> KtHj<P> {
@@ -161,8 +172,8 @@ impl<P: Parameterisation> KtHj<P> {
         ws.geometry(&p, &init.r, 1.0 / grid.ds);
         let mut u = Vec::with_capacity(2 * n);
         u.extend_from_slice(&init.r);
-        u.extend((0..n).map(|i| phys.rho0 * cell_metric(&ws.face_g, i)));
-        let length = ws.face_g[..n].iter().sum::<f64>() * grid.ds;
+        u.extend(ws.cell_g.iter().map(|g| phys.rho0 * g));
+        let length = ws.cell_g.iter().sum::<f64>() * grid.ds;
         let hyperbolic = Physics {
             diffusivity: 0.0,
             ..phys.clone()
@@ -189,7 +200,7 @@ impl<P: Parameterisation> KtHj<P> {
         let mut ws = Workspace::new(&Grid::new(n, self.grid.period), self.phys.kf0);
         ws.ends = self.ws.ends;
         ws.geometry(&self.p, &self.u[..n], 1.0 / self.grid.ds);
-        (ws.face_slope, ws.face_g)
+        (ws.face_slope, ws.cell_g)
     }
 }
 
@@ -211,12 +222,12 @@ fn rhs<P: Parameterisation>(
     let (r, zeta) = u.split_at(n);
     let decay = (-phys.depletion_rate * t).exp();
     ws.geometry(p, r, inv_ds);
-    for (i, (rho, z)) in ws.pad_rho[GHOSTS..n + GHOSTS]
+    for ((rho, z), g) in ws.pad_rho[GHOSTS..n + GHOSTS]
         .iter_mut()
         .zip(zeta)
-        .enumerate()
+        .zip(&ws.cell_g)
     {
-        *rho = decay * z / cell_metric(&ws.face_g, i);
+        *rho = decay * z / g;
     }
     fill_ghosts(&mut ws.pad_rho, ends, Parity::Even);
     if phys.secretion_law.needs_curvature() {
@@ -254,14 +265,8 @@ fn rhs<P: Parameterisation>(
     }
     let (dr, dzeta) = du.split_at_mut(n);
     let grow = 1.0 / decay;
-    // `u = sign r` grows; its one-sided slopes are the sign times r's.
-    let sign = p.growth_sign();
     for i in 0..n {
-        let fs = &ws.face_slope;
-        let (minus, plus) = eno2_slopes([fs[i], fs[i + 1], fs[i + 2], fs[i + 3]]);
-        let slope = godunov_slope(sign * minus, sign * plus);
-        let v = kf[i + GHOSTS] * ws.pad_rho[i + GHOSTS];
-        dr[i] = p.front_rate(v, r[i], slope);
+        dr[i] = p.source(r[i], decay * zeta[i], kf[i + GHOSTS]);
         dzeta[i] = -(ws.flux[i + 1] - ws.flux[i]) * (inv_ds * grow);
     }
     if P::CAN_CLOSE {
@@ -300,7 +305,7 @@ impl<P: Parameterisation> Split for KtHj<P> {
         let n = self.grid.cells;
         let inv_ds = 1.0 / self.grid.ds;
         self.ws.geometry(&self.p, &u[..n], inv_ds);
-        let g = &self.ws.face_g;
+        let (g, gbar) = (&self.ws.face_g, &self.ws.cell_g);
         m.lower.resize(n, 0.0);
         m.diag.resize(n, 0.0);
         m.upper.resize(n, 0.0);
@@ -312,13 +317,12 @@ impl<P: Parameterisation> Split for KtHj<P> {
                 self.phys.diffusivity * inv_ds * inv_ds / g[k]
             }
         };
-        let gbar = |i: usize| cell_metric(g, i);
         for i in 0..n {
             let (left, right) = (c(i), c(i + 1));
             let (im, ip) = ((i + n - 1) % n, (i + 1) % n);
-            m.lower[i] = left / gbar(im);
-            m.diag[i] = -(left + right) / gbar(i);
-            m.upper[i] = right / gbar(ip);
+            m.lower[i] = left / gbar[im];
+            m.diag[i] = -(left + right) / gbar[i];
+            m.upper[i] = right / gbar[ip];
         }
     }
 }
@@ -384,7 +388,6 @@ impl<P: Parameterisation> Solver for KtHj<P> {
         let r_s = (0..n)
             .map(|i| 0.5 * (slope[i + 1] + slope[i + 2]))
             .collect();
-        let g: Vec<f64> = (0..n).map(|i| cell_metric(&g, i)).collect();
         let eta: Vec<f64> = self.u[n..].iter().map(|z| decay * z).collect();
         let rho = eta.iter().zip(&g).map(|(e, g)| e / g).collect();
         InterfaceView {
