@@ -166,3 +166,26 @@ fn bad_grids_are_refused_with_file_line_and_key() {
     let e = err(&SWEEP.replace("time:", "times:"));
     assert!(e.to_string().contains("unknown key `times`"), "{e}");
 }
+
+/// `numerics.front` enters the id only when it is not the paper's: naming the paper's
+/// front keeps every id (files of earlier versions resume), the Hamilton–Jacobi front
+/// changes every id (its numbers differ, so an old file recomputes). The first id is
+/// pinned to its value: a deliberate change of what enters the id (or of the hash)
+/// updates it here, and says so in the README.
+#[test]
+fn the_front_enters_the_id_only_when_not_the_papers() {
+    let paper = ok(SWEEP);
+    let ids: Vec<&str> = paper.runs.iter().map(|r| r.id.as_str()).collect();
+    assert_eq!(ids[0], "r9d4a04961629");
+    let named = ok(&SWEEP.replace("cells: 64", "cells: 64, front: slope"));
+    assert_eq!(
+        named.runs.iter().map(|r| r.id.as_str()).collect::<Vec<_>>(),
+        ids
+    );
+    let hj = ok(&SWEEP.replace("cells: 64", "cells: 64, front: hamilton-jacobi"));
+    assert!(hj.runs.iter().all(|r| !ids.contains(&r.id.as_str())));
+    assert_eq!(
+        hj.runs[0].spec.numerics.front,
+        tissuegrowth::numerics::Front::HamiltonJacobi
+    );
+}

@@ -130,6 +130,18 @@ fn unknown_shape_scheme_law_and_key() {
         &["unknown key", "expected one of"],
     );
     check(
+        &with("cells: 64", "cells: 64\n  front: level-set"),
+        "numerics.front",
+        10,
+        &["level-set", "slope or hamilton-jacobi"],
+    );
+    check(
+        &with("scheme: kt", "scheme: fd\n  front: hamilton-jacobi"),
+        "numerics.front",
+        9,
+        &["applies to `kt` only"],
+    );
+    check(
         &with("perimeter: 9", "perimeter: 9\n  radius: 1"),
         "geometry.radius",
         4,

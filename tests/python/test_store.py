@@ -188,3 +188,19 @@ def test_an_auto_run_says_what_it_picked(tool, tmp_path):
         # A square: 4 rotational sectors, each solved as a mirror half.
         assert g.attrs["symmetry_copies"] == 8
         assert g.attrs["cells"] == int(g.attrs["auto_ladder"].split()[-1].split(":")[0])
+
+
+def test_a_hamilton_jacobi_run_says_so(tool, tmp_path):
+    """`front: hamilton-jacobi` runs carry `front`; runs on the paper's front do not (their
+    attributes, like their ids, are those of earlier versions)."""
+    (tmp_path / "f.yaml").write_text(
+        "geometry: {shape: square, perimeter: 9}\nphysics: {diffusivity: 0.005}\n"
+        "numerics: {scheme: kt, cells: 64, front: [slope, hamilton-jacobi]}\n"
+        "time: {end: 2, output_interval: 1}\n")
+    tool("run", "f.yaml", "-o", "f.h5", "-q")
+    with h5py.File(tmp_path / "f.h5", "r") as f:
+        fronts = sorted(g.attrs.get("front", "absent") for g in f["runs"].values())
+        assert fronts == ["absent", "hamilton-jacobi"]
+        for g in f["runs"].values():
+            for name in RUN_ATTRS:
+                assert name in g.attrs, name
