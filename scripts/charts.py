@@ -27,7 +27,14 @@ from tgplot import RESULTS, periodic_interp, run, save, summary
 
 SCENES = {"circle": "circular pore vs closed form", "cosine": "cosine trench, D = 0.0075",
           "square": "square pore, D = 0.005"}
-METHODS = ["fd", "kt/euler", "kt/ssp-rk2", "kt/ssp-rk3", "kt/imex-ssp2", "kt/imex-ssp2+mc"]
+METHODS = ["fd", "kt/euler", "kt/ssp-rk2", "kt/ssp-rk3", "kt/imex-ssp2", "kt/imex-ssp2+mc",
+           "kt-hj/ssp-rk3", "kt-hj/imex-ssp2+mc"]
+# What the README states of these charts, checked here (the target exits non-zero when
+# one no longer holds): the Hamilton–Jacobi front's observed order 512 → 1024 on the
+# kinked scenes (measured 2.0 and 1.95), and its error at 1024 cells against the best
+# variant on the paper's slope front (measured 8.7× and 130× smaller).
+HJ_MIN_ORDER = 1.8
+HJ_MIN_GAIN = 4.0
 MEASURES = [("interface", "interface error, mean |r − r_ref| (mm)"),
             ("cells", "cell-number error (relative)"), ("area", "A_T error (relative)")]
 FLOOR = 1e-17  # plotted in place of an error of exactly zero
@@ -37,7 +44,8 @@ def method(ds):
     if ds.attrs["scheme"] == "fd":
         return "fd"
     mc = "+mc" if ds.attrs["reconstruction"] == "mc" else ""
-    return f"kt/{ds.attrs['integrator']}{mc}"
+    front = "kt-hj" if ds.attrs.get("front") == "hamilton-jacobi" else "kt"
+    return f"{front}/{ds.attrs['integrator']}{mc}"
 
 
 def reference(scene):
@@ -96,7 +104,7 @@ def main():
           "| scene | " + " | ".join(METHODS) + " |", "|---|" + "---|" * len(METHODS)]
     detail = ["", "| scene | method | cells | steps | wall (s) | interface (mm) | cells (rel.) | A_T (rel.) | outcome |",
               "|---|---|---|---|---|---|---|---|---|"]
-    refs = []
+    refs, failed = [], []
     autos = ["", "`scheme: auto`: what it picked at each tolerance, its own estimate, and its true interface "
              "error at the final time (as above).", "",
              "| scene | tolerance (mm) | cells | wall (s) | estimate (mm) | true error (mm) | auto_met | true error within tolerance |",
@@ -126,6 +134,16 @@ def main():
             ps = order(rows, m)
             cells_of[m] = (f"{ps[-1]:.2f} [" + ", ".join(f"{p:.2f}" for p in ps) + "]") if ps else "—"
         md.append(f"| {scene} | " + " | ".join(cells_of[m] for m in METHODS) + " |")
+        if scene != "circle":
+            hj = order(rows, "kt-hj/imex-ssp2+mc")
+            if not hj or hj[-1] < HJ_MIN_ORDER:
+                failed.append(f"{scene}: Hamilton–Jacobi front's order {hj} below {HJ_MIN_ORDER}")
+            at = {r["method"]: r["interface"] for r in rows if r["cells"] == 1024 and r["ok"]}
+            gain = at["kt/imex-ssp2+mc"] / at["kt-hj/imex-ssp2+mc"]
+            refs.append(f"- {scene}: at 1024 cells the Hamilton–Jacobi front (IMEX-SSP2 + MC) is {gain:.1f}× "
+                        f"more accurate than the slope front's best variant.")
+            if gain < HJ_MIN_GAIN:
+                failed.append(f"{scene}: Hamilton–Jacobi gain {gain:.1f}× below {HJ_MIN_GAIN}×")
         auto_rows, _ = errors(scene, "accuracy-auto")
         auto_rows.sort(key=lambda r: -r["tolerance"])
         for j, (key, _) in enumerate(MEASURES):
@@ -135,6 +153,8 @@ def main():
         for r in auto_rows:
             axes[i, 0].annotate(f"{r['tolerance']:.0e}", (r["wall"], r["interface"]), fontsize=6,
                                 xytext=(4, 4), textcoords="offset points")
+            if r["interface"] > r["tolerance"]:
+                failed.append(f"{scene}: auto at {r['tolerance']:.0e} has true error {r['interface']:.2e}")
             autos.append(f"| {scene} | {r['tolerance']:.0e} | {r['cells']} | {r['wall']:.2e} | {r['estimate']:.2e} | "
                          f"{r['interface']:.2e} | {'yes' if r['met'] else 'no'} | "
                          f"{'yes' if r['interface'] <= r['tolerance'] else 'NO'} |")
@@ -148,6 +168,8 @@ def main():
     out.write_text("\n".join(md) + "\n")
     print("\n".join(md[:10 + len(SCENES)]))
     print(f"wrote {out}")
+    if failed:
+        raise SystemExit("charts: a stated result no longer holds:\n  " + "\n  ".join(failed))
 
 
 if __name__ == "__main__":

@@ -6,20 +6,16 @@ use tissuegrowth::experiment::parse_manifest;
 use tissuegrowth::numerics::Integrator;
 use tissuegrowth::simulation::{run, Numerics, RunRecord, RunSpec, Scheme};
 
-/// Mean over the cells of |r − r_ref| at each output, the largest over the outputs; the
-/// reference interpolated (periodic, linear) to the run's cell centres.
+/// Largest |r − r_ref| over the cells and the outputs (the tolerance bounds the maximum
+/// interface error); the reference interpolated (periodic, linear) to the run's cell
+/// centres.
 fn true_error(rec: &RunRecord, reference: &dyn Fn(usize, f64) -> f64) -> f64 {
     let mut worst: f64 = 0.0;
     for (k, snap) in rec.snapshots.iter().enumerate() {
         let n = snap.r.len();
-        let mean = snap
-            .r
-            .iter()
-            .enumerate()
-            .map(|(i, r)| (r - reference(k, (i as f64 + 0.5) / n as f64)).abs())
-            .sum::<f64>()
-            / n as f64;
-        worst = worst.max(mean);
+        for (i, r) in snap.r.iter().enumerate() {
+            worst = worst.max((r - reference(k, (i as f64 + 0.5) / n as f64)).abs());
+        }
     }
     worst
 }
@@ -62,14 +58,15 @@ fn auto_meets_its_tolerance_in_three_scenes() {
         assert!(info.met && err <= tolerance, "circle: {err:.2e}");
     }
     // The cosine trench and the square pore against references at least 4 times finer
-    // than what auto picks at this tolerance; the cosine at D = 1 is accepted on the
-    // asymptotic-range rule (estimate 9.0e-4, order 1.01 steady), so its reference
-    // tests that rule.
+    // than what auto picks at this tolerance (on the Hamilton–Jacobi front, as auto).
+    // Measured (largest over cells and outputs): cosine 528 cells, estimate 2.3e-4, true
+    // 1.6e-4 mm; square 512 cells, 1.3e-4 and 8.6e-5; cosine D = 1, 528 cells, 3.1e-4
+    // and 3.1e-4 mm.
     let tolerance = 1e-3;
     for (name, substrate, d, end, reference_cells) in [
-        ("cosine", cosine(), 0.0075, 25.0, 8192),
-        ("square", polygon9(4), 0.005, 13.0, 8192),
-        ("cosine D=1", cosine(), 1.0, 50.0, 16896),
+        ("cosine", cosine(), 0.0075, 25.0, 4224),
+        ("square", polygon9(4), 0.005, 13.0, 4096),
+        ("cosine D=1", cosine(), 1.0, 50.0, 4224),
     ] {
         let mut fine = with_integrator(
             spec(
@@ -83,6 +80,7 @@ fn auto_meets_its_tolerance_in_three_scenes() {
             Integrator::ImexSsp2,
         );
         fine.numerics.symmetry = true;
+        fine.numerics.front = tissuegrowth::numerics::Front::HamiltonJacobi;
         let reference = run(&fine);
         let rec = run(&auto(
             spec(substrate, physics(d, 0.0), Scheme::Kt, 8, end, end / 2.0),
@@ -107,24 +105,36 @@ fn auto_meets_its_tolerance_in_three_scenes() {
     }
 }
 
+/// Where both integrators fail on a coarse grid, auto refines: started from 32 cells,
+/// the cosine at D = 1 is tried on 33 (the cheapest of [32, 64) once reduced), where the
+/// Hamilton–Jacobi front oscillates with IMEX-SSP2 and with SSP-RK3; from 66 cells it
+/// completes and meets the tolerance.
 #[test]
 fn auto_refines_past_a_grid_where_both_integrators_fail() {
-    // The triangle at D = 1e-4 oscillates as it nears closure on 132 cells with either
-    // integrator (a full solve does too), not on 264.
-    let rec = run(&auto(
-        spec(polygon9(3), physics(1e-4, 0.0), Scheme::Kt, 8, 26.0, 2.6),
+    let mut s = auto(
+        spec(cosine(), physics(1.0, 0.0), Scheme::Kt, 8, 50.0, 25.0),
         1e-3,
-    ));
+    );
+    s.numerics.cells = 32;
+    let rec = run(&s);
     let info = rec.auto.clone().expect("auto info");
     println!("{}\n{}", info.ladder, info.reason);
-    assert!(info.ladder.contains("132:imex-ssp2:oscillating"));
-    assert!(info.ladder.contains("132:ssp-rk3:oscillating"));
+    assert!(
+        info.ladder.starts_with("33:imex-ssp2:oscillating"),
+        "{}",
+        info.ladder
+    );
+    assert!(
+        info.ladder.contains("33:ssp-rk3:oscillating"),
+        "{}",
+        info.ladder
+    );
     assert!(info.met, "{}", info.ladder);
     assert_eq!(rec.outcome.name(), "completed");
     assert_eq!(rec.numerics.integrator, Integrator::ImexSsp2);
     assert!(info
         .reason
-        .contains("ssp-rk3 ended `oscillating` at 132 cells, so imex-ssp2 from 264 cells"));
+        .contains("ssp-rk3 ended `oscillating` at 33 cells, so imex-ssp2 from 66 cells"));
 }
 
 #[test]

@@ -1,5 +1,5 @@
 # Work-precision, scene 2 (make charts): the cosine trench of figCosine at D = 0.0075
-# against reference-cosine.yaml (4096 cells, SSP-RK3), every method over a grid ladder.
+# against reference-cosine.yaml (12288 cells, IMEX-SSP2 + MC, Hamilton–Jacobi front), every method over a grid ladder.
 name: accuracy-cosine
 geometry: {shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}
 physics: {diffusivity: 0.0075, depletion_rate: 0}
@@ -15,4 +15,7 @@ cases:
   - {numerics.scheme: kt, numerics.integrator: ssp-rk3}
   - {numerics.scheme: kt, numerics.integrator: imex-ssp2}
   - {numerics.scheme: kt, numerics.integrator: imex-ssp2, numerics.reconstruction: mc}
+  # The Hamilton–Jacobi front (numerics/kt_hj.rs): no notch at kinks, second order.
+  - {numerics.scheme: kt, numerics.integrator: ssp-rk3, numerics.front: hamilton-jacobi}
+  - {numerics.scheme: kt, numerics.integrator: imex-ssp2, numerics.reconstruction: mc, numerics.front: hamilton-jacobi}
 time: {end: 25, output_times: [25]}

@@ -1,5 +1,5 @@
 # Work-precision, scene 3 (make charts): the square pore of figVariousShapes (perimeter
-# 9 mm) at D = 0.005 against reference-square.yaml (4096 cells, SSP-RK3), every method.
+# 9 mm) at D = 0.005 against reference-square.yaml (16384 cells, IMEX-SSP2 + MC, Hamilton–Jacobi front), every method.
 name: accuracy-square
 geometry: {shape: square, perimeter: 9}
 physics: {diffusivity: 0.005, depletion_rate: 0}
@@ -15,4 +15,7 @@ cases:
   - {numerics.scheme: kt, numerics.integrator: ssp-rk3}
   - {numerics.scheme: kt, numerics.integrator: imex-ssp2}
   - {numerics.scheme: kt, numerics.integrator: imex-ssp2, numerics.reconstruction: mc}
+  # The Hamilton–Jacobi front (numerics/kt_hj.rs): no notch at kinks, second order.
+  - {numerics.scheme: kt, numerics.integrator: ssp-rk3, numerics.front: hamilton-jacobi}
+  - {numerics.scheme: kt, numerics.integrator: imex-ssp2, numerics.reconstruction: mc, numerics.front: hamilton-jacobi}
 time: {end: 13, output_times: [13]}

@@ -393,7 +393,7 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
             }
         }
         let Some(tolerance) = tolerance else {
-            return Err(p.fail(src, "numerics.tolerance", "`scheme: auto` needs `tolerance`: the interface-position error to meet, in mm (mean over the interface of |r − r_exact| at every output)".into()));
+            return Err(p.fail(src, "numerics.tolerance", "`scheme: auto` needs `tolerance`: the interface-position error to meet, in mm (largest over the interface of |r − r_exact| at every output)".into()));
         };
         let mut n = Numerics::auto(tolerance);
         n.max_steps = p.count(src, "numerics.max_steps")?.unwrap_or(n.max_steps);

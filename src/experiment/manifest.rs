@@ -512,6 +512,9 @@ fn parse_cases(src: Source, cases: &Value) -> Result<Vec<Choice>, SceneError> {
 }
 
 /// Every resolved parameter, defaults included, in a fixed order.
+/// What `scheme: auto` does, as it enters the id of its runs.
+const AUTO_REVISION: &str = "2: hamilton-jacobi front unless concave-only, maximum-norm estimate";
+
 fn describe(p: &Params, spec: &RunSpec) -> Vec<(String, String)> {
     let mut out: Vec<(String, String)> = p
         .entries
@@ -573,6 +576,11 @@ fn describe(p: &Params, spec: &RunSpec) -> Vec<(String, String)> {
     // a run on the new front has other numbers and must not resume an old one.
     if nu.front != crate::numerics::Front::Slope {
         out.push(("numerics.front".into(), nu.front.name().into()));
+    }
+    // `scheme: auto` as revised for kinks (the Hamilton–Jacobi front, a maximum-norm
+    // estimate): its numbers differ from the first version's, so its runs' ids do too.
+    if nu.tolerance.is_some() {
+        out.push(("numerics.auto".into(), AUTO_REVISION.into()));
     }
     out
 }

@@ -25,8 +25,8 @@
 //!   as it closes with either integrator, at 264 it does not).
 //!
 //! The grid doubles until the error estimated from the last two solves is within the
-//! tolerance: the estimate is Richardson's, `|r_N − r_2N|` (mean over the coarse cells,
-//! largest over the outputs) divided by `2^p − 1`, `p` the order observed over the last
+//! tolerance: the estimate is Richardson's, `|r_N − r_2N|` (largest over the coarse cells
+//! and the outputs, so that a notch at a kink counts) divided by `2^p − 1`, `p` the order observed over the last
 //! three solves (clamped to [1/2, 3]; 1, the lowest the charts show for `kt` on a
 //! resolved scene, until three solves exist). A grid is accepted when
 //! * the estimate is within half the tolerance ([`ACCEPT`]), or
@@ -39,7 +39,7 @@
 use super::{is_failure, run_cancellable, RunRecord, RunSpec};
 use crate::model::SecretionLaw;
 use crate::numerics::reconstruction::Limiter;
-use crate::numerics::Integrator;
+use crate::numerics::{Front, Integrator};
 use std::sync::atomic::AtomicBool;
 
 /// First grid of the ladder.
@@ -72,24 +72,25 @@ pub struct AutoInfo {
     pub ladder: String,
 }
 
-/// The interface-position difference between a solve and one on twice the cells: at
-/// every output both reached, the mean over the coarse cells of |r_N − r_2N|, r_2N
-/// averaged over the two fine cells of each coarse cell; the largest over the outputs.
-pub fn difference(coarse: &RunRecord, fine: &RunRecord) -> f64 {
-    let mut worst: f64 = 0.0;
+/// The interface-position difference between a solve and one on twice the cells, at
+/// every output both reached, r_2N averaged over the two fine cells of each coarse cell:
+/// `(mean, max)`, the mean over the coarse cells of |r_N − r_2N| and its largest value
+/// over the cells, each the largest over the outputs.
+pub fn difference(coarse: &RunRecord, fine: &RunRecord) -> (f64, f64) {
+    let (mut mean_worst, mut max_worst) = (0.0f64, 0.0f64);
     for (a, b) in coarse.snapshots.iter().zip(&fine.snapshots) {
         if (a.t - b.t).abs() > 1e-9 * a.t.abs().max(1.0) || b.r.len() != 2 * a.r.len() {
             continue;
         }
-        let mean =
+        let gaps =
             a.r.iter()
                 .enumerate()
-                .map(|(i, r)| (r - 0.5 * (b.r[2 * i] + b.r[2 * i + 1])).abs())
-                .sum::<f64>()
-                / a.r.len() as f64;
-        worst = worst.max(mean);
+                .map(|(i, r)| (r - 0.5 * (b.r[2 * i] + b.r[2 * i + 1])).abs());
+        let (sum, max) = gaps.fold((0.0, 0.0f64), |(s, m), g| (s + g, m.max(g)));
+        mean_worst = mean_worst.max(sum / a.r.len() as f64);
+        max_worst = max_worst.max(max);
     }
-    worst
+    (mean_worst, max_worst)
 }
 
 /// Run `spec` (whose `numerics.tolerance` is set) by the ladder above; `None` if
@@ -116,15 +117,24 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     } else {
         Limiter::Mc
     };
+    // The Hamilton–Jacobi front converges at second order also at kinks (charts: cosine
+    // and square), the slope front at first order with a notch that does not shrink;
+    // under the concave-only law the Hamilton–Jacobi front oscillates on straight sides
+    // (tests/kinks.rs), so the slope front stays there.
+    s.numerics.front = if concave {
+        Front::Slope
+    } else {
+        Front::HamiltonJacobi
+    };
     let mut reason = String::from(if uniform {
         "kt/ssp-rk3: the scene stays uniform along the interface, so only the time integrator errs, and its third order is cheapest (work-precision charts: circle)"
     } else {
         "kt/imex-ssp2: cheapest per error on the paper's scenes (work-precision charts)"
     });
     if concave {
-        reason += "; minmod and safety 0.4 under the concave-only law (flicker grows into an oscillation at 0.8)";
+        reason += "; minmod, safety 0.4 and the slope front under the concave-only law (flicker grows into an oscillation at 0.8, and on the Hamilton-Jacobi front at any step)";
     } else {
-        reason += "; MC limiter: 1.4-2.4x smaller error than minmod at the same cost";
+        reason += "; Hamilton-Jacobi front: second order at kinks; MC limiter";
     }
     // Start on the grid of [start, 2 start) that is cheapest once reduced (cost ∝
     // solved cells × steps ∝ cells² / sectors); the ladder doubles it and so keeps the
@@ -223,7 +233,9 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
             cells *= 2;
             continue;
         };
-        let diff = difference(&coarse, &rec);
+        // The largest difference over the interface: a mean would not see a notch at a
+        // kink (a few cells lagging by tenths of a mm on the slope front).
+        let (_, diff) = difference(&coarse, &rec);
         ladder.push(entry(&rec, diff));
         let observed = prev_diff
             .filter(|d| *d > 0.0 && diff > 0.0)
@@ -270,7 +282,11 @@ fn finish(
     rec.auto = Some(AutoInfo {
         tolerance,
         choice: format!(
-            "kt/{}+{}, {} cells ({copies} sectors of {}), safety {}",
+            "{}/{}+{}, {} cells ({copies} sectors of {}), safety {}",
+            match n.front {
+                Front::Slope => "kt",
+                Front::HamiltonJacobi => "kt-hj",
+            },
             n.integrator.name(),
             n.limiter.name(),
             n.cells,
