@@ -79,6 +79,7 @@ def errors(scene, prefix="accuracy"):
             "method": method(ds), "cells": int(ds.attrs["cells"]), "wall": float(ds.attrs["wall_seconds"]),
             "steps": int(ds.attrs["steps"]), "ok": ok, "outcome": str(ds.attrs["outcome"]),
             "interface": float(np.mean(np.abs(ds.r[-1].values - r_ref))) if ok else np.nan,
+            "interface_max": float(np.max(np.abs(ds.r[-1].values - r_ref))) if ok else np.nan,
             "cells_err": float(ds.attrs["max_cell_error"]) if ok else np.nan,
             "area": abs(float(ds.tissue_area[-1]) - area_ref) / area_ref if ok else np.nan,
             "tolerance": float(ds.attrs.get("auto_tolerance", np.nan)),
@@ -106,7 +107,7 @@ def main():
               "|---|---|---|---|---|---|---|---|---|"]
     refs, failed = [], []
     autos = ["", "`scheme: auto`: what it picked at each tolerance, its own estimate, and its true interface "
-             "error at the final time (as above).", "",
+             "error at the final time, the largest over the cells (the tolerance bounds the maximum).", "",
              "| scene | tolerance (mm) | cells | wall (s) | estimate (mm) | true error (mm) | auto_met | true error within tolerance |",
              "|---|---|---|---|---|---|---|---|"]
     for i, (scene, title) in enumerate(SCENES.items()):
@@ -153,11 +154,11 @@ def main():
         for r in auto_rows:
             axes[i, 0].annotate(f"{r['tolerance']:.0e}", (r["wall"], r["interface"]), fontsize=6,
                                 xytext=(4, 4), textcoords="offset points")
-            if r["interface"] > r["tolerance"]:
-                failed.append(f"{scene}: auto at {r['tolerance']:.0e} has true error {r['interface']:.2e}")
+            if r["interface_max"] > r["tolerance"]:
+                failed.append(f"{scene}: auto at {r['tolerance']:.0e} has true error {r['interface_max']:.2e}")
             autos.append(f"| {scene} | {r['tolerance']:.0e} | {r['cells']} | {r['wall']:.2e} | {r['estimate']:.2e} | "
-                         f"{r['interface']:.2e} | {'yes' if r['met'] else 'no'} | "
-                         f"{'yes' if r['interface'] <= r['tolerance'] else 'NO'} |")
+                         f"{r['interface_max']:.2e} | {'yes' if r['met'] else 'no'} | "
+                         f"{'yes' if r['interface_max'] <= r['tolerance'] else 'NO'} |")
         # The cell-number panel is empty between the fd line and round-off.
         axes[i, 1].legend(fontsize=7, loc="center right")
     fig.suptitle("Work-precision: error at the final time against wall time, grids of 32 to 1024 cells "
