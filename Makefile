@@ -79,16 +79,20 @@ stability: build $(VENV)/.installed
 	$(VENV)/bin/python scripts/stability_maps.py
 
 # `scheme: auto` (experiments/auto/, tolerance 1e-3 mm) against the fixed choices of
-# the paper manifests, both one run at a time: results/auto-cost.md.
+# the paper manifests, both one run at a time: results/auto-cost.md. A run that fails,
+# or a result of the table that no longer holds (scripts/auto_cost.py), fails the target.
 AUTO_NAMES := circle-validation cosine-trench polygon-pores cosine-length-sweep bioscaffold-pores
 auto-cost: build $(VENV)/.installed
 	@mkdir -p results/auto-cost
 	@set -e; for n in $(AUTO_NAMES); do \
 	  echo "== $$n: fixed, then auto"; \
-	  $(BIN) run experiments/$$n.yaml -o results/auto-cost/fixed-$$n.h5 -j 1 --quiet | grep 'sweep time'; \
-	  $(BIN) run experiments/auto/$$n.yaml -o results/auto-cost/auto-$$n.h5 -j 1 --quiet | grep 'sweep time'; \
+	  out=$$($(BIN) run experiments/$$n.yaml -o results/auto-cost/fixed-$$n.h5 -j 1 --quiet); \
+	  echo "$$out" | grep 'sweep time'; \
+	  out=$$($(BIN) run experiments/auto/$$n.yaml -o results/auto-cost/auto-$$n.h5 -j 1 --quiet); \
+	  echo "$$out" | grep 'sweep time'; \
 	done
-	$(BIN) run experiments/auto/reference-length-sweep.yaml -o results/auto-cost/reference-length-sweep.h5 --quiet | grep 'sweep time'
+	@set -e; out=$$($(BIN) run experiments/auto/reference-length-sweep.yaml -o results/auto-cost/reference-length-sweep.h5 --quiet); \
+	echo "$$out" | grep 'sweep time'
 	$(VENV)/bin/python scripts/auto_cost.py
 
 # The unattended check: the short manifests of experiments/nightly/, recomputed, then

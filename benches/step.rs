@@ -11,6 +11,7 @@ use tissuegrowth::geometry::{sample, Grid, PoreShape, Shape, TrenchProfile};
 use tissuegrowth::model::{Cartesian, Parameterisation, Physics, Polar};
 use tissuegrowth::numerics::fd::Fd;
 use tissuegrowth::numerics::kt::Kt;
+use tissuegrowth::numerics::kt_hj::KtHj;
 use tissuegrowth::numerics::{Integrator, Solver, StepPolicy};
 
 const SIZES: [usize; 3] = [256, 1024, 4096];
@@ -24,16 +25,18 @@ fn physics() -> Physics {
 
 fn bench_scheme<P: Parameterisation>(c: &mut Criterion, label: &str, p: P, shape: &dyn Shape) {
     let policy = StepPolicy::Fixed { dt: 1e-9 };
-    for (name, integrator) in [
-        ("kt-euler", Some(Integrator::Euler)),
-        ("kt-ssp-rk3", Some(Integrator::SspRk3)),
-        ("fd", None),
+    for (name, integrator, hj) in [
+        ("kt-euler", Some(Integrator::Euler), false),
+        ("kt-ssp-rk3", Some(Integrator::SspRk3), false),
+        ("kt-hj-ssp-rk3", Some(Integrator::SspRk3), true),
+        ("fd", None, false),
     ] {
         let mut group = c.benchmark_group(format!("{name}/{label}"));
         for &n in &SIZES {
             let grid = Grid::new(n, shape.period());
             let init = sample(shape, &grid);
             let mut solver: Box<dyn Solver> = match integrator {
+                Some(i) if hj => Box::new(KtHj::new(p, physics(), grid.clone(), &init, i)),
                 Some(i) => Box::new(Kt::new(p, physics(), grid.clone(), &init, i)),
                 None => Box::new(Fd::new(p, physics(), grid.clone(), &init)),
             };

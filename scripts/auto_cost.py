@@ -3,10 +3,13 @@ auto-cost). Reads results/auto-cost/fixed-<name>.h5 (the manifests of experiment
 they are) and auto-<name>.h5 (experiments/auto/, tolerance 1e-3 mm), both run one run
 at a time, and writes results/auto-cost.md: per manifest the summed wall time of each,
 whether auto met its tolerance in every run (its own estimate), and how far the fixed
-choice's interface is from auto's (mean |r_fixed - r_auto| over the interface, largest
-over the outputs and runs: about the fixed choice's error wherever auto's is smaller).
-Then checks auto's error estimate where it accepted a grid on the asymptotic-range rule:
-the length sweep at D = 0.1 and 1 against reference-length-sweep.h5 (4x the cells)."""
+choice's interface is from auto's (largest |r_fixed - r_auto| over the interface, the
+outputs and the runs: about the fixed choice's error wherever auto's is smaller).
+Then checks auto's error estimate on the length sweep at D = 0.1 and 1 against
+reference-length-sweep.h5 (4x the cells), and exits non-zero when a stated result fails:
+auto not met in a run of the total, its estimate below its true error there, or the
+total above TOTAL_TARGET of the fixed choices' wall time (ratios of one run, never
+absolute times)."""
 from pathlib import Path
 
 import h5py
@@ -20,6 +23,8 @@ MANIFESTS = ["circle-validation", "cosine-trench", "polygon-pores", "cosine-leng
 # no method meets a tolerance there: shown, and left out of the total.
 OUTSIDE_TOTAL = {"bioscaffold-pores"}
 DIR = RESULTS / "auto-cost"
+# Issue 12's target for the whole table (measured 0.06 on this machine).
+TOTAL_TARGET = 0.2
 
 
 def runs(path):
@@ -42,21 +47,21 @@ def distance(fixed, auto):
         if len(j) == 0:
             continue
         ref = periodic_interp(sa, ra[j[0]], period, sf)
-        worst = max(worst, float(np.mean(np.abs(rf[i] - ref))))
+        worst = max(worst, float(np.max(np.abs(rf[i] - ref))))
     return worst
 
 
 def block_difference(coarse, fine):
-    """Mean over the coarse cells of |r_coarse - r_fine averaged over each coarse cell|
-    (the measure of `auto`'s estimate), largest over the given outputs."""
+    """Largest over the coarse cells and the given outputs of |r_coarse - r_fine averaged
+    over each coarse cell| (the measure of `auto`'s estimate)."""
     k = fine.shape[1] // coarse.shape[1]
     blocks = fine.reshape(fine.shape[0], coarse.shape[1], k).mean(axis=2)
-    return float(np.abs(coarse - blocks).mean(axis=1).max())
+    return float(np.abs(coarse - blocks).max())
 
 
 def check_estimates(auto_file, reference_file):
     """Rows: D, auto's cells, its estimate, its distance to the reference, and the
-    reference's own error estimate (|r_ref/2 - r_ref|, order 1)."""
+    reference's own error estimate (|r_ref/2 - r_ref| / 3, order 2)."""
     refs = {}
     with h5py.File(reference_file, "r") as f:
         for g in f["runs"].values():
@@ -74,7 +79,7 @@ def check_estimates(auto_file, reference_file):
         rows_auto = [int(np.flatnonzero(np.isclose(t_auto, t))[0]) for t in t_ref]
         distance_ = block_difference(r_auto[rows_auto], r_ref)
         half = refs[(d, cells // 2)][1]
-        own = block_difference(half, r_ref)
+        own = block_difference(half, r_ref) / 3
         rule = "steady order" if "p steady" in a["auto_reason"] else "half the tolerance"
         rows.append((d, int(a["cells"]), rule, float(a["auto_error_estimate"]), distance_, own))
     return rows
@@ -117,13 +122,23 @@ def main():
               "order held over four grids; 'half the tolerance': the stricter rule.", "",
               "| D (mm²/d) | auto cells | accepted on | auto estimate (mm) | \\|auto - reference\\| (mm) | reference's own estimate (mm) | true error at most (mm) |",
               "|---|---|---|---|---|---|---|"]
-    for d, cells, rule, est, dist, own in check_estimates(DIR / "auto-cosine-length-sweep.h5",
-                                                          DIR / "reference-length-sweep.h5"):
+    estimates = check_estimates(DIR / "auto-cosine-length-sweep.h5", DIR / "reference-length-sweep.h5")
+    for d, cells, rule, est, dist, own in estimates:
         lines.append(f"| {d:g} | {cells} | {rule} | {est:.2e} | {dist:.2e} | {own:.2e} | {dist + own:.2e} |")
     out = Path(RESULTS) / "auto-cost.md"
     out.write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     print(f"wrote {out}")
+    failed = []
+    if not all_met:
+        failed.append("auto did not meet its tolerance in every run of the total")
+    if total_auto > TOTAL_TARGET * total_fixed:
+        failed.append(f"auto costs {total_auto / total_fixed:.2f} of the fixed choices (target {TOTAL_TARGET})")
+    for d, cells, rule, est, dist, own in estimates:
+        if dist + own > 1e-3:
+            failed.append(f"length sweep D = {d:g}: true error up to {dist + own:.2e} mm exceeds the tolerance")
+    if failed:
+        raise SystemExit("auto-cost: a stated result no longer holds:\n  " + "\n  ".join(failed))
 
 
 if __name__ == "__main__":

@@ -36,6 +36,15 @@ pub trait Parameterisation: Send + Sync + Copy + 'static {
         let (a, b) = self.flux(r, sigma, eta, kf);
         (a, b, self.spectral_radius(r, sigma, eta, kf))
     }
+    /// `(c_f, c_a)` with `f_eta = c_f kf eta²` and spectral radius `c_a kf |eta|` at
+    /// `(r, sigma)`: both parameterisations' cell flux is quadratic in `eta` and their
+    /// eigenvalues linear in it, so a face whose geometry is fixed (`kt_hj`) needs these
+    /// once for its two sides.
+    #[inline]
+    fn eta_flux_coefficients(&self, r: f64, sigma: f64) -> (f64, f64) {
+        let (_, f, a) = self.flux_and_speed(r, sigma, 1.0, 1.0);
+        (f, a)
+    }
     /// Whether the hyperbolic and parabolic fluxes depend on `r` (so `kt` must
     /// reconstruct it at faces).
     const FLUX_USES_R: bool;

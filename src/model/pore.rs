@@ -67,6 +67,11 @@ impl Parameterisation for Polar {
             a.abs() * (sigma.abs() + r.abs()) * inv.abs(),
         )
     }
+    #[inline]
+    fn eta_flux_coefficients(&self, r: f64, sigma: f64) -> (f64, f64) {
+        let inv = 1.0 / (r * (r * r + sigma * sigma));
+        (sigma * inv, (sigma.abs() + r.abs()) * inv.abs())
+    }
     const FLUX_USES_R: bool = true;
     const CAN_CLOSE: bool = true;
     /// `q_eta = D [eta_θ/(R²+sigma²) − sigma (R + sigma_θ) eta/(R²+sigma²)²]`.
@@ -159,6 +164,15 @@ mod tests {
             let exact = p.spectral_radius(r, sigma, eta, 1.0);
             assert!((lmax - exact).abs() < 1e-6 * exact, "{lmax} vs {exact}");
             let (fs, fe, a) = p.flux_and_speed(r, sigma, eta, 1.0);
+            let (cf, ca) = p.eta_flux_coefficients(r, sigma);
+            assert!(
+                (cf * 0.7 * eta * eta - p.flux(r, sigma, eta, 0.7).1).abs()
+                    <= 1e-14 * cf.abs().max(1.0)
+            );
+            assert!(
+                (ca * 0.7 * eta.abs() - p.spectral_radius(r, sigma, eta, 0.7)).abs()
+                    <= 1e-14 * exact.max(1.0)
+            );
             let (gs, ge) = p.flux(r, sigma, eta, 1.0);
             assert!(
                 (fs - gs).abs() < 1e-14 * gs.abs()

@@ -45,6 +45,11 @@ impl Parameterisation for Cartesian {
             a.abs() * (1.0 + sigma.abs()) * inv,
         )
     }
+    #[inline]
+    fn eta_flux_coefficients(&self, _r: f64, sigma: f64) -> (f64, f64) {
+        let inv = 1.0 / (1.0 + sigma * sigma);
+        (-sigma * inv, (1.0 + sigma.abs()) * inv)
+    }
     const FLUX_USES_R: bool = false;
     const CAN_CLOSE: bool = false;
     /// `q_eta = D [eta_x/(1+sigma²) − sigma sigma_x eta/(1+sigma²)²]`.
@@ -112,6 +117,15 @@ mod tests {
             let exact = p.spectral_radius(0.0, sigma, eta, 1.0);
             assert!((lmax - exact).abs() < 1e-6 * exact, "{lmax} vs {exact}");
             let (fs, fe, a) = p.flux_and_speed(0.0, sigma, eta, 1.0);
+            let (cf, ca) = p.eta_flux_coefficients(0.0, sigma);
+            assert!(
+                (cf * 0.7 * eta * eta - p.flux(0.0, sigma, eta, 0.7).1).abs()
+                    <= 1e-14 * cf.abs().max(1.0)
+            );
+            assert!(
+                (ca * 0.7 * eta.abs() - p.spectral_radius(0.0, sigma, eta, 0.7)).abs()
+                    <= 1e-14 * exact.max(1.0)
+            );
             let (gs, ge) = p.flux(0.0, sigma, eta, 1.0);
             assert!(
                 (fs - gs).abs() < 1e-15 && (fe - ge).abs() < 1e-15 && (a - exact).abs() < 1e-15

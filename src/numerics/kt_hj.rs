@@ -102,15 +102,22 @@ impl Workspace {
             *d = (w[1] - w[0]) * inv_ds;
         }
         // Face k (0..=n) lies between padded k + 1 and k + 2; its slope is face_slope[k + 1].
-        for k in 0..=n {
-            let rf = 0.5 * (self.pad_r[k + 1] + self.pad_r[k + 2]);
-            self.face_g[k] = p.metric(rf, self.face_slope[k + 1]);
+        // Equal-length views, so that the loops carry no bounds checks.
+        let m = n + 1;
+        let (r_l, r_r) = (&self.pad_r[1..m + 1], &self.pad_r[2..m + 2]);
+        let sigma = &self.face_slope[1..m + 1];
+        for (((g, &a), &b), &s) in self.face_g.iter_mut().zip(r_l).zip(r_r).zip(sigma) {
+            *g = p.metric(0.5 * (a + b), s);
         }
         // `u = sign r` grows; its one-sided slopes are the sign times r's.
         let sign = p.growth_sign();
-        for (i, (g, &r)) in self.cell_g.iter_mut().zip(r).enumerate() {
-            let fs = &self.face_slope;
-            let (minus, plus) = eno2_slopes([fs[i], fs[i + 1], fs[i + 2], fs[i + 3]]);
+        for ((g, &r), d) in self
+            .cell_g
+            .iter_mut()
+            .zip(r)
+            .zip(self.face_slope.windows(4))
+        {
+            let (minus, plus) = eno2_slopes([d[0], d[1], d[2], d[3]]);
             *g = p.metric(r, godunov_slope(sign * minus, sign * plus));
         }
     }
@@ -194,13 +201,38 @@ impl<P: Parameterisation> KtHj<P> {
         }
     }
 
-    /// Face metrics of the current state (for the view and the health check).
-    fn face_metrics(&self) -> (Vec<f64>, Vec<f64>) {
-        let n = self.grid.cells;
-        let mut ws = Workspace::new(&Grid::new(n, self.grid.period), self.phys.kf0);
-        ws.ends = self.ws.ends;
-        ws.geometry(&self.p, &self.u[..n], 1.0 / self.grid.ds);
-        (ws.face_slope, ws.cell_g)
+    /// Thickness of cell `j` of the current state, `j` possibly beyond an end (periodic
+    /// wrap, or the reflection at a mirror end).
+    #[inline]
+    fn r_at(&self, j: isize) -> f64 {
+        let n = self.grid.cells as isize;
+        // Stencils reach at most two cells beyond an end.
+        let k = match self.ws.ends {
+            Ends::Periodic if j < 0 => j + n,
+            Ends::Periodic if j >= n => j - n,
+            Ends::Periodic => j,
+            Ends::Mirror if j < 0 => -1 - j,
+            Ends::Mirror if j >= n => 2 * n - 1 - j,
+            Ends::Mirror => j,
+        };
+        self.u[k as usize]
+    }
+
+    /// `(central slope, metric)` of cell `i` of the current state, as [`Workspace::geometry`]
+    /// computes them in the right-hand side, without its buffers (the view and the health
+    /// check take `&self`, and the health check runs after every step).
+    #[inline]
+    fn cell_geometry(&self, i: usize) -> (f64, f64) {
+        let inv_ds = 1.0 / self.grid.ds;
+        let i = i as isize;
+        let face = |k: isize| (self.r_at(k) - self.r_at(k - 1)) * inv_ds;
+        let d = [face(i - 1), face(i), face(i + 1), face(i + 2)];
+        let (minus, plus) = eno2_slopes(d);
+        let sign = self.p.growth_sign();
+        let g = self
+            .p
+            .metric(self.r_at(i), godunov_slope(sign * minus, sign * plus));
+        (0.5 * (d[1] + d[2]), g)
     }
 }
 
@@ -237,21 +269,32 @@ fn rhs<P: Parameterisation>(
 
     let d = phys.diffusivity;
     let kf = &ws.sec.kf;
-    // Face k lies between cells k − 1 (padded k + 1) and k (padded k + 2), k = 0..=n.
-    for k in 0..=n {
-        let (rho_l, rho_r) = (ws.pad_rho[k + 1], ws.pad_rho[k + 2]);
-        let rl = rho_l + 0.5 * ws.slope_rho[k];
-        let rr = rho_r - 0.5 * ws.slope_rho[k + 1];
-        let (sigma, g) = (ws.face_slope[k + 1], ws.face_g[k]);
-        let r_f = 0.5 * (ws.pad_r[k + 1] + ws.pad_r[k + 2]);
+    // Face k lies between cells k − 1 (padded k + 1) and k (padded k + 2), k = 0..=n;
+    // equal-length views, so that the face loop carries no bounds checks.
+    let m = n + 1;
+    let (rho_l, rho_r) = (&ws.pad_rho[1..m + 1], &ws.pad_rho[2..m + 2]);
+    let (d_l, d_r) = (&ws.slope_rho[0..m], &ws.slope_rho[1..m + 1]);
+    let (r_l, r_r) = (&ws.pad_r[1..m + 1], &ws.pad_r[2..m + 2]);
+    let (k_l, k_r) = (&kf[1..m + 1], &kf[2..m + 2]);
+    let (sigma, face_g) = (&ws.face_slope[1..m + 1], &ws.face_g[0..m]);
+    let (flux, wave, diffusion) = (
+        &mut ws.flux[0..m],
+        &mut ws.wave[0..m],
+        &mut ws.diffusion[0..m],
+    );
+    for k in 0..m {
+        let rl = rho_l[k] + 0.5 * d_l[k];
+        let rr = rho_r[k] - 0.5 * d_r[k];
+        let g = face_g[k];
+        let inv_g = 1.0 / g;
+        let (c_flux, c_speed) = p.eta_flux_coefficients(0.5 * (r_l[k] + r_r[k]), sigma[k]);
         let (el, er) = (rl * g, rr * g);
-        let (_, fl, al) = p.flux_and_speed(r_f, sigma, el, kf[k + 1]);
-        let (_, fr, ar) = p.flux_and_speed(r_f, sigma, er, kf[k + 2]);
-        let a = al.max(ar);
-        let diffusive = d * (rho_r - rho_l) * inv_ds / g;
-        ws.flux[k] = 0.5 * (fl + fr) - 0.5 * a * (er - el) - diffusive;
-        ws.wave[k] = a;
-        ws.diffusion[k] = d / (g * g);
+        let (ql, qr) = (k_l[k] * el, k_r[k] * er);
+        let a = c_speed * ql.abs().max(qr.abs());
+        let diffusive = d * inv_ds * (rho_r[k] - rho_l[k]) * inv_g;
+        flux[k] = 0.5 * c_flux * (ql * el + qr * er) - 0.5 * a * (er - el) - diffusive;
+        wave[k] = a;
+        diffusion[k] = d * inv_g * inv_g;
     }
     let mut sp = Speeds {
         wave: max_of(&ws.wave),
@@ -383,11 +426,8 @@ impl<P: Parameterisation> Solver for KtHj<P> {
     fn view(&self, t: f64) -> InterfaceView {
         let n = self.grid.cells;
         let decay = (-self.phys.depletion_rate * t).exp();
-        let (slope, g) = self.face_metrics();
+        let (r_s, g): (Vec<f64>, Vec<f64>) = (0..n).map(|i| self.cell_geometry(i)).unzip();
         let r = self.u[..n].to_vec();
-        let r_s = (0..n)
-            .map(|i| 0.5 * (slope[i + 1] + slope[i + 2]))
-            .collect();
         let eta: Vec<f64> = self.u[n..].iter().map(|z| decay * z).collect();
         let rho = eta.iter().zip(&g).map(|(e, g)| e / g).collect();
         InterfaceView {
@@ -400,13 +440,18 @@ impl<P: Parameterisation> Solver for KtHj<P> {
     }
 
     fn health(&self, t: f64) -> Health {
-        let v = self.view(t);
-        let cell = |i: usize| CellState {
-            r: v.r[i],
-            r_s: v.r_s[i],
-            eta: v.eta[i],
-            rho: v.rho[i],
-            g: v.g[i],
+        let n = self.grid.cells;
+        let decay = (-self.phys.depletion_rate * t).exp();
+        let cell = |i: usize| {
+            let (r_s, g) = self.cell_geometry(i);
+            let eta = decay * self.u[n + i];
+            CellState {
+                r: self.u[i],
+                r_s,
+                eta,
+                rho: eta / g,
+                g,
+            }
         };
         health_of(
             self.grid.cells,
