@@ -189,3 +189,20 @@ fn the_front_enters_the_id_only_when_not_the_papers() {
         tissuegrowth::numerics::Front::HamiltonJacobi
     );
 }
+
+/// `physics.kappa0` enters the id of `concave-smooth` runs (and only theirs).
+#[test]
+fn kappa0_enters_the_id_of_smooth_law_runs() {
+    let smooth = |k: &str| {
+        ok(&SWEEP.replace(
+            "depletion_rate: [0, 0.1]",
+            &format!("depletion_rate: [0, 0.1]\n  secretion_law: concave-smooth\n  kappa0: {k}"),
+        ))
+    };
+    let (a, b) = (smooth("1"), smooth("2"));
+    let paper = ok(SWEEP);
+    for (x, (y, z)) in a.runs.iter().zip(b.runs.iter().zip(&paper.runs)) {
+        assert_ne!(x.id, y.id);
+        assert_ne!(x.id, z.id);
+    }
+}

@@ -130,6 +130,39 @@ fn unknown_shape_scheme_law_and_key() {
         &["unknown key", "expected one of"],
     );
     check(
+        &with(
+            "depletion_rate: 0.1",
+            "depletion_rate: 0.1\n  secretion_law: concave-smooth",
+        ),
+        "physics.secretion_law",
+        7,
+        &["needs `kappa0`", "1/mm"],
+    );
+    check(
+        &with("depletion_rate: 0.1", "depletion_rate: 0.1\n  kappa0: 2"),
+        "physics.kappa0",
+        7,
+        &["concave-smooth"],
+    );
+    check(
+        &with(
+            "depletion_rate: 0.1",
+            "depletion_rate: 0.1\n  secretion_law: concave-smooth\n  kappa0: -1",
+        ),
+        "physics.kappa0",
+        8,
+        &["-1"],
+    );
+    check(
+        &with("scheme: kt", "scheme: fd").replace(
+            "depletion_rate: 0.1",
+            "depletion_rate: 0.1\n  secretion_law: concave-smooth\n  kappa0: 2",
+        ),
+        "physics.secretion_law",
+        7,
+        &["`kt` only"],
+    );
+    check(
         &with("cells: 64", "cells: 64\n  front: level-set"),
         "numerics.front",
         10,

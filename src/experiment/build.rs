@@ -44,6 +44,7 @@ pub const PHYSICS_KEYS: &[&str] = &[
     "kf0",
     "rho0",
     "secretion_law",
+    "kappa0",
 ];
 pub const NUMERICS_KEYS: &[&str] = &[
     "scheme",
@@ -69,12 +70,26 @@ pub const LIST_VALUED: &[&str] = &[
 ];
 
 pub fn run_spec(p: &Params, src: Source) -> Result<RunSpec, SceneError> {
-    Ok(RunSpec {
+    let spec = RunSpec {
         substrate: substrate(p, src)?,
         physics: physics(p, src)?,
         numerics: numerics(p, src)?,
         time: time(p, src)?,
-    })
+    };
+    if spec.numerics.scheme == Scheme::Fd
+        && matches!(
+            spec.physics.secretion_law,
+            SecretionLaw::ConcaveSmooth { .. }
+        )
+    {
+        // fd's step rule has no term for the curvature diffusion this law adds.
+        return Err(p.fail(
+            src,
+            "physics.secretion_law",
+            "`concave-smooth` runs with scheme `kt` only".into(),
+        ));
+    }
+    Ok(spec)
 }
 
 fn required<T>(
@@ -328,14 +343,30 @@ fn substrate(p: &Params, src: Source) -> Result<Substrate, SceneError> {
 
 fn physics(p: &Params, src: Source) -> Result<Physics, SceneError> {
     let d = Physics::default();
-    let secretion_law = match p.text(src, "physics.secretion_law")?.as_deref() {
-        None | Some("constant") => SecretionLaw::Constant,
-        Some("concave-only") => SecretionLaw::ConcaveOnly,
-        Some(other) => {
+    let kappa0 = p.positive(src, "physics.kappa0")?;
+    let secretion_law = match (p.text(src, "physics.secretion_law")?.as_deref(), kappa0) {
+        (Some("concave-smooth"), Some(kappa0)) => SecretionLaw::ConcaveSmooth { kappa0 },
+        (Some("concave-smooth"), None) => {
             return Err(p.fail(
                 src,
                 "physics.secretion_law",
-                format!("unknown secretion law \"{other}\"; expected constant or concave-only"),
+                "`secretion_law: concave-smooth` needs `kappa0`, the curvature scale (1/mm) over which secretion rises from 0 (κ ≥ kappa0) to kf0 (κ ≤ −kappa0)".into(),
+            ))
+        }
+        (_, Some(_)) => {
+            return Err(p.fail(
+                src,
+                "physics.kappa0",
+                "applies to `secretion_law: concave-smooth` only".into(),
+            ))
+        }
+        (None | Some("constant"), None) => SecretionLaw::Constant,
+        (Some("concave-only"), None) => SecretionLaw::ConcaveOnly,
+        (Some(other), None) => {
+            return Err(p.fail(
+                src,
+                "physics.secretion_law",
+                format!("unknown secretion law \"{other}\"; expected constant, concave-only or concave-smooth"),
             ))
         }
     };

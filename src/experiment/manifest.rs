@@ -574,6 +574,10 @@ fn describe(p: &Params, spec: &RunSpec) -> Vec<(String, String)> {
     ]);
     // Entered only when it is not the paper's, so that every earlier run keeps its id;
     // a run on the new front has other numbers and must not resume an old one.
+    // Entered only for the law that has it, so every earlier run keeps its id.
+    if let crate::model::SecretionLaw::ConcaveSmooth { kappa0 } = ph.secretion_law {
+        out.push(("physics.kappa0".into(), num(kappa0)));
+    }
     if nu.front != crate::numerics::Front::Slope {
         out.push(("numerics.front".into(), nu.front.name().into()));
     }

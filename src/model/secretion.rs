@@ -5,12 +5,19 @@
 /// rather than 0; without this margin flat sides would switch secretion on and off at random.
 pub const FLAT_CURVATURE: f64 = 1e-9;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SecretionLaw {
     /// `kf = kf0` everywhere.
     Constant,
-    /// `kf = kf0` where `kappa < 0` (concave), else 0 (paper Eq. `kform2`).
+    /// `kf = kf0` where `kappa < 0` (concave), else 0 (paper Eq. `kform2`). Not well
+    /// posed on straight sides: `kf` jumps at `kappa = 0`, where a flat side sits.
     ConcaveOnly,
+    /// `kf = kf0 S(−kappa/kappa0)`, `S` the smoothstep rising from 0 at
+    /// `kappa ≥ kappa0` to 1 at `kappa ≤ −kappa0` (1/2 on a straight side): the
+    /// concave-only law with its jump spread over a curvature scale `kappa0` (1/mm), so
+    /// that `kf` is Lipschitz in `kappa` and the front's response to curvature is a
+    /// forward diffusion (well posed) of coefficient at most `(3/4) kf0 eta / (kappa0 g³)`.
+    ConcaveSmooth { kappa0: f64 },
 }
 
 impl SecretionLaw {
@@ -18,11 +25,31 @@ impl SecretionLaw {
         match self {
             SecretionLaw::Constant => "constant",
             SecretionLaw::ConcaveOnly => "concave-only",
+            SecretionLaw::ConcaveSmooth { .. } => "concave-smooth",
         }
     }
 
     pub fn needs_curvature(self) -> bool {
+        !matches!(self, SecretionLaw::Constant)
+    }
+
+    /// Whether `kf` switches between 0 and `kf0` (so flicker is worth measuring).
+    pub fn switches(self) -> bool {
         matches!(self, SecretionLaw::ConcaveOnly)
+    }
+
+    /// `|dkf/dkappa|` at `kappa`: with the metric, the coefficient of the curvature
+    /// diffusion that the law adds to the front, which an explicit step must resolve.
+    #[inline]
+    pub fn kf_slope(self, kf0: f64, kappa: f64) -> f64 {
+        match self {
+            SecretionLaw::Constant | SecretionLaw::ConcaveOnly => 0.0,
+            SecretionLaw::ConcaveSmooth { kappa0 } => {
+                let s = smooth_argument(kappa, kappa0);
+                // dS/ds = 6 s (1 − s), ds/dkappa = −1/(2 kappa0).
+                kf0 * 6.0 * s * (1.0 - s) / (2.0 * kappa0)
+            }
+        }
     }
 
     /// `kf` at a point of curvature `kappa`; `flat` is the curvature treated as zero.
@@ -37,6 +64,38 @@ impl SecretionLaw {
                     0.0
                 }
             }
+            SecretionLaw::ConcaveSmooth { kappa0 } => {
+                let s = smooth_argument(kappa, kappa0);
+                kf0 * s * s * (3.0 - 2.0 * s)
+            }
         }
+    }
+}
+
+/// `s = (1 − kappa/kappa0)/2` clamped to [0, 1]: 0 at `kappa ≥ kappa0`, 1 at `kappa ≤ −kappa0`.
+#[inline]
+fn smooth_argument(kappa: f64, kappa0: f64) -> f64 {
+    (0.5 * (1.0 - kappa / kappa0)).clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_smooth_law_rises_from_zero_to_kf0_across_its_scale() {
+        let law = SecretionLaw::ConcaveSmooth { kappa0: 2.0 };
+        assert_eq!(law.kf(1.0, 2.0, 0.0), 0.0);
+        assert_eq!(law.kf(1.0, 5.0, 0.0), 0.0);
+        assert_eq!(law.kf(1.0, -2.0, 0.0), 1.0);
+        assert_eq!(law.kf(1.0, 0.0, 0.0), 0.5);
+        // Its slope matches a difference quotient and peaks at 3 kf0 / (4 kappa0).
+        for kappa in [-1.5, -0.3, 0.0, 0.7] {
+            let h = 1e-6;
+            let dq = (law.kf(1.0, kappa - h, 0.0) - law.kf(1.0, kappa + h, 0.0)) / (2.0 * h);
+            assert!((dq - law.kf_slope(1.0, kappa)).abs() < 1e-8, "{kappa}");
+        }
+        assert!((law.kf_slope(1.0, 0.0) - 3.0 / 8.0).abs() < 1e-15);
+        assert_eq!(SecretionLaw::ConcaveOnly.kf_slope(1.0, 0.0), 0.0);
     }
 }

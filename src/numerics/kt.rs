@@ -28,6 +28,9 @@ pub(super) struct Speeds {
     pub(super) diffusion: f64,
     /// Largest `|r_t| / |r|`.
     pub(super) source: f64,
+    /// Largest coefficient of the curvature diffusion a smooth secretion law adds to the
+    /// front (`|dkf/dkappa| |eta| / g³`, per unit `s`²); explicit in every integrator.
+    pub(super) secretion: f64,
 }
 
 pub struct Kt<P: Parameterisation> {
@@ -121,6 +124,21 @@ impl Secretion {
         }
         fill_ghosts(&mut self.kf, ends, Parity::Even);
     }
+
+    /// Largest `|dkf/dkappa| |eta_i| / g_i³` over the cells (0 for a law that does not
+    /// vary smoothly with `kappa`), from the curvature of the last [`Secretion::update`].
+    pub(super) fn stiffness(&self, phys: &Physics, eta: &[f64], g: impl Fn(usize) -> f64) -> f64 {
+        if !matches!(
+            phys.secretion_law,
+            crate::model::SecretionLaw::ConcaveSmooth { .. }
+        ) {
+            return 0.0;
+        }
+        let law = phys.secretion_law;
+        (0..eta.len())
+            .map(|i| law.kf_slope(phys.kf0, self.kappa[i]) * eta[i].abs() / g(i).powi(3))
+            .fold(0.0, f64::max)
+    }
 }
 
 /// Largest element (at least 0), ignoring NaN: a state with NaNs is caught by the
@@ -147,7 +165,7 @@ pub(super) fn step_limits(sp: Speeds, ds: f64) -> (f64, f64) {
     // Forward Euler on the minmod KT scheme is TVD up to a Courant number of 1/2;
     // central explicit diffusion is stable up to D dt/Δs² = 1/2. The sum of rates
     // bounds the combined operator.
-    let stability = 1.0 / (2.0 * sp.wave / ds + 2.0 * sp.diffusion / (ds * ds));
+    let stability = 1.0 / (2.0 * sp.wave / ds + 2.0 * (sp.diffusion + sp.secretion) / (ds * ds));
     let accuracy = if sp.source > 0.0 {
         SOURCE_FRACTION / sp.source
     } else {
@@ -317,8 +335,12 @@ fn rhs<P: Parameterisation>(
         *e = decay * z;
     }
     fill_ghosts(&mut ws.pad_e, ends, Parity::Even);
+    let mut secretion = 0.0;
     if phys.secretion_law.needs_curvature() {
         ws.sec.update(p, phys, grid.period, flat, ends, r);
+        secretion = ws
+            .sec
+            .stiffness(phys, &ws.pad_e[2..n + 2], |i| p.metric(r[i], sigma[i]));
     }
     pad(r, &mut ws.pad_r, ends, Parity::Even);
     pad(sigma, &mut ws.pad_s, ends, Parity::Odd);
@@ -329,7 +351,10 @@ fn rhs<P: Parameterisation>(
     limited_slopes(&ws.pad_e, &mut ws.slope_e, limiter);
 
     let d = phys.diffusivity;
-    let mut sp = Speeds::default();
+    let mut sp = Speeds {
+        secretion,
+        ..Speeds::default()
+    };
     // Face k lies between cells k − 1 (left, padded index k + 1) and k (right, k + 2),
     // k = 0..=n: on a periodic grid face n repeats face 0 from the same numbers, so the
     // fluxes telescope exactly.

@@ -262,8 +262,13 @@ fn rhs<P: Parameterisation>(
         *rho = decay * z / g;
     }
     fill_ghosts(&mut ws.pad_rho, ends, Parity::Even);
+    let mut secretion = 0.0;
     if phys.secretion_law.needs_curvature() {
         ws.sec.update(p, phys, grid.period, flat, ends, r);
+        let g = &ws.cell_g;
+        secretion = ws
+            .sec
+            .stiffness(phys, &ws.pad_rho[GHOSTS..n + GHOSTS], |i| g[i] * g[i]);
     }
     limited_slopes(&ws.pad_rho, &mut ws.slope_rho, ws.limiter);
 
@@ -300,6 +305,7 @@ fn rhs<P: Parameterisation>(
         wave: max_of(&ws.wave),
         diffusion: max_of(&ws.diffusion),
         source: 0.0,
+        secretion,
     };
     if ends == Ends::Mirror {
         // No cells cross a mirror line; set exactly, so that no round-off moves any.

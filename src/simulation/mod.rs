@@ -489,7 +489,7 @@ pub fn run_cancellable(
         dt_min: f64::INFINITY,
         ..Default::default()
     };
-    let flickers = spec.physics.secretion_law.needs_curvature();
+    let flickers = spec.physics.secretion_law.switches();
     let mut t = 0.0;
     let mut outcome = Outcome::Completed;
     let mut outcome_time = spec.time.end;

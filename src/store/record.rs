@@ -127,6 +127,9 @@ impl StoredRun {
             ("n0".into(), Attr::Num(rec.n0)),
             ("max_cell_error".into(), Attr::Num(rec.max_cell_error())),
         ]);
+        if let crate::model::SecretionLaw::ConcaveSmooth { kappa0 } = ph.secretion_law {
+            attrs.push(("kappa0".into(), Attr::Num(kappa0)));
+        }
         if nu.front != crate::numerics::Front::Slope {
             // Only where it is not the paper's, so runs of layout 2 read as before.
             attrs.push(("front".into(), Attr::Text(nu.front.name().into())));
