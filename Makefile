@@ -70,11 +70,15 @@ charts: build $(VENV)/.installed
 
 # Stability maps (experiments/stability/): where each method fails over D, the step as
 # a multiple of its stability limit and the grid; and the concave-only law's flicker.
+# Runs that fail are the point (status 1); an error of the tool (status 2) fails the
+# target, and so does a stated finding that no longer holds (scripts/stability_maps.py).
 STABILITY := $(sort $(wildcard experiments/stability/*.yaml))
 stability: build $(VENV)/.installed
 	@mkdir -p results
 	@set -e; for m in $(STABILITY); do \
-	  echo "== $$m"; $(BIN) run $$m --quiet | grep -v '^failures' || true; \
+	  echo "== $$m"; rc=0; out=$$($(BIN) run $$m --quiet) || rc=$$?; \
+	  echo "$$out" | grep -v '^failures'; \
+	  [ $$rc = 0 ] || [ $$rc = 1 ] || { echo "run failed with status $$rc"; exit 1; }; \
 	done
 	$(VENV)/bin/python scripts/stability_maps.py
 

@@ -21,13 +21,21 @@ from tgplot import RESULTS, run_table, save
 OUTCOMES = ["completed", "oscillating", "negative_density", "unstable", "non_finite",
             "cells_not_conserved", "step_limit", "pore_closed"]
 COLOURS = ["#4daf4a", "#ff7f00", "#e41a1c", "#7f0000", "#000000", "#984ea3", "#999999", "#377eb8"]
-METHODS = ["fd", "kt/euler", "kt/ssp-rk2", "kt/ssp-rk3", "kt/imex-ssp2", "kt/imex-ssp2+mc"]
+METHODS = ["fd", "kt/euler", "kt/ssp-rk2", "kt/ssp-rk3", "kt/imex-ssp2", "kt/imex-ssp2+mc",
+           "kt-hj/ssp-rk3", "kt-hj/imex-ssp2+mc"]
+# What the README states of these maps, checked here (non-zero exit when one no longer
+# holds): every kt method, on either front, completes at every D at the default step
+# (0.8 of its limit) from 128 cells; the concave-only law flickers on the square at
+# every grid of 256 cells and more, and never on the circle.
+DEFAULT_SAFETY = 0.8
 
 
 def table(name):
     t = run_table(name, last=["tissue_area"])
+    front = t["front"] if "front" in t else pd.Series("slope", index=t.index)
+    prefix = np.where(front == "hamilton-jacobi", "kt-hj/", "kt/")
     return pd.DataFrame({
-        "method": np.where(t.scheme == "fd", "fd", "kt/" + t.integrator.astype(str)
+        "method": np.where(t.scheme == "fd", "fd", prefix + t.integrator.astype(str)
                            + np.where(t.reconstruction == "mc", "+mc", "")),
         "cells": t.cells.astype(int), "D": t.diffusivity, "safety": t.safety,
         "outcome": t.outcome.astype(str), "shape": t["shape"].astype(str),
@@ -37,7 +45,7 @@ def table(name):
 
 def trench_map(df, md):
     grids = sorted(df.cells.unique())
-    fig, axes = plt.subplots(len(METHODS), len(grids), figsize=(11, 16.5), constrained_layout=True,
+    fig, axes = plt.subplots(len(METHODS), len(grids), figsize=(11, 21), constrained_layout=True,
                              sharex=True, sharey=True)
     cmap = ListedColormap(COLOURS)
     md += ["## Cosine trench: outcome over D and step / stability limit", "",
@@ -100,14 +108,33 @@ def flicker_map(df, md):
     save(fig, "stability_flicker")
 
 
+def check(trench, flicker):
+    """The stated findings; a list of those that no longer hold."""
+    failed = []
+    kt = trench[(trench.method != "fd") & (trench.cells >= 128) & np.isclose(trench.safety, DEFAULT_SAFETY)]
+    for _, r in kt[kt.outcome != "completed"].iterrows():
+        failed.append(f"{r.method} at {r.cells} cells, D = {r.D:g}, default step: {r.outcome}")
+    square = flicker[(flicker["shape"] == "square") & (flicker.cells >= 256)]
+    if not (square.flicker > 0.5).all():
+        failed.append(f"the square's flicker fell to {square.flicker.min():.2f} on some grid of 256+ cells")
+    circle = flicker[flicker["shape"] == "circle"]
+    if (circle.flicker > 0).any():
+        failed.append(f"the circle flickers ({circle.flicker.max():.2f})")
+    return failed
+
+
 def main():
     md = ["# Where methods fail", "", "Computed by `scripts/stability_maps.py` from `results/stability-*.h5` (`make stability`).", ""]
-    trench_map(table("stability-trench"), md)
-    flicker_map(table("stability-flicker"), md)
+    trench, flicker = table("stability-trench"), table("stability-flicker")
+    trench_map(trench, md)
+    flicker_map(flicker, md)
     out = Path(RESULTS) / "stability.md"
     out.write_text("\n".join(md) + "\n")
-    print("\n".join(md[:14]))
+    print("\n".join(md[:16]))
     print(f"wrote {out}")
+    failed = check(trench, flicker)
+    if failed:
+        raise SystemExit("stability: a stated finding no longer holds:\n  " + "\n  ".join(failed))
 
 
 if __name__ == "__main__":

@@ -133,6 +133,30 @@ fn imex_on_a_coarse_grid_at_high_diffusivity_is_caught_oscillating() {
     assert_eq!(run(&fine).outcome, Outcome::Completed);
 }
 
+/// The Hamilton–Jacobi front's coarse-grid failure reaches lower D than the slope
+/// front's (the map, IMEX-SSP2 + MC on 32 cells at the default step: it oscillates from
+/// D = 0.1, the slope front at D = 1 only; at 1.25 × the limit from D = 0.01 against 0.1);
+/// from 128 cells it completes at every D and step of the map up to 2 × the limit.
+#[test]
+fn hamilton_jacobi_imex_on_a_coarse_grid_is_caught_oscillating_from_lower_diffusivity() {
+    let make = |front, cells| {
+        let mut s = with_integrator(
+            spec(cosine(), physics(0.1, 0.0), Scheme::Kt, cells, 20.0, 5.0),
+            Integrator::ImexSsp2,
+        );
+        s.numerics.front = front;
+        s.numerics.limiter = tissuegrowth::numerics::reconstruction::Limiter::Mc;
+        run(&s)
+    };
+    let hj = make(tissuegrowth::numerics::Front::HamiltonJacobi, 32);
+    assert_eq!(hj.outcome, Outcome::Oscillating, "{}", describe(&hj));
+    assert_clean_until(&hj);
+    let slope = make(tissuegrowth::numerics::Front::Slope, 32);
+    assert_eq!(slope.outcome, Outcome::Completed, "{}", describe(&slope));
+    let fine = make(tissuegrowth::numerics::Front::HamiltonJacobi, 128);
+    assert_eq!(fine.outcome, Outcome::Completed, "{}", describe(&fine));
+}
+
 #[test]
 fn concave_only_flicker_on_straight_sides_is_reported_and_absent_on_a_circle() {
     let (_, square) = bioscaffolds().remove(2);

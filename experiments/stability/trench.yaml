@@ -17,4 +17,7 @@ cases:
   - {numerics.scheme: kt, numerics.integrator: ssp-rk3}
   - {numerics.scheme: kt, numerics.integrator: imex-ssp2}
   - {numerics.scheme: kt, numerics.integrator: imex-ssp2, numerics.reconstruction: mc}
+  # The Hamilton–Jacobi front (numerics/kt_hj.rs).
+  - {numerics.scheme: kt, numerics.integrator: ssp-rk3, numerics.front: hamilton-jacobi}
+  - {numerics.scheme: kt, numerics.integrator: imex-ssp2, numerics.reconstruction: mc, numerics.front: hamilton-jacobi}
 time: {end: 20, output_times: [5, 10, 15, 20]}
