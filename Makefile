@@ -130,7 +130,7 @@ lint: deps
 test: lint $(VENV)/.installed
 	$(CARGO) test --locked
 	$(CARGO) build --release --locked
-	TISSUEGROWTH_BIN=$(CURDIR)/$(BIN) $(VENV)/bin/pytest -q tests/python
+	TISSUEGROWTH_BIN=$(CURDIR)/$(BIN) $(VENV)/bin/pytest -q -rs tests/python
 
 bench: deps
 	$(CARGO) bench --locked --bench step

@@ -27,3 +27,14 @@ def tool(binary, tmp_path):
         return proc
 
     return run
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """With `CI` set (`.ci/run` sets it), a test that skips fails instead: a guarantee
+    whose test cannot set up its condition there is a guarantee CI never checked."""
+    outcome = yield
+    report = outcome.get_result()
+    if os.environ.get("CI") and report.skipped and not hasattr(report, "wasxfail"):
+        report.outcome = "failed"
+        report.longrepr = f"skipped under CI (a test may not skip silently): {report.longrepr}"
