@@ -12,6 +12,9 @@
 //! * the MC limiter gives 1.4–2.4× smaller errors than minmod at the same cost on the
 //!   cosine and the square — so MC, except under the concave-only law, whose flicker on
 //!   straight sides was mapped with minmod only;
+//! * the Hamilton–Jacobi front converges at second order at kinks, in the mean and the
+//!   maximum, where the slope front leaves a notch that does not shrink — so that front,
+//!   except under the concave-only law, where it oscillates on straight sides;
 //! * a scene that stays uniform along the interface (a circle, a flat trench) has no
 //!   spatial error at all, so SSP-RK3 instead, whose third order the charts' circle shows,
 //!   from 8 cells (the grid then only sets the step);
@@ -32,9 +35,9 @@
 //! * the estimate is within half the tolerance ([`ACCEPT`]), or
 //! * the estimate is within the tolerance and the ladder is in its asymptotic range: the
 //!   last two observed orders agree within [`ORDER_AGREEMENT`], so the estimate's own
-//!   model holds (checked against 33792-cell references of the length sweep, where the
-//!   estimate of the accepted 8448-cell solve was 8.5e-4 mm and its true error about
-//!   6–7e-4 mm; `make auto-cost` repeats the check).
+//!   model holds (`make auto-cost` checks the estimate against 4× finer solves of the
+//!   length sweep: 1.2e-4 and 1.4e-4 mm against true errors of at most 7.9e-5 and
+//!   7.7e-5 mm at D = 0.1 and 1).
 
 use super::{is_failure, run_cancellable, RunRecord, RunSpec};
 use crate::model::SecretionLaw;
@@ -52,7 +55,8 @@ const SAFETY: f64 = 0.8;
 /// itself can be low by tens of percent.
 pub const ACCEPT: f64 = 0.5;
 /// Largest change between two successive observed orders for the ladder to count as
-/// asymptotic: the length sweep's high-D ladders show 1.009, 1.012, 1.006, 1.004.
+/// asymptotic: the slope front's ladders of the length sweep at high D showed 1.009, 1.012,
+/// 1.006, 1.004.
 pub const ORDER_AGREEMENT: f64 = 0.1;
 const MIN_ORDER: f64 = 0.5;
 const MAX_ORDER: f64 = 3.0;
