@@ -184,6 +184,9 @@ fn the_front_enters_the_id_only_when_not_the_papers() {
     );
     let hj = ok(&SWEEP.replace("cells: 64", "cells: 64, front: hamilton-jacobi"));
     assert!(hj.runs.iter().all(|r| !ids.contains(&r.id.as_str())));
+    // So does a time tolerance (the step, and so every number, changes).
+    let timed = ok(&SWEEP.replace("cells: 64", "cells: 64, time_tolerance: 1e-4"));
+    assert!(timed.runs.iter().all(|r| !ids.contains(&r.id.as_str())));
     assert_eq!(
         hj.runs[0].spec.numerics.front,
         tissuegrowth::numerics::Front::HamiltonJacobi

@@ -59,6 +59,7 @@ pub const NUMERICS_KEYS: &[&str] = &[
     "tolerance",
     "reconstruction",
     "front",
+    "time_tolerance",
 ];
 pub const TIME_KEYS: &[&str] = &["end", "output_interval", "output_times"];
 /// Keys whose value is itself a list, so a list there is not a sweep axis.
@@ -542,6 +543,7 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
     Ok(Numerics {
         scheme,
         front,
+        time_tolerance: p.positive(src, "numerics.time_tolerance")?,
         integrator,
         cells: cells as usize,
         safety,

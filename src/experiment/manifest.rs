@@ -581,6 +581,9 @@ fn describe(p: &Params, spec: &RunSpec) -> Vec<(String, String)> {
     if nu.front != crate::numerics::Front::Slope {
         out.push(("numerics.front".into(), nu.front.name().into()));
     }
+    if let Some(tolerance) = nu.time_tolerance {
+        out.push(("numerics.time_tolerance".into(), num(tolerance)));
+    }
     // `scheme: auto` as revised for kinks (the Hamilton–Jacobi front, a maximum-norm
     // estimate): its numbers differ from the first version's, so its runs' ids do too.
     if nu.tolerance.is_some() {

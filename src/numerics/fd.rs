@@ -181,6 +181,22 @@ impl<P: Parameterisation> Solver for Fd<P> {
         self.rho.copy_from_slice(&self.prev_rho);
     }
 
+    fn save(&self, into: &mut Vec<f64>) {
+        into.clear();
+        into.extend_from_slice(&self.r);
+        into.extend_from_slice(&self.rho);
+    }
+
+    fn load(&mut self, from: &[f64]) {
+        let n = self.r.len();
+        self.r.copy_from_slice(&from[..n]);
+        self.rho.copy_from_slice(&from[n..]);
+    }
+
+    fn thickness(&self) -> &[f64] {
+        &self.r
+    }
+
     fn view(&self, _t: f64) -> InterfaceView {
         let n = self.grid.cells;
         let r_s: Vec<f64> = (0..n).map(|i| self.central_slope(i).0).collect();

@@ -482,6 +482,19 @@ impl<P: Parameterisation> Solver for Kt<P> {
         std::mem::swap(&mut self.u, &mut self.prev);
     }
 
+    fn save(&self, into: &mut Vec<f64>) {
+        into.clear();
+        into.extend_from_slice(&self.u);
+    }
+
+    fn load(&mut self, from: &[f64]) {
+        self.u.copy_from_slice(from);
+    }
+
+    fn thickness(&self) -> &[f64] {
+        &self.u[..self.grid.cells]
+    }
+
     fn view(&self, t: f64) -> InterfaceView {
         let n = self.grid.cells;
         let decay = (-self.phys.depletion_rate * t).exp();

@@ -10,6 +10,7 @@ pub mod kt;
 pub mod kt_hj;
 pub mod quadrature;
 pub mod reconstruction;
+pub mod time_control;
 pub mod tridiagonal;
 
 pub use integrators::Integrator;
@@ -93,6 +94,11 @@ pub trait Solver: Send {
     fn rollback(&mut self);
     fn view(&self, t: f64) -> InterfaceView;
     fn health(&self, t: f64) -> Health;
+    /// The whole state, for a step controller that tries a step and goes back.
+    fn save(&self, into: &mut Vec<f64>);
+    fn load(&mut self, from: &[f64]);
+    /// The thickness `r` of the solved cells (what a time-error estimate compares).
+    fn thickness(&self) -> &[f64];
 }
 
 /// One cell as the health check sees it: thickness, slope, projected density, density

@@ -15,6 +15,7 @@ use crate::numerics::fd::Fd;
 use crate::numerics::kt::Kt;
 use crate::numerics::kt_hj::KtHj;
 use crate::numerics::reconstruction::Limiter;
+use crate::numerics::time_control::TimeControlled;
 use crate::numerics::{Front, Integrator, Solver, StepPolicy};
 use std::time::Instant;
 
@@ -59,6 +60,10 @@ pub struct Numerics {
     pub limiter: Limiter,
     /// How `kt` advances the front.
     pub front: Front,
+    /// Step-doubling control of the time error (mm of interface position over the
+    /// run; see [`crate::numerics::time_control`]); `None`: the step is set by
+    /// stability alone.
+    pub time_tolerance: Option<f64>,
     /// `scheme: auto`: the interface-position error to meet (mm); the other fields are
     /// then the starting point of [`auto::run_auto`]'s search.
     pub tolerance: Option<f64>,
@@ -78,6 +83,7 @@ impl Numerics {
             symmetry: false,
             limiter: Limiter::Minmod,
             front: Front::Slope,
+            time_tolerance: None,
             tolerance: None,
         }
     }
@@ -382,6 +388,16 @@ fn build(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
                 make(p, spec, &grid, &init, ends),
                 Param::Polar(Polar::WHOLE),
             )
+        }
+    };
+    let solver: Box<dyn Solver> = match spec.numerics.time_tolerance {
+        None => solver,
+        Some(tolerance) => {
+            let order = match spec.numerics.scheme {
+                Scheme::Kt => spec.numerics.integrator.order(),
+                Scheme::Fd => 1,
+            };
+            Box::new(TimeControlled::new(solver, tolerance, spec.time.end, order))
         }
     };
     let r0 = if factor == 1 {

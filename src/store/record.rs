@@ -130,6 +130,9 @@ impl StoredRun {
         if let crate::model::SecretionLaw::ConcaveSmooth { kappa0 } = ph.secretion_law {
             attrs.push(("kappa0".into(), Attr::Num(kappa0)));
         }
+        if let Some(tolerance) = nu.time_tolerance {
+            attrs.push(("time_tolerance".into(), Attr::Num(tolerance)));
+        }
         if nu.front != crate::numerics::Front::Slope {
             // Only where it is not the paper's, so runs of layout 2 read as before.
             attrs.push(("front".into(), Attr::Text(nu.front.name().into())));
