@@ -10,27 +10,13 @@
 //! geometry.
 
 use super::boundary::Ends;
+use super::driver::{step_limits, Discretisation, Part, Speeds};
 use super::tridiagonal::{solve, solve_periodic, CyclicWorkspace};
 use super::{StepInfo, StepPolicy};
 
-/// What a scheme provides for an IMEX step.
-pub(crate) trait Split {
-    /// Where the cell block starts in the state; it runs to the end.
-    fn zeta_start(&self) -> usize;
-    fn ends(&self) -> Ends;
-    /// `du = H(t, u)`, the right-hand side without diffusion; returns the hyperbolic
-    /// stability limit and the accuracy limit of the step at `u`.
-    fn hyperbolic(&mut self, t: f64, u: &[f64], du: &mut [f64]) -> (f64, f64);
-    /// The parabolic operator on the cells at the geometry of `u`, as the rows
-    /// `lower_i zeta_{i−1} + diag_i zeta_i + upper_i zeta_{i+1}` (`lower_0` and
-    /// `upper_{n−1}` wrap on a periodic grid). In flux form, so every column sums to zero
-    /// and the implicit solve conserves cells.
-    fn parabolic_matrix(&mut self, u: &[f64], m: &mut Matrix);
-}
-
 /// The tridiagonal parabolic operator.
 #[derive(Clone, Debug, Default)]
-pub(crate) struct Matrix {
+pub struct Matrix {
     pub lower: Vec<f64>,
     pub diag: Vec<f64>,
     pub upper: Vec<f64>,
@@ -51,6 +37,19 @@ pub(crate) struct Buffers {
     cyclic: CyclicWorkspace,
 }
 
+/// `du = H(t, u)`, the right-hand side without diffusion, and the hyperbolic stability
+/// limit and the accuracy limit of the step at `u`.
+fn hyperbolic<S: Discretisation>(s: &mut S, t: f64, u: &[f64], du: &mut [f64]) -> (f64, f64) {
+    let sp = s.rhs(t, u, du, Part::Hyperbolic);
+    step_limits(
+        Speeds {
+            diffusion: 0.0,
+            ..sp
+        },
+        s.ds(),
+    )
+}
+
 /// Solve `(I − gamma dt P) x = b` for the cell block in place.
 fn implicit_solve(b: &mut Buffers, ends: Ends, gamma_dt: f64, zeta: &mut [f64]) {
     let m = &mut b.m;
@@ -68,7 +67,7 @@ fn implicit_solve(b: &mut Buffers, ends: Ends, gamma_dt: f64, zeta: &mut [f64]) 
 
 /// One IMEX step of `u` (the scheme's state) from `t`; `prev` receives the old state, for
 /// a rollback.
-pub(crate) fn step<S: Split>(
+pub(crate) fn step<S: Discretisation>(
     s: &mut S,
     buf: &mut Buffers,
     u: &mut Vec<f64>,
@@ -85,7 +84,7 @@ pub(crate) fn step<S: Split>(
     let mut du = std::mem::take(&mut buf.du);
     du.resize(len, 0.0);
     // The hyperbolic limit at u sets the step; the parabolic one no longer binds.
-    let (stability, accuracy) = s.hyperbolic(t, u, &mut du);
+    let (stability, accuracy) = hyperbolic(s, t, u, &mut du);
     buf.du = du;
     let dt = match policy {
         StepPolicy::Adaptive { safety } => (safety * stability).min(accuracy),
@@ -110,7 +109,7 @@ pub(crate) fn step<S: Split>(
     for i in 0..n {
         p1[i] = (u1[z + i] - u[z + i]) / (gamma * dt);
     }
-    s.hyperbolic(t, &u1, &mut h1);
+    hyperbolic(s, t, &u1, &mut h1);
     // Stage 2: explicit part, then the implicit solve with U2's own geometry.
     for i in 0..len {
         b[i] = u[i] + dt * h1[i];
@@ -123,7 +122,7 @@ pub(crate) fn step<S: Split>(
     rhs2.extend_from_slice(&b[z..]);
     s.parabolic_matrix(&b, &mut buf.m);
     implicit_solve(buf, ends, gamma * dt, &mut b[z..]);
-    s.hyperbolic(t + dt, &b, &mut h2);
+    hyperbolic(s, t + dt, &b, &mut h2);
     // Final combination, written into `prev`, then swapped as in the explicit step.
     prev.resize(len, 0.0);
     for i in 0..len {

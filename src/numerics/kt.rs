@@ -8,47 +8,28 @@
 //! Runge–Kutta stage, and `N(t) = e^{−A t} Σ zeta Δs = N0 e^{−A t}` to round-off.
 
 use super::boundary::{fill_ghosts, pad, Ends, Parity, GHOSTS};
-use super::imex::{self, Matrix, Split};
-use super::integrators::{advance, Integrator, Stages};
+use super::driver::{Discretisation, Driver, Part, Speeds};
+use super::imex::Matrix;
+use super::integrators::Integrator;
 use super::reconstruction::{limited_slopes, Limiter};
-use super::{health_of, CellState, Health, InterfaceView, Solver, StepInfo, StepPolicy};
+use super::{health_of, CellState, Health, InterfaceView};
 use crate::geometry::{Grid, Sampled};
 use crate::model::{menger_curvature_between, Parameterisation, Physics};
 
-/// Largest step, as a fraction of `r / |r_t|`, so a closing pore is resolved in time
-/// rather than stepped through zero radius.
-const SOURCE_FRACTION: f64 = 0.1;
-
-/// Speeds that bound the stable step, gathered while evaluating the right-hand side.
-#[derive(Clone, Copy, Debug, Default)]
-pub(super) struct Speeds {
-    /// Largest local wave speed at a face, `max(spectral radius) + |drift|`.
-    pub(super) wave: f64,
-    /// Largest `D/g²` at a face.
-    pub(super) diffusion: f64,
-    /// Largest `|r_t| / |r|`.
-    pub(super) source: f64,
-    /// Largest coefficient of the curvature diffusion a smooth secretion law adds to the
-    /// front (`|dkf/dkappa| |eta| / g³`, per unit `s`²); explicit in every integrator.
-    pub(super) secretion: f64,
-}
-
-pub struct Kt<P: Parameterisation> {
+/// The paper's conservative system on one grid; its state is `[r | sigma | zeta]`, each
+/// of `grid.cells`.
+pub struct KtSystem<P: Parameterisation> {
     p: P,
     phys: Physics,
-    grid: Grid,
-    integrator: Integrator,
-    flat: f64,
-    /// `[r | sigma | zeta]`, each of `grid.cells`.
-    u: Vec<f64>,
-    prev: Vec<f64>,
-    du: Vec<f64>,
-    stages: Stages,
-    ws: Workspace,
     /// The hyperbolic part's physics for IMEX: the same with D = 0.
     hyperbolic: Physics,
-    imex: imex::Buffers,
+    grid: Grid,
+    flat: f64,
+    ws: Workspace,
 }
+
+/// `kt` on the paper's slope front, stepped.
+pub type Kt<P> = Driver<KtSystem<P>>;
 
 #[derive(Clone, Debug)]
 struct Workspace {
@@ -160,30 +141,16 @@ pub(super) fn max_of(v: &[f64]) -> f64 {
         .fold(0.0f64, |m, &x| if x > m { x } else { m })
 }
 
-/// `(stability, accuracy)` limits of the step for the speeds of a right-hand side.
-pub(super) fn step_limits(sp: Speeds, ds: f64) -> (f64, f64) {
-    // Forward Euler on the minmod KT scheme is TVD up to a Courant number of 1/2;
-    // central explicit diffusion is stable up to D dt/Δs² = 1/2. The sum of rates
-    // bounds the combined operator.
-    let stability = 1.0 / (2.0 * sp.wave / ds + 2.0 * (sp.diffusion + sp.secretion) / (ds * ds));
-    let accuracy = if sp.source > 0.0 {
-        SOURCE_FRACTION / sp.source
-    } else {
-        f64::INFINITY
-    };
-    (stability, accuracy)
-}
-
-impl<P: Parameterisation> Kt<P> {
+impl<P: Parameterisation> Driver<KtSystem<P>> {
     /// The same scheme with another slope limiter (minmod unless set).
     pub fn with_limiter(mut self, limiter: Limiter) -> Self {
-        self.ws.limiter = limiter;
+        self.d.ws.limiter = limiter;
         self
     }
 
     /// The same scheme on a sector bounded by mirror lines (periodic unless set).
     pub fn with_ends(mut self, ends: Ends) -> Self {
-        self.ws.ends = ends;
+        self.d.ws.ends = ends;
         self
     }
 
@@ -217,49 +184,37 @@ impl<P: Parameterisation> Kt<P> {
             diffusivity: 0.0,
             ..phys.clone()
         };
-        Kt {
+        let system = KtSystem {
             p,
             flat: crate::model::secretion::FLAT_CURVATURE / length,
             phys,
-            grid,
-            integrator,
-            prev: u.clone(),
-            du: vec![0.0; 3 * n],
-            u,
-            stages: Stages::default(),
-            ws,
             hyperbolic,
-            imex: imex::Buffers::default(),
-        }
-    }
-
-    fn limit(&self, sp: Speeds) -> (f64, f64) {
-        step_limits(sp, self.grid.ds)
+            grid,
+            ws,
+        };
+        Driver::from_state(system, u, integrator)
     }
 }
 
-impl<P: Parameterisation> Split for Kt<P> {
+impl<P: Parameterisation> Discretisation for KtSystem<P> {
+    fn ds(&self) -> f64 {
+        self.grid.ds
+    }
+    fn cells(&self) -> usize {
+        self.grid.cells
+    }
     fn zeta_start(&self) -> usize {
         2 * self.grid.cells
     }
     fn ends(&self) -> Ends {
         self.ws.ends
     }
-    fn hyperbolic(&mut self, t: f64, u: &[f64], du: &mut [f64]) -> (f64, f64) {
-        let sp = rhs(
-            &self.p,
-            &self.hyperbolic,
-            &self.grid,
-            self.flat,
-            t,
-            u,
-            du,
-            &mut self.ws,
-        );
-        self.limit(Speeds {
-            diffusion: 0.0,
-            ..sp
-        })
+    fn rhs(&mut self, t: f64, u: &[f64], du: &mut [f64], part: Part) -> Speeds {
+        let phys = match part {
+            Part::Whole => &self.phys,
+            Part::Hyperbolic => &self.hyperbolic,
+        };
+        rhs(&self.p, phys, &self.grid, self.flat, t, u, du, &mut self.ws)
     }
 
     /// The central parabolic flux of `rhs` written as a matrix, from the thickness and
@@ -299,15 +254,39 @@ impl<P: Parameterisation> Split for Kt<P> {
             (dl, cl) = (dr, cr);
         }
     }
-}
 
-impl<P: Parameterisation> Kt<P> {
-    fn step_imex(&mut self, t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo {
-        let (mut u, mut prev) = (std::mem::take(&mut self.u), std::mem::take(&mut self.prev));
-        let mut buf = std::mem::take(&mut self.imex);
-        let info = imex::step(self, &mut buf, &mut u, &mut prev, t, policy, max_dt);
-        (self.u, self.prev, self.imex) = (u, prev, buf);
-        info
+    fn view(&self, u: &[f64], t: f64) -> InterfaceView {
+        let n = self.grid.cells;
+        let decay = (-self.phys.depletion_rate * t).exp();
+        let r = u[..n].to_vec();
+        let r_s = u[n..2 * n].to_vec();
+        let eta: Vec<f64> = u[2 * n..].iter().map(|z| decay * z).collect();
+        let g: Vec<f64> = (0..n).map(|i| self.p.metric(r[i], r_s[i])).collect();
+        let rho = (0..n).map(|i| eta[i] / g[i]).collect();
+        InterfaceView {
+            r,
+            r_s,
+            eta,
+            rho,
+            g,
+        }
+    }
+
+    fn health(&self, u: &[f64], t: f64) -> Health {
+        let n = self.grid.cells;
+        let decay = (-self.phys.depletion_rate * t).exp();
+        let (r, sigma, zeta) = (&u[..n], &u[n..2 * n], &u[2 * n..]);
+        let cell = |i: usize| {
+            let (eta, g) = (decay * zeta[i], self.p.metric(r[i], sigma[i]));
+            CellState {
+                r: r[i],
+                r_s: sigma[i],
+                eta,
+                rho: eta / g,
+                g,
+            }
+        };
+        health_of(n, cell, self.p.growth_sign() < 0.0, self.ws.ends)
     }
 }
 
@@ -430,102 +409,4 @@ fn rhs<P: Parameterisation>(
         dzeta[i] = -(fe_r[i] - fe_l[i]) * (inv_ds * grow);
     }
     sp
-}
-
-impl<P: Parameterisation> Solver for Kt<P> {
-    fn scheme(&self) -> &'static str {
-        "kt"
-    }
-
-    fn step(&mut self, t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo {
-        if self.integrator == Integrator::ImexSsp2 {
-            return self.step_imex(t, policy, max_dt);
-        }
-        let sp = rhs(
-            &self.p,
-            &self.phys,
-            &self.grid,
-            self.flat,
-            t,
-            &self.u,
-            &mut self.du,
-            &mut self.ws,
-        );
-        let (stability, accuracy) = self.limit(sp);
-        let dt = match policy {
-            StepPolicy::Adaptive { safety } => (safety * stability).min(accuracy),
-            StepPolicy::Fixed { dt } => dt,
-        }
-        .min(max_dt);
-        let (p, phys, grid, flat, ws) = (&self.p, &self.phys, &self.grid, self.flat, &mut self.ws);
-        advance(
-            self.integrator,
-            t,
-            dt,
-            &self.u,
-            &self.du,
-            &mut self.prev,
-            &mut self.stages,
-            |t, u, du| {
-                rhs(p, phys, grid, flat, t, u, du, ws);
-            },
-        );
-        // The new state is in `prev`: swap, so `prev` holds the old one for a rollback.
-        std::mem::swap(&mut self.u, &mut self.prev);
-        StepInfo {
-            dt,
-            dt_limit: stability,
-        }
-    }
-
-    fn rollback(&mut self) {
-        std::mem::swap(&mut self.u, &mut self.prev);
-    }
-
-    fn save(&self, into: &mut Vec<f64>) {
-        into.clear();
-        into.extend_from_slice(&self.u);
-    }
-
-    fn load(&mut self, from: &[f64]) {
-        self.u.copy_from_slice(from);
-    }
-
-    fn thickness(&self) -> &[f64] {
-        &self.u[..self.grid.cells]
-    }
-
-    fn view(&self, t: f64) -> InterfaceView {
-        let n = self.grid.cells;
-        let decay = (-self.phys.depletion_rate * t).exp();
-        let r = self.u[..n].to_vec();
-        let r_s = self.u[n..2 * n].to_vec();
-        let eta: Vec<f64> = self.u[2 * n..].iter().map(|z| decay * z).collect();
-        let g: Vec<f64> = (0..n).map(|i| self.p.metric(r[i], r_s[i])).collect();
-        let rho = (0..n).map(|i| eta[i] / g[i]).collect();
-        InterfaceView {
-            r,
-            r_s,
-            eta,
-            rho,
-            g,
-        }
-    }
-
-    fn health(&self, t: f64) -> Health {
-        let n = self.grid.cells;
-        let decay = (-self.phys.depletion_rate * t).exp();
-        let (r, sigma, zeta) = (&self.u[..n], &self.u[n..2 * n], &self.u[2 * n..]);
-        let cell = |i: usize| {
-            let (eta, g) = (decay * zeta[i], self.p.metric(r[i], sigma[i]));
-            CellState {
-                r: r[i],
-                r_s: sigma[i],
-                eta,
-                rho: eta / g,
-                g,
-            }
-        };
-        health_of(n, cell, self.p.growth_sign() < 0.0, self.ws.ends)
-    }
 }

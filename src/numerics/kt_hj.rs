@@ -30,30 +30,29 @@
 //! integrating factor `zeta = e^{A t} eta`).
 
 use super::boundary::{fill_ghosts, pad, Ends, Parity, GHOSTS};
+use super::driver::{Discretisation, Driver, Part, Speeds};
 use super::hamilton_jacobi::{eno2_slopes, godunov_slope};
-use super::imex::{self, Matrix, Split};
-use super::integrators::{advance, Integrator, Stages};
-use super::kt::{max_of, step_limits, Secretion, Speeds};
+use super::imex::Matrix;
+use super::integrators::Integrator;
+use super::kt::{max_of, Secretion};
 use super::reconstruction::{limited_slopes, Limiter};
-use super::{health_of, CellState, Health, InterfaceView, Solver, StepInfo, StepPolicy};
+use super::{health_of, CellState, Health, InterfaceView};
 use crate::geometry::{Grid, Sampled};
 use crate::model::{Parameterisation, Physics};
 
-pub struct KtHj<P: Parameterisation> {
+/// The system with the Hamilton–Jacobi front on one grid; its state is `[r | zeta]`,
+/// each of `grid.cells`.
+pub struct KtHjSystem<P: Parameterisation> {
     p: P,
     phys: Physics,
     hyperbolic: Physics,
     grid: Grid,
-    integrator: Integrator,
     flat: f64,
-    /// `[r | zeta]`, each of `grid.cells`.
-    u: Vec<f64>,
-    prev: Vec<f64>,
-    du: Vec<f64>,
-    stages: Stages,
     ws: Workspace,
-    imex: imex::Buffers,
 }
+
+/// `kt` on the Hamilton–Jacobi front, stepped.
+pub type KtHj<P> = Driver<KtHjSystem<P>>;
 
 #[derive(Clone, Debug)]
 struct Workspace {
@@ -123,7 +122,7 @@ impl Workspace {
     }
 }
 
-impl<P: Parameterisation> KtHj<P> {
+impl<P: Parameterisation> Driver<KtHjSystem<P>> {
     /// Cells start with uniform density `rho0` on the discrete interface: `eta = rho0 ḡ`.
     pub fn new(p: P, phys: Physics, grid: Grid, init: &Sampled, integrator: Integrator) -> Self {
         Self::build(
@@ -139,7 +138,7 @@ impl<P: Parameterisation> KtHj<P> {
 
     /// The same scheme with another slope limiter for `rho` (minmod unless set).
     pub fn with_limiter(mut self, limiter: Limiter) -> Self {
-        self.ws.limiter = limiter;
+        self.d.ws.limiter = limiter;
         self
     }
 
@@ -147,20 +146,14 @@ impl<P: Parameterisation> KtHj<P> {
     /// initial cells depend on the ends (the metric of the end faces), so they are made
     /// again.
     pub fn with_ends(self, ends: Ends) -> Self {
-        let n = self.grid.cells;
+        let n = self.d.grid.cells;
         let init = Sampled {
             r: self.u[..n].to_vec(),
             sigma: vec![0.0; n],
         };
-        Self::build(
-            self.p,
-            self.phys,
-            self.grid,
-            &init,
-            self.integrator,
-            self.ws.limiter,
-            ends,
-        )
+        let (integrator, limiter) = (self.integrator, self.d.ws.limiter);
+        let d = self.d;
+        Self::build(d.p, d.phys, d.grid, &init, integrator, limiter, ends)
     }
 
     fn build(
@@ -185,26 +178,23 @@ impl<P: Parameterisation> KtHj<P> {
             diffusivity: 0.0,
             ..phys.clone()
         };
-        KtHj {
+        let system = KtHjSystem {
             p,
             flat: crate::model::secretion::FLAT_CURVATURE / length,
             phys,
             hyperbolic,
             grid,
-            integrator,
-            prev: u.clone(),
-            du: vec![0.0; 2 * n],
-            u,
-            stages: Stages::default(),
             ws,
-            imex: imex::Buffers::default(),
-        }
+        };
+        Driver::from_state(system, u, integrator)
     }
+}
 
+impl<P: Parameterisation> KtHjSystem<P> {
     /// Thickness of cell `j` of the current state, `j` possibly beyond an end (periodic
     /// wrap, or the reflection at a mirror end).
     #[inline]
-    fn r_at(&self, j: isize) -> f64 {
+    fn r_at(&self, u: &[f64], j: isize) -> f64 {
         let n = self.grid.cells as isize;
         // Stencils reach at most two cells beyond an end.
         let k = match self.ws.ends {
@@ -215,23 +205,23 @@ impl<P: Parameterisation> KtHj<P> {
             Ends::Mirror if j >= n => 2 * n - 1 - j,
             Ends::Mirror => j,
         };
-        self.u[k as usize]
+        u[k as usize]
     }
 
     /// `(central slope, metric)` of cell `i` of the current state, as [`Workspace::geometry`]
     /// computes them in the right-hand side, without its buffers (the view and the health
     /// check take `&self`, and the health check runs after every step).
     #[inline]
-    fn cell_geometry(&self, i: usize) -> (f64, f64) {
+    fn cell_geometry(&self, u: &[f64], i: usize) -> (f64, f64) {
         let inv_ds = 1.0 / self.grid.ds;
         let i = i as isize;
-        let face = |k: isize| (self.r_at(k) - self.r_at(k - 1)) * inv_ds;
+        let face = |k: isize| (self.r_at(u, k) - self.r_at(u, k - 1)) * inv_ds;
         let d = [face(i - 1), face(i), face(i + 1), face(i + 2)];
         let (minus, plus) = eno2_slopes(d);
         let sign = self.p.growth_sign();
         let g = self
             .p
-            .metric(self.r_at(i), godunov_slope(sign * minus, sign * plus));
+            .metric(self.r_at(u, i), godunov_slope(sign * minus, sign * plus));
         (0.5 * (d[1] + d[2]), g)
     }
 }
@@ -327,25 +317,25 @@ fn rhs<P: Parameterisation>(
     sp
 }
 
-impl<P: Parameterisation> Split for KtHj<P> {
+impl<P: Parameterisation> Discretisation for KtHjSystem<P> {
+    fn ds(&self) -> f64 {
+        self.grid.ds
+    }
+    fn cells(&self) -> usize {
+        self.grid.cells
+    }
     fn zeta_start(&self) -> usize {
         self.grid.cells
     }
     fn ends(&self) -> Ends {
         self.ws.ends
     }
-    fn hyperbolic(&mut self, t: f64, u: &[f64], du: &mut [f64]) -> (f64, f64) {
-        let sp = rhs(
-            &self.p,
-            &self.hyperbolic,
-            &self.grid,
-            self.flat,
-            t,
-            u,
-            du,
-            &mut self.ws,
-        );
-        step_limits(sp, self.grid.ds)
+    fn rhs(&mut self, t: f64, u: &[f64], du: &mut [f64], part: Part) -> Speeds {
+        let phys = match part {
+            Part::Whole => &self.phys,
+            Part::Hyperbolic => &self.hyperbolic,
+        };
+        rhs(&self.p, phys, &self.grid, self.flat, t, u, du, &mut self.ws)
     }
 
     /// Face k carries `D (rho_k − rho_{k−1}) / (Δs g_f)` with `rho = zeta e^{−At} / ḡ`;
@@ -374,80 +364,13 @@ impl<P: Parameterisation> Split for KtHj<P> {
             m.upper[i] = right / gbar[ip];
         }
     }
-}
 
-impl<P: Parameterisation> Solver for KtHj<P> {
-    fn scheme(&self) -> &'static str {
-        "kt"
-    }
-
-    fn step(&mut self, t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo {
-        if self.integrator == Integrator::ImexSsp2 {
-            let (mut u, mut prev) = (std::mem::take(&mut self.u), std::mem::take(&mut self.prev));
-            let mut buf = std::mem::take(&mut self.imex);
-            let info = imex::step(self, &mut buf, &mut u, &mut prev, t, policy, max_dt);
-            (self.u, self.prev, self.imex) = (u, prev, buf);
-            return info;
-        }
-        let sp = rhs(
-            &self.p,
-            &self.phys,
-            &self.grid,
-            self.flat,
-            t,
-            &self.u,
-            &mut self.du,
-            &mut self.ws,
-        );
-        let (stability, accuracy) = step_limits(sp, self.grid.ds);
-        let dt = match policy {
-            StepPolicy::Adaptive { safety } => (safety * stability).min(accuracy),
-            StepPolicy::Fixed { dt } => dt,
-        }
-        .min(max_dt);
-        let (p, phys, grid, flat, ws) = (&self.p, &self.phys, &self.grid, self.flat, &mut self.ws);
-        advance(
-            self.integrator,
-            t,
-            dt,
-            &self.u,
-            &self.du,
-            &mut self.prev,
-            &mut self.stages,
-            |t, u, du| {
-                rhs(p, phys, grid, flat, t, u, du, ws);
-            },
-        );
-        std::mem::swap(&mut self.u, &mut self.prev);
-        StepInfo {
-            dt,
-            dt_limit: stability,
-        }
-    }
-
-    fn rollback(&mut self) {
-        std::mem::swap(&mut self.u, &mut self.prev);
-    }
-
-    fn save(&self, into: &mut Vec<f64>) {
-        into.clear();
-        into.extend_from_slice(&self.u);
-    }
-
-    fn load(&mut self, from: &[f64]) {
-        self.u.copy_from_slice(from);
-    }
-
-    fn thickness(&self) -> &[f64] {
-        &self.u[..self.grid.cells]
-    }
-
-    fn view(&self, t: f64) -> InterfaceView {
+    fn view(&self, u: &[f64], t: f64) -> InterfaceView {
         let n = self.grid.cells;
         let decay = (-self.phys.depletion_rate * t).exp();
-        let (r_s, g): (Vec<f64>, Vec<f64>) = (0..n).map(|i| self.cell_geometry(i)).unzip();
-        let r = self.u[..n].to_vec();
-        let eta: Vec<f64> = self.u[n..].iter().map(|z| decay * z).collect();
+        let (r_s, g): (Vec<f64>, Vec<f64>) = (0..n).map(|i| self.cell_geometry(u, i)).unzip();
+        let r = u[..n].to_vec();
+        let eta: Vec<f64> = u[n..].iter().map(|z| decay * z).collect();
         let rho = eta.iter().zip(&g).map(|(e, g)| e / g).collect();
         InterfaceView {
             r,
@@ -458,14 +381,14 @@ impl<P: Parameterisation> Solver for KtHj<P> {
         }
     }
 
-    fn health(&self, t: f64) -> Health {
+    fn health(&self, u: &[f64], t: f64) -> Health {
         let n = self.grid.cells;
         let decay = (-self.phys.depletion_rate * t).exp();
         let cell = |i: usize| {
-            let (r_s, g) = self.cell_geometry(i);
-            let eta = decay * self.u[n + i];
+            let (r_s, g) = self.cell_geometry(u, i);
+            let eta = decay * u[n + i];
             CellState {
-                r: self.u[i],
+                r: u[i],
                 r_s,
                 eta,
                 rho: eta / g,

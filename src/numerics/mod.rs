@@ -2,9 +2,10 @@
 //! the pieces they are built from. Nothing here reads files or knows about threads.
 
 pub mod boundary;
+pub mod driver;
 pub mod fd;
 pub mod hamilton_jacobi;
-pub(crate) mod imex;
+pub mod imex;
 pub mod integrators;
 pub mod kt;
 pub mod kt_hj;
