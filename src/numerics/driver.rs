@@ -7,6 +7,7 @@ use super::boundary::Ends;
 use super::imex::{self, Matrix};
 use super::integrators::{advance, Integrator, Stages};
 use super::{Health, InterfaceView, Solver, StepInfo, StepPolicy};
+use crate::model::Physics;
 
 /// Largest step, as a fraction of `r / |r_t|`, so a closing pore is resolved in time
 /// rather than stepped through zero radius.
@@ -46,6 +47,30 @@ pub enum Part {
     Whole,
     /// Without cell diffusion: IMEX's explicit part.
     Hyperbolic,
+}
+
+/// The physics of a run and of its hyperbolic part (the same with D = 0, IMEX's
+/// explicit part), so that a right-hand side can evaluate either.
+#[derive(Clone, Debug)]
+pub struct PhysicsParts {
+    pub whole: Physics,
+    hyperbolic: Physics,
+}
+
+impl PhysicsParts {
+    pub fn new(whole: Physics) -> Self {
+        let hyperbolic = Physics {
+            diffusivity: 0.0,
+            ..whole.clone()
+        };
+        PhysicsParts { whole, hyperbolic }
+    }
+    pub fn of(&self, part: Part) -> &Physics {
+        match part {
+            Part::Whole => &self.whole,
+            Part::Hyperbolic => &self.hyperbolic,
+        }
+    }
 }
 
 /// A finite-volume discretisation of the model on one grid: what its state holds and its

@@ -8,7 +8,7 @@
 //! Runge–Kutta stage, and `N(t) = e^{−A t} Σ zeta Δs = N0 e^{−A t}` to round-off.
 
 use super::boundary::{fill_ghosts, pad, Ends, Parity, GHOSTS};
-use super::driver::{Discretisation, Driver, Part, Speeds};
+use super::driver::{Discretisation, Driver, Part, PhysicsParts, Speeds};
 use super::imex::Matrix;
 use super::integrators::Integrator;
 use super::reconstruction::{limited_slopes, Limiter};
@@ -20,9 +20,7 @@ use crate::model::{menger_curvature_between, Parameterisation, Physics};
 /// of `grid.cells`.
 pub struct KtSystem<P: Parameterisation> {
     p: P,
-    phys: Physics,
-    /// The hyperbolic part's physics for IMEX: the same with D = 0.
-    hyperbolic: Physics,
+    physics: PhysicsParts,
     grid: Grid,
     flat: f64,
     ws: Workspace,
@@ -180,15 +178,10 @@ impl<P: Parameterisation> Driver<KtSystem<P>> {
             wave: vec![0.0; n + 1],
             diffusion: vec![0.0; n + 1],
         };
-        let hyperbolic = Physics {
-            diffusivity: 0.0,
-            ..phys.clone()
-        };
         let system = KtSystem {
             p,
             flat: crate::model::secretion::FLAT_CURVATURE / length,
-            phys,
-            hyperbolic,
+            physics: PhysicsParts::new(phys),
             grid,
             ws,
         };
@@ -210,10 +203,7 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
         self.ws.ends
     }
     fn rhs(&mut self, t: f64, u: &[f64], du: &mut [f64], part: Part) -> Speeds {
-        let phys = match part {
-            Part::Whole => &self.phys,
-            Part::Hyperbolic => &self.hyperbolic,
-        };
+        let phys = self.physics.of(part);
         rhs(&self.p, phys, &self.grid, self.flat, t, u, du, &mut self.ws)
     }
 
@@ -236,7 +226,7 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
             }
             let km = (k + n - 1) % n;
             let q = self.p.parabolic_flux(
-                self.phys.diffusivity,
+                self.physics.whole.diffusivity,
                 0.5 * (r[km] + r[k]),
                 0.5 * (sigma[km] + sigma[k]),
                 (sigma[k] - sigma[km]) * inv_ds,
@@ -257,7 +247,7 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
 
     fn view(&self, u: &[f64], t: f64) -> InterfaceView {
         let n = self.grid.cells;
-        let decay = (-self.phys.depletion_rate * t).exp();
+        let decay = (-self.physics.whole.depletion_rate * t).exp();
         let r = u[..n].to_vec();
         let r_s = u[n..2 * n].to_vec();
         let eta: Vec<f64> = u[2 * n..].iter().map(|z| decay * z).collect();
@@ -274,7 +264,7 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
 
     fn health(&self, u: &[f64], t: f64) -> Health {
         let n = self.grid.cells;
-        let decay = (-self.phys.depletion_rate * t).exp();
+        let decay = (-self.physics.whole.depletion_rate * t).exp();
         let (r, sigma, zeta) = (&u[..n], &u[n..2 * n], &u[2 * n..]);
         let cell = |i: usize| {
             let (eta, g) = (decay * zeta[i], self.p.metric(r[i], sigma[i]));

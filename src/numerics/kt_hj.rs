@@ -30,7 +30,7 @@
 //! integrating factor `zeta = e^{A t} eta`).
 
 use super::boundary::{fill_ghosts, pad, Ends, Parity, GHOSTS};
-use super::driver::{Discretisation, Driver, Part, Speeds};
+use super::driver::{Discretisation, Driver, Part, PhysicsParts, Speeds};
 use super::hamilton_jacobi::{eno2_slopes, godunov_slope};
 use super::imex::Matrix;
 use super::integrators::Integrator;
@@ -44,8 +44,7 @@ use crate::model::{Parameterisation, Physics};
 /// each of `grid.cells`.
 pub struct KtHjSystem<P: Parameterisation> {
     p: P,
-    phys: Physics,
-    hyperbolic: Physics,
+    physics: PhysicsParts,
     grid: Grid,
     flat: f64,
     ws: Workspace,
@@ -153,7 +152,15 @@ impl<P: Parameterisation> Driver<KtHjSystem<P>> {
         };
         let (integrator, limiter) = (self.integrator, self.d.ws.limiter);
         let d = self.d;
-        Self::build(d.p, d.phys, d.grid, &init, integrator, limiter, ends)
+        Self::build(
+            d.p,
+            d.physics.whole,
+            d.grid,
+            &init,
+            integrator,
+            limiter,
+            ends,
+        )
     }
 
     fn build(
@@ -174,15 +181,10 @@ impl<P: Parameterisation> Driver<KtHjSystem<P>> {
         u.extend_from_slice(&init.r);
         u.extend(ws.cell_g.iter().map(|g| phys.rho0 * g));
         let length = ws.cell_g.iter().sum::<f64>() * grid.ds;
-        let hyperbolic = Physics {
-            diffusivity: 0.0,
-            ..phys.clone()
-        };
         let system = KtHjSystem {
             p,
             flat: crate::model::secretion::FLAT_CURVATURE / length,
-            phys,
-            hyperbolic,
+            physics: PhysicsParts::new(phys),
             grid,
             ws,
         };
@@ -331,10 +333,7 @@ impl<P: Parameterisation> Discretisation for KtHjSystem<P> {
         self.ws.ends
     }
     fn rhs(&mut self, t: f64, u: &[f64], du: &mut [f64], part: Part) -> Speeds {
-        let phys = match part {
-            Part::Whole => &self.phys,
-            Part::Hyperbolic => &self.hyperbolic,
-        };
+        let phys = self.physics.of(part);
         rhs(&self.p, phys, &self.grid, self.flat, t, u, du, &mut self.ws)
     }
 
@@ -353,7 +352,7 @@ impl<P: Parameterisation> Discretisation for KtHjSystem<P> {
             if mirror && (k == 0 || k == n) {
                 0.0
             } else {
-                self.phys.diffusivity * inv_ds * inv_ds / g[k]
+                self.physics.whole.diffusivity * inv_ds * inv_ds / g[k]
             }
         };
         for i in 0..n {
@@ -367,7 +366,7 @@ impl<P: Parameterisation> Discretisation for KtHjSystem<P> {
 
     fn view(&self, u: &[f64], t: f64) -> InterfaceView {
         let n = self.grid.cells;
-        let decay = (-self.phys.depletion_rate * t).exp();
+        let decay = (-self.physics.whole.depletion_rate * t).exp();
         let (r_s, g): (Vec<f64>, Vec<f64>) = (0..n).map(|i| self.cell_geometry(u, i)).unzip();
         let r = u[..n].to_vec();
         let eta: Vec<f64> = u[n..].iter().map(|z| decay * z).collect();
@@ -383,7 +382,7 @@ impl<P: Parameterisation> Discretisation for KtHjSystem<P> {
 
     fn health(&self, u: &[f64], t: f64) -> Health {
         let n = self.grid.cells;
-        let decay = (-self.phys.depletion_rate * t).exp();
+        let decay = (-self.physics.whole.depletion_rate * t).exp();
         let cell = |i: usize| {
             let (r_s, g) = self.cell_geometry(u, i);
             let eta = decay * u[n + i];
