@@ -158,8 +158,10 @@ fn circular_pore_closes_at_the_closed_form_time() {
     let rec = run(&s);
     assert_eq!(rec.outcome, Outcome::PoreClosed, "{}", rec.detail);
     let tc = R0 / (2.0 * V0);
+    // Measured: 1.2e-6 t_c (the closure fraction 1e-3 of R0 is reached 1e-6 t_c before
+    // t_c). At 1e-3 t_c, as this was, a closure fraction 30× too large passed.
     assert!(
-        (rec.outcome_time - tc).abs() < 1e-3 * tc,
+        (rec.outcome_time - tc).abs() < 1e-5 * tc,
         "closed at {} vs {tc}",
         rec.outcome_time
     );

@@ -85,7 +85,8 @@ fn kt_conserves_cells_to_round_off_in_every_paper_scene() {
             rec.outcome.name(),
             rec.detail
         );
-        assert!(err <= 1e-10, "{name}: cell-number error {err:.3e}");
+        // Measured: at most 7.6e-15 (circle, A = 0.1); round-off grows with the steps.
+        assert!(err <= 5e-14, "{name}: cell-number error {err:.3e}");
         worst = worst.max(err);
     }
     println!("kt worst cell-number error over the paper's scenes: {worst:.2e}");
@@ -102,16 +103,39 @@ fn fd_cell_error_is_measured_and_large_where_cusps_form() {
             rec.outcome_time
         );
         assert!(err.is_finite());
-        table.push((name, err));
+        table.push((name, err, rec.outcome));
     }
     // The paper's finding: finite differences on the non-conservative form lose cells
     // at low diffusivity as cusps form. A scheme that did not would not be the paper's.
-    let cusp = table
+    let at = |scene: &str| {
+        table
+            .iter()
+            .find(|(n, _, _)| n == scene)
+            .unwrap_or_else(|| panic!("{scene}"))
+    };
+    let cusp = at("cosine D=0.0001").1;
+    // Measured: 3.7e-2 (a gain; the run ends oscillating at 21.5 d).
+    assert!(cusp > 1e-2, "fd cell error at D = 1e-4: {cusp:.2e}");
+    // The README's table: on the cosine and polygon scenes that complete, fd is off by
+    // 1.6 % (cosine, D = 0.0075) to 37 % (triangle, D = 1); held to those ends ± 20 %.
+    let completed: Vec<_> = table
         .iter()
-        .find(|(n, _)| n == "cosine D=0.0001")
-        .unwrap()
-        .1;
-    assert!(cusp > 1e-3, "fd cell error at D = 1e-4: {cusp:.2e}");
+        .filter(|(n, _, o)| {
+            let paper = ["cosine", "triangle", "square", "hexagon"];
+            *o == Outcome::Completed && paper.iter().any(|p| n.starts_with(p)) && !n.contains(" A=")
+        })
+        .collect();
+    assert_eq!(completed.len(), 9, "{completed:?}");
+    let lo = completed.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
+    let hi = completed.iter().map(|r| r.1).fold(0.0, f64::max);
+    assert!(
+        (0.8 * 0.0156..=1.2 * 0.0156).contains(&lo),
+        "smallest fd loss {lo:.3e}"
+    );
+    assert!(
+        (0.8 * 0.371..=1.2 * 0.371).contains(&hi),
+        "largest fd loss {hi:.3e}"
+    );
 }
 
 #[test]
@@ -130,8 +154,9 @@ fn kt_with_the_mc_limiter_conserves_cells_too() {
             rec.outcome.name(),
             rec.detail
         );
+        // Measured: at most 2.5e-15 (square, D = 1).
         assert!(
-            rec.max_cell_error() <= 1e-10,
+            rec.max_cell_error() <= 2.5e-14,
             "{name}: {:.2e}",
             rec.max_cell_error()
         );
