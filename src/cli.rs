@@ -165,7 +165,7 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
             let Some(report) = sweep_unless_interrupted(&m, &opts)? else {
                 return Ok(Status::Interrupted);
             };
-            print!("{}", summary(&m, &report, &out));
+            emit(&summary(&m, &report, &out));
             Ok(status_of(&report))
         }
         Command::Fit {
@@ -195,21 +195,21 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
             };
             let map = tissuegrowth::fit::error_map(&runs, &measured, &fo)?;
             tissuegrowth::store::write_fit(&out, &map, &measured)?;
-            print!("{}", fit_summary(&m, &report, &map, &out));
+            emit(&fit_summary(&m, &report, &map, &out));
             Ok(status_of(&report))
         }
         Command::Plan { manifest } => {
             let m = load_manifest(&manifest)?;
-            print!("{}", plan(&m));
+            emit(&plan(&m));
             Ok(Status::Ok)
         }
         Command::Merge { shards, output } => {
             let n = tissuegrowth::runner::merge(&shards, &output)?;
-            println!(
-                "merged {} shard files, {n} runs, into {}",
+            emit(&format!(
+                "merged {} shard files, {n} runs, into {}\n",
                 shards.len(),
                 output.display()
-            );
+            ));
             Ok(Status::Ok)
         }
         Command::Slurm {
@@ -236,7 +236,7 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
                 binary: std::env::current_exe()?,
             };
             let submit = tissuegrowth::runner::slurm::write_scripts(&job)?;
-            println!("{submit}");
+            emit(&format!("{submit}\n"));
             Ok(Status::Ok)
         }
         Command::Check {
@@ -248,8 +248,20 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
             }
             let (_, runs) = tissuegrowth::store::read_file(&file)?;
             let (text, ok) = check(&file, &runs, max_cell_error);
-            print!("{text}");
+            emit(&text);
             Ok(if ok { Status::Ok } else { Status::RunFailed })
+        }
+    }
+}
+
+/// Write a report to standard output. A reader that has gone away (`plan | head`) is
+/// not an error of the tool: what it did not read is dropped, as `head` asked.
+fn emit(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            eprintln!("tissuegrowth: writing to standard output: {e}");
         }
     }
 }
