@@ -87,8 +87,9 @@ fn kt_converges_to_the_closed_form_at_the_integrator_order() {
             // uniform circle).
             let heun = matches!(integrator, Integrator::SspRk2 | Integrator::ImexSsp2);
             let expected = if a == 0.0 && heun { 3.0 } else { expected };
+            // Measured: at most 0.009 off (SSP-RK3, A = 0.1: 3.009).
             assert!(
-                (order - expected).abs() < 0.25,
+                (order - expected).abs() < 0.05,
                 "observed order {order} for {integrator:?}, expected {expected}"
             );
         }
@@ -110,7 +111,8 @@ fn fd_converges_to_the_closed_form_at_first_order() {
     for a in [0.0, 0.1] {
         let (errs, order) = observed_order(Scheme::Fd, Integrator::Euler, a, &[32, 64, 128]);
         println!("fd A={a}: errors {errs:?}, observed order {order:.2}");
-        assert!((order - 1.0).abs() < 0.2, "observed order {order}");
+        // Measured: 0.975 (A = 0).
+        assert!((order - 1.0).abs() < 0.1, "observed order {order}");
     }
 }
 

@@ -51,8 +51,9 @@ fn imex_conserves_cells_in_the_paper_scenes() {
             "{name}: {}",
             rec.detail
         );
+        // Measured: at most 4.8e-13 (cosine, D = 10).
         assert!(
-            rec.max_cell_error() <= 1e-10,
+            rec.max_cell_error() <= 5e-12,
             "{name}: {:.2e}",
             rec.max_cell_error()
         );
@@ -78,8 +79,9 @@ fn imex_is_second_order_in_time() {
         .collect();
     let (o1, o2) = ((errs[0] / errs[1]).log2(), (errs[1] / errs[2]).log2());
     println!("imex errors {errs:?}, orders {o1:.2} {o2:.2}");
+    // Measured: 1.98 and 2.02 (errors 2.2e-5, 5.5e-6, 1.3e-6).
     assert!(
-        (o2 - 2.0).abs() < 0.3 && (o1 - 2.0).abs() < 0.4,
+        (o2 - 2.0).abs() < 0.1 && (o1 - 2.0).abs() < 0.1,
         "{o1} {o2}"
     );
 }
@@ -89,8 +91,9 @@ fn imex_is_second_order_in_time() {
 #[test]
 fn imex_agrees_with_the_explicit_scheme() {
     for (name, substrate, d, tol) in [
-        ("cosine", cosine(), 1.0, 1e-3),
-        ("square", polygon9(4), 1.0, 1e-3),
+        // Measured: 3.2e-5, 6.9e-5, 1.2e-4 mm.
+        ("cosine", cosine(), 1.0, 3e-4),
+        ("square", polygon9(4), 1.0, 5e-4),
         ("cosine", cosine(), 0.05, 1e-3),
     ] {
         let a = run(&spec(

@@ -65,7 +65,8 @@ fn flat_trench_with_depletion_follows_the_decaying_speed() {
         let rho = 0.016 * (-a * s.t).exp();
         for (h, r) in s.r.iter().zip(&s.rho) {
             // SSP-RK3 integrating h_t = v0 e^{−At} with its adaptive step.
-            assert!((h - want).abs() < 1e-9, "h {h} vs {want}");
+            // Measured: 3.5e-13.
+            assert!((h - want).abs() < 3e-12, "h {h} vs {want}");
             assert!((r - rho).abs() < 1e-15, "rho {r} vs {rho}");
         }
     }
@@ -108,7 +109,8 @@ fn mirror_symmetric_shapes_stay_symmetric_to_round_off() {
                     integrator,
                 ));
                 let a = asymmetry(&rec, mirror);
-                assert!(a < 1e-11, "{name} {scheme:?} D={d}: asymmetry {a:.2e}");
+                // Measured: at most 1.3e-13 (cosine, fd, D = 1e-4).
+                assert!(a < 1e-12, "{name} {scheme:?} D={d}: asymmetry {a:.2e}");
             }
         }
     }
@@ -120,9 +122,11 @@ fn mirror_symmetric_shapes_stay_symmetric_to_round_off() {
 #[test]
 fn tissue_area_grows_at_kf_times_cell_number() {
     for (name, substrate, tol) in [
-        ("cosine", cosine(), 1e-12),
-        ("square", polygon9(4), 1e-6),
-        ("circle", circle(1.0), 1e-7),
+        // Measured: 9.3e-16, 2.7e-9, 8.9e-10 (a pore's A_T is quadratic in R, so its
+        // time integration errs; a trench's is linear).
+        ("cosine", cosine(), 1e-14),
+        ("square", polygon9(4), 2e-8),
+        ("circle", circle(1.0), 5e-9),
     ] {
         let rec = run(&spec(
             substrate,

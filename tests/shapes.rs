@@ -97,6 +97,59 @@ fn off_centre_star_polygon_keeps_its_coordinates() {
     assert!(cx > 10.0 && cx < 13.0 && s0.y.iter().all(|&y| (9.99..12.51).contains(&y)));
 }
 
+/// An off-centre quadrilateral (whose vertex mean is not its area centroid): the pore is
+/// parameterised about the area centroid by default (against the shoelace formula), and
+/// every stored point of the initial interface lies on the polygon's edges.
+#[test]
+fn off_centre_polygon_is_centred_on_its_area_centroid_and_sampled_on_its_edges() {
+    let v = [[10.0, 10.0], [14.0, 10.0], [13.0, 12.0], [10.5, 11.0]];
+    let shape = PoreShape::star_polygon(&v, None).unwrap();
+    // Shoelace area centroid.
+    let (mut a, mut cx, mut cy) = (0.0, 0.0, 0.0);
+    for k in 0..4 {
+        let (p, q) = (v[k], v[(k + 1) % 4]);
+        let w = p[0] * q[1] - q[0] * p[1];
+        a += 0.5 * w;
+        cx += (p[0] + q[0]) * w;
+        cy += (p[1] + q[1]) * w;
+    }
+    let (cx, cy) = (cx / (6.0 * a), cy / (6.0 * a));
+    let mean = [11.875, 10.75];
+    assert!(
+        (cx - mean[0]).abs() > 0.01,
+        "the vertex mean would pass too"
+    );
+    let c = shape.centre();
+    // Measured: equal to round-off.
+    assert!(
+        (c[0] - cx).abs() < 1e-12 && (c[1] - cy).abs() < 1e-12,
+        "{c:?} vs ({cx}, {cy})"
+    );
+    assert!((shape.area() - a).abs() < 1e-12);
+    let rec = run(&spec(
+        Substrate::Pore(shape),
+        physics(1e-3, 0.0),
+        Scheme::Kt,
+        128,
+        1.0,
+        1.0,
+    ));
+    let s0 = &rec.snapshots[0];
+    let on_edges = s0.x.iter().zip(&s0.y).map(|(&x, &y)| {
+        (0..4)
+            .map(|k| {
+                let (p, q) = (v[k], v[(k + 1) % 4]);
+                let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+                let t = (((x - p[0]) * dx + (y - p[1]) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+                (x - p[0] - t * dx).hypot(y - p[1] - t * dy)
+            })
+            .fold(f64::INFINITY, f64::min)
+    });
+    let worst = on_edges.fold(0.0, f64::max);
+    // Measured on the triangle above: 1.5e-15.
+    assert!(worst < 1e-13, "a point {worst:.1e} off the edges");
+}
+
 #[test]
 fn semicircle_and_cross_have_their_areas_and_run() {
     let semi = PoreShape::semicircle(0.75);

@@ -21,7 +21,8 @@ fn reduced(mut s: RunSpec) -> RunSpec {
 fn compare(name: &str, full: &RunRecord, red: &RunRecord) {
     assert_eq!(full.outcome, red.outcome, "{name}");
     assert!(
-        (full.outcome_time - red.outcome_time).abs() <= 1e-9 * full.outcome_time.max(1.0),
+        // Measured: at most 1.3e-14 (the closing triangle on 192 cells).
+        (full.outcome_time - red.outcome_time).abs() <= 1e-13 * full.outcome_time.max(1.0),
         "{name}: outcome at {} vs {}",
         full.outcome_time,
         red.outcome_time
@@ -61,8 +62,15 @@ fn compare(name: &str, full: &RunRecord, red: &RunRecord) {
         full.wall_seconds,
         red.wall_seconds
     );
+    // Measured: at most 7.5e-14 where the pore stays open; 2.3e-10 in the last state a
+    // closing triangle keeps before its event (1.5e-12 in the outputs before it).
+    let bound = if full.outcome.name() == "pore_closed" {
+        1e-9
+    } else {
+        5e-13
+    };
     assert!(
-        worst < 1e-9,
+        worst < bound,
         "{name}: reduced and full differ by {worst:.2e}"
     );
 }
@@ -152,7 +160,8 @@ fn reduced_solves_agree_with_full_solves_in_the_paper_scenes() {
         compare(name, &run(&s), &red);
         if r.numerics.scheme == Scheme::Kt {
             assert!(
-                red.max_cell_error() < 1e-12,
+                // Measured: at most 5.0e-15 (circle, A = 0.1).
+                red.max_cell_error() < 5e-14,
                 "{name}: a sector conserves cells, {:.1e}",
                 red.max_cell_error()
             );
