@@ -170,3 +170,58 @@ fn semicircle_and_cross_have_their_areas_and_run() {
         assert!(rec.series.tissue_area.windows(2).all(|w| w[1] > w[0]));
     }
 }
+
+/// κ and L of non-circular shapes against geometry, not against the program: the cosine
+/// trench's curvature `κ = −h''/(1 + h'²)^{3/2}` sampled analytically, its arc length by
+/// a fine quadrature, and the square's perimeter; both fronts, converging with the grid.
+#[test]
+fn curvature_and_length_of_the_initial_shapes_match_geometry() {
+    use tissuegrowth::numerics::Front;
+    let h1 = |x: f64| -1.5 * (3.0 * x).sin();
+    let kappa = |x: f64| 4.5 * (3.0 * x).cos() / (1.0 + h1(x).powi(2)).powf(1.5);
+    let m = 1_000_000;
+    let length: f64 = (0..m)
+        .map(|j| (1.0 + h1((j as f64 + 0.5) * TAU / m as f64).powi(2)).sqrt())
+        .sum::<f64>()
+        * TAU
+        / m as f64;
+    for front in [Front::Slope, Front::HamiltonJacobi] {
+        let at = |substrate, cells| {
+            let mut s = spec(substrate, physics(1e-3, 0.0), Scheme::Kt, cells, 1e-9, 1e-9);
+            s.numerics.front = front;
+            run(&s)
+        };
+        let (mut k_err, mut l_err, mut p_err) = (vec![], vec![], vec![]);
+        for cells in [256, 512] {
+            let rec = at(cosine(), cells);
+            let s0 = &rec.snapshots[0];
+            let worst =
+                s0.x.iter()
+                    .zip(&s0.kappa)
+                    .map(|(&x, &k)| (k - kappa(x)).abs())
+                    .fold(0.0, f64::max);
+            k_err.push(worst);
+            l_err.push((rec.series.length[0] - length).abs() / length);
+            let square = at(polygon9(4), cells);
+            p_err.push((square.series.length[0] - 9.0).abs() / 9.0);
+        }
+        // Measured at 256 and 512 cells, both fronts alike in κ (the points are the same):
+        // curvature 1.6e-2, 3.9e-3 (1/mm; second order); the cosine's length 1.1e-4,
+        // 2.8e-5 (slope front) and 2.2e-4, 5.5e-5 (Hamilton–Jacobi front); the square's
+        // perimeter 5.6e-5, 1.4e-5 and 4.3e-4, 1.1e-4 (a corner cell's metric is its
+        // steeper side's). All second order.
+        println!("{front:?}: kappa {k_err:?} length {l_err:?} perimeter {p_err:?}");
+        assert!(
+            k_err[1] < 1e-2 && k_err[1] < 0.3 * k_err[0],
+            "{front:?} kappa {k_err:?}"
+        );
+        assert!(
+            l_err[1] < 1e-4 && l_err[1] < 0.3 * l_err[0],
+            "{front:?} L {l_err:?}"
+        );
+        assert!(
+            p_err[1] < 3e-4 && p_err[1] < 0.3 * p_err[0],
+            "{front:?} perimeter {p_err:?}"
+        );
+    }
+}
