@@ -194,6 +194,16 @@ fn auto_manifests_give_a_tolerance_and_nothing_it_chooses() {
             "applies to `scheme: auto` only",
         ),
         ("{scheme: auto, tolerance: -1}", "numerics.tolerance", ""),
+        (
+            "{scheme: auto, tolerance: 1e-3, time_tolerance: 1e-4}",
+            "numerics.time_tolerance",
+            "chosen by",
+        ),
+        (
+            "{scheme: auto, tolerance: 1e-3, front: slope}",
+            "numerics.front",
+            "chosen by",
+        ),
     ] {
         let text = format!("geometry: {{shape: square, perimeter: 9}}\nphysics: {{diffusivity: 0.005}}\nnumerics: {numerics}\ntime: {{end: 1}}\n");
         let e = parse_manifest(&text, "m.yaml").unwrap_err();

@@ -58,3 +58,23 @@ fn a_tighter_time_tolerance_gives_a_smaller_time_error() {
     // Measured: 1.3e-5 and 2.4e-7 mm.
     assert!(tight < 0.1 * loose, "{loose:.2e} vs {tight:.2e}");
 }
+
+/// A tolerance below round-off cannot be met: the controller steps at its floor (a
+/// 1e-12 fraction of the run) instead of shrinking the step for ever, and the run ends
+/// at its step budget.
+#[test]
+fn a_tolerance_below_round_off_steps_at_the_floor() {
+    let mut s = with_integrator(
+        spec(cosine(), physics(1.0, 0.0), Scheme::Kt, 32, 1.0, 1.0),
+        Integrator::SspRk3,
+    );
+    s.numerics.time_tolerance = Some(1e-30);
+    s.numerics.max_steps = 200;
+    let rec = run(&s);
+    assert_eq!(rec.outcome, Outcome::StepLimit, "{}", rec.detail);
+    assert!(
+        rec.status.dt_min >= 1e-12,
+        "dt fell to {:e}",
+        rec.status.dt_min
+    );
+}

@@ -418,6 +418,7 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
             "symmetry",
             "reconstruction",
             "front",
+            "time_tolerance",
         ] {
             let key = format!("numerics.{key}");
             if p.has(&key) {

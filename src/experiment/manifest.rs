@@ -572,9 +572,9 @@ fn describe(p: &Params, spec: &RunSpec) -> Vec<(String, String)> {
                 .join(","),
         ),
     ]);
-    // Entered only when it is not the paper's, so that every earlier run keeps its id;
-    // a run on the new front has other numbers and must not resume an old one.
-    // Entered only for the law that has it, so every earlier run keeps its id.
+    // The keys below enter only when they are used (the smooth law's scale, a front that
+    // is not the paper's, a time tolerance), so that every earlier run keeps its id; a
+    // run that uses one has other numbers and must not resume an old one.
     if let crate::model::SecretionLaw::ConcaveSmooth { kappa0 } = ph.secretion_law {
         out.push(("physics.kappa0".into(), num(kappa0)));
     }

@@ -106,7 +106,13 @@ impl Secretion {
 
     /// Largest `|dkf/dkappa| |eta_i| / g_i³` over the cells (0 for a law that does not
     /// vary smoothly with `kappa`), from the curvature of the last [`Secretion::update`].
-    pub(super) fn stiffness(&self, phys: &Physics, eta: &[f64], g: impl Fn(usize) -> f64) -> f64 {
+    /// `weight(i)` is `|eta_i| / g_i³` of the scheme's cells.
+    pub(super) fn stiffness(
+        &self,
+        phys: &Physics,
+        cells: usize,
+        weight: impl Fn(usize) -> f64,
+    ) -> f64 {
         if !matches!(
             phys.secretion_law,
             crate::model::SecretionLaw::ConcaveSmooth { .. }
@@ -114,8 +120,8 @@ impl Secretion {
             return 0.0;
         }
         let law = phys.secretion_law;
-        (0..eta.len())
-            .map(|i| law.kf_slope(phys.kf0, self.kappa[i]) * eta[i].abs() / g(i).powi(3))
+        (0..cells)
+            .map(|i| law.kf_slope(phys.kf0, self.kappa[i]) * weight(i))
             .fold(0.0, f64::max)
     }
 }
@@ -307,9 +313,10 @@ fn rhs<P: Parameterisation>(
     let mut secretion = 0.0;
     if phys.secretion_law.needs_curvature() {
         ws.sec.update(p, phys, grid.period, flat, ends, r);
+        let eta = &ws.pad_e[2..n + 2];
         secretion = ws
             .sec
-            .stiffness(phys, &ws.pad_e[2..n + 2], |i| p.metric(r[i], sigma[i]));
+            .stiffness(phys, n, |i| eta[i].abs() / p.metric(r[i], sigma[i]).powi(3));
     }
     pad(r, &mut ws.pad_r, ends, Parity::Even);
     pad(sigma, &mut ws.pad_s, ends, Parity::Odd);

@@ -224,7 +224,10 @@ impl<P: Parameterisation> KtHjSystem<P> {
         let g = self
             .p
             .metric(self.r_at(u, i), godunov_slope(sign * minus, sign * plus));
-        (0.5 * (d[1] + d[2]), g)
+        // The steeper face slope: at a kink the health checks must see the corner's
+        // slope (a mean of the two sides would be about 0 there).
+        let steeper = if d[1].abs() > d[2].abs() { d[1] } else { d[2] };
+        (steeper, g)
     }
 }
 
@@ -258,9 +261,9 @@ fn rhs<P: Parameterisation>(
     if phys.secretion_law.needs_curvature() {
         ws.sec.update(p, phys, grid.period, flat, ends, r);
         let g = &ws.cell_g;
-        secretion = ws
-            .sec
-            .stiffness(phys, &ws.pad_rho[GHOSTS..n + GHOSTS], |i| g[i] * g[i]);
+        // |eta| / g³ = |rho| / g².
+        let rho = &ws.pad_rho[GHOSTS..n + GHOSTS];
+        secretion = ws.sec.stiffness(phys, n, |i| rho[i].abs() / (g[i] * g[i]));
     }
     limited_slopes(&ws.pad_rho, &mut ws.slope_rho, ws.limiter);
 
@@ -274,11 +277,7 @@ fn rhs<P: Parameterisation>(
     let (r_l, r_r) = (&ws.pad_r[1..m + 1], &ws.pad_r[2..m + 2]);
     let (k_l, k_r) = (&kf[1..m + 1], &kf[2..m + 2]);
     let (sigma, face_g) = (&ws.face_slope[1..m + 1], &ws.face_g[0..m]);
-    let (flux, wave, diffusion) = (
-        &mut ws.flux[0..m],
-        &mut ws.wave[0..m],
-        &mut ws.diffusion[0..m],
-    );
+    let (flux, wave) = (&mut ws.flux[0..m], &mut ws.wave[0..m]);
     for k in 0..m {
         let rl = rho_l[k] + 0.5 * d_l[k];
         let rr = rho_r[k] - 0.5 * d_r[k];
@@ -291,11 +290,16 @@ fn rhs<P: Parameterisation>(
         let diffusive = d * inv_ds * (rho_r[k] - rho_l[k]) * inv_g;
         flux[k] = 0.5 * c_flux * (ql * el + qr * er) - 0.5 * a * (er - el) - diffusive;
         wave[k] = a;
-        diffusion[k] = d * inv_g * inv_g;
+    }
+    // The explicit diffusion limit of each cell's row of the operator:
+    // D (1/g_{i−1/2} + 1/g_{i+1/2}) / (2 ḡ_i), which is D/g² where the metric is uniform
+    // and larger at a sharp crest, where the cell's Godunov metric is below its faces'.
+    for (i, rate) in ws.diffusion[..n].iter_mut().enumerate() {
+        *rate = d * 0.5 * (1.0 / ws.face_g[i] + 1.0 / ws.face_g[i + 1]) / ws.cell_g[i];
     }
     let mut sp = Speeds {
         wave: max_of(&ws.wave),
-        diffusion: max_of(&ws.diffusion),
+        diffusion: max_of(&ws.diffusion[..n]),
         source: 0.0,
         secretion,
     };

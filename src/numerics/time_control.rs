@@ -27,8 +27,6 @@ pub struct TimeControlled {
     next: f64,
     before: Vec<f64>,
     full: Vec<f64>,
-    /// Steps tried and rejected, for the run's record.
-    pub rejected: u64,
 }
 
 impl TimeControlled {
@@ -41,7 +39,6 @@ impl TimeControlled {
             next: f64::INFINITY,
             before: Vec::new(),
             full: Vec::new(),
-            rejected: 0,
         }
     }
 }
@@ -63,13 +60,20 @@ impl Solver for TimeControlled {
             let half = StepPolicy::Fixed { dt: 0.5 * dt };
             self.inner.step(t, half, 0.5 * dt);
             self.inner.step(t + 0.5 * dt, half, 0.5 * dt);
+            // The largest difference; any NaN makes it NaN (f64::max would drop it).
             let diff = self
                 .inner
                 .thickness()
                 .iter()
                 .zip(&self.full)
                 .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max);
+                .fold(0.0, |m: f64, d| {
+                    if d.is_nan() || m.is_nan() {
+                        f64::NAN
+                    } else {
+                        m.max(d)
+                    }
+                });
             let error = diff / (2f64.powf(self.order) - 1.0);
             let allowed = self.tolerance * dt / self.end;
             let factor = if error > 0.0 {
@@ -77,17 +81,24 @@ impl Solver for TimeControlled {
             } else {
                 2.0
             };
+            let floor = MIN_FRACTION * self.end;
+            // A step cut short to land on an output says nothing about the next one.
+            let capped = dt >= max_dt;
+            let proposed = (dt * factor).max(floor);
             // A NaN error (a failed step) is accepted, for the health check to name.
-            if error <= allowed || dt <= MIN_FRACTION * self.end || error.is_nan() {
-                self.next = dt * factor;
+            if error <= allowed || dt <= floor || error.is_nan() {
+                self.next = if capped {
+                    self.next.max(proposed)
+                } else {
+                    proposed
+                };
                 return StepInfo {
                     dt,
                     dt_limit: full.dt_limit,
                 };
             }
-            self.rejected += 1;
             self.inner.load(&self.before);
-            self.next = dt * factor;
+            self.next = proposed;
         }
     }
 

@@ -130,11 +130,14 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     } else {
         Front::HamiltonJacobi
     };
-    let mut reason = String::from(if uniform {
-        "kt/ssp-rk3: the scene stays uniform along the interface, so only the time integrator errs, and its third order is cheapest (work-precision charts: circle)"
+    let front = if concave { "kt" } else { "kt-hj" };
+    let mut reason = if uniform {
+        format!("{front}/ssp-rk3: the scene stays uniform along the interface, so only the time integrator errs, and its third order is cheapest (work-precision charts: circle)")
     } else {
-        "kt/imex-ssp2: cheapest per error on the paper's scenes (work-precision charts)"
-    });
+        format!(
+            "{front}/imex-ssp2: cheapest per error on the paper's scenes (work-precision charts)"
+        )
+    };
     if concave {
         reason += "; minmod, safety 0.4 and the slope front under the concave-only law (flicker grows into an oscillation at 0.8, and on the Hamilton-Jacobi front at any step)";
     } else {
