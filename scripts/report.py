@@ -115,6 +115,36 @@ def main():
     out.write_text("\n".join(lines) + "\n")
     print(out.read_text())
     print(f"wrote {out}")
+    failed = check(cf, best, smooth_from, rate, fit, made_at, cells, spread)
+    if failed:
+        raise SystemExit("report: a stated result no longer holds:\n  " + "\n  ".join(failed))
+
+
+def check(cf, best, smooth_from, rate, fit, made_at, cells, spread):
+    """What the README states of this report, each within a stated margin (measured on
+    2026-12-13: 2.4e-7, 0.0063, 0.016, 0.0503, the truth, 1.1e-12 and 3.0e-2, 0.26-0.56)."""
+    failed = []
+    if not cf <= 1e-6:
+        failed.append(f"closed form: largest relative error {cf:.1e} > 1e-6")
+    if not 0.0050 <= best <= 0.0079:
+        failed.append(f"D minimising the integral of L: {best:.2g}, outside its grid neighbours 0.0050-0.0079")
+    if not 0.010 <= smooth_from <= 0.025:
+        failed.append(f"L stops oscillating from D = {smooth_from:.2g}, outside 0.010-0.025 (paper 0.015)")
+    if not abs(rate - 0.0503) <= 0.02 * 0.0503:
+        failed.append(f"initial production rate {rate:.4f}, more than 2 % from 0.0503")
+    if made_at:
+        for part in ["", "pta_", "kappa_"]:
+            got = (fit[f"best_{part}depletion_rate"], fit[f"best_{part}diffusivity"])
+            if not np.allclose(got, made_at, rtol=1e-9):
+                failed.append(f"fit ({part or 'both'}) found {got}, the data were made at {made_at}")
+    if not cells.get("kt", 1.0) <= 1e-11:
+        failed.append(f"kt's worst cell-number error {cells.get('kt')} > 1e-11")
+    if not cells.get("fd", 0.0) >= 1e-2:
+        failed.append(f"fd's worst cell-number error {cells.get('fd')} below 1 % (the paper's finding is 3 %)")
+    square = spread.get("square")
+    if square is None or max(square)[0] < 1.5 * min(square)[0]:
+        failed.append("the concave-only law's A_T on the square no longer spreads by 1.5x with the step")
+    return failed
 
 
 if __name__ == "__main__":
