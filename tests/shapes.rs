@@ -78,21 +78,26 @@ fn star_polygon_from_vertices_is_the_regular_square() {
     }
 }
 
-#[test]
-fn off_centre_star_polygon_keeps_its_coordinates() {
-    // A triangle far from the origin: parameterised about its centroid, output in place.
-    let vertices = [[10.0, 10.0], [13.0, 10.0], [11.5, 12.5]];
-    let tri = PoreShape::star_polygon(&vertices, None).unwrap();
-    assert!((tri.area() - 3.75).abs() < 1e-10, "{}", tri.area());
+/// The stored initial interface of a pore on 128 cells.
+fn initial_interface(shape: PoreShape) -> tissuegrowth::simulation::Snapshot {
     let rec = run(&spec(
-        Substrate::Pore(tri),
+        Substrate::Pore(shape),
         physics(1e-3, 0.0),
         Scheme::Kt,
         128,
         1.0,
         1.0,
     ));
-    let s0 = &rec.snapshots[0];
+    rec.snapshots[0].clone()
+}
+
+#[test]
+fn off_centre_star_polygon_keeps_its_coordinates() {
+    // A triangle far from the origin: parameterised about its centroid, output in place.
+    let vertices = [[10.0, 10.0], [13.0, 10.0], [11.5, 12.5]];
+    let tri = PoreShape::star_polygon(&vertices, None).unwrap();
+    assert!((tri.area() - 3.75).abs() < 1e-10, "{}", tri.area());
+    let s0 = &initial_interface(tri);
     let cx = s0.x.iter().sum::<f64>() / s0.x.len() as f64;
     assert!(cx > 10.0 && cx < 13.0 && s0.y.iter().all(|&y| (9.99..12.51).contains(&y)));
 }
@@ -126,15 +131,7 @@ fn off_centre_polygon_is_centred_on_its_area_centroid_and_sampled_on_its_edges()
         "{c:?} vs ({cx}, {cy})"
     );
     assert!((shape.area() - a).abs() < 1e-12);
-    let rec = run(&spec(
-        Substrate::Pore(shape),
-        physics(1e-3, 0.0),
-        Scheme::Kt,
-        128,
-        1.0,
-        1.0,
-    ));
-    let s0 = &rec.snapshots[0];
+    let s0 = &initial_interface(shape);
     let on_edges = s0.x.iter().zip(&s0.y).map(|(&x, &y)| {
         (0..4)
             .map(|k| {
