@@ -39,7 +39,8 @@ fn flat_trench_advances_at_exactly_v0_and_stays_flat() {
                 let spread = s.r.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v))
                     - s.r.iter().fold(f64::INFINITY, |m, v| m.min(*v));
                 assert!(
-                    spread <= 1e-14,
+                    // Measured: at most 6.7e-16 (fd, D = 1; kt exactly 0).
+                    spread <= 5e-15,
                     "{scheme:?} D={d}: no longer flat, spread {spread:e}"
                 );
                 for (h, rho) in s.r.iter().zip(&s.rho) {
@@ -50,7 +51,8 @@ fn flat_trench_advances_at_exactly_v0_and_stays_flat() {
                     );
                     assert!((rho - 0.016).abs() < 1e-13 * 0.016, "{scheme:?}: rho {rho}");
                 }
-                assert!(s.kappa.iter().all(|k| k.abs() < 1e-12));
+                // Measured: at most 4.6e-14 (fd, D = 1).
+                assert!(s.kappa.iter().all(|k| k.abs() < 4e-13));
             }
         }
     }

@@ -25,7 +25,8 @@ fn piecewise_linear_trench_interpolates_and_keeps_its_corners() {
         } else {
             1.0 / std::f64::consts::PI
         };
-        assert!((sigma - want).abs() < 1e-12, "cell {i}: {sigma}");
+        // Measured: at most 2.3e-15.
+        assert!((sigma - want).abs() < 2e-14, "cell {i}: {sigma}");
     }
     let rec = run(&spec(
         Substrate::Trench(v),
@@ -36,7 +37,8 @@ fn piecewise_linear_trench_interpolates_and_keeps_its_corners() {
         5.0,
     ));
     assert_eq!(rec.outcome, Outcome::Completed);
-    assert!(rec.max_cell_error() < 1e-12);
+    // Measured: 7.9e-16.
+    assert!(rec.max_cell_error() < 1e-14);
 }
 
 #[test]
@@ -48,7 +50,8 @@ fn star_polygon_from_vertices_is_the_regular_square() {
     let regular = PoreShape::regular_polygon(4, side, 0.0);
     for k in 0..100 {
         let theta = k as f64 * 0.0628;
-        assert!((star.r(theta) - regular.r(theta)).abs() < 1e-14);
+        // Measured: at most 8.9e-16.
+        assert!((star.r(theta) - regular.r(theta)).abs() < 5e-15);
     }
     let a = run(&spec(
         Substrate::Pore(star),
@@ -74,7 +77,8 @@ fn star_polygon_from_vertices_is_the_regular_square() {
         .iter()
         .zip(&b.snapshots.last().unwrap().r)
     {
-        assert!((x - y).abs() < 1e-12);
+        // Measured: at most 1.3e-15.
+        assert!((x - y).abs() < 1e-14);
     }
 }
 
@@ -96,7 +100,8 @@ fn off_centre_star_polygon_keeps_its_coordinates() {
     // A triangle far from the origin: parameterised about its centroid, output in place.
     let vertices = [[10.0, 10.0], [13.0, 10.0], [11.5, 12.5]];
     let tri = PoreShape::star_polygon(&vertices, None).unwrap();
-    assert!((tri.area() - 3.75).abs() < 1e-10, "{}", tri.area());
+    // Measured: 8.9e-16.
+    assert!((tri.area() - 3.75).abs() < 1e-14, "{}", tri.area());
     let s0 = &initial_interface(tri);
     let cx = s0.x.iter().sum::<f64>() / s0.x.len() as f64;
     assert!(cx > 10.0 && cx < 13.0 && s0.y.iter().all(|&y| (9.99..12.51).contains(&y)));
@@ -150,9 +155,10 @@ fn off_centre_polygon_is_centred_on_its_area_centroid_and_sampled_on_its_edges()
 #[test]
 fn semicircle_and_cross_have_their_areas_and_run() {
     let semi = PoreShape::semicircle(0.75);
-    assert!((semi.area() - std::f64::consts::PI * 0.75 * 0.75 / 2.0).abs() < 1e-10);
+    // Measured: 1.1e-16 and 1.8e-15.
+    assert!((semi.area() - std::f64::consts::PI * 0.75 * 0.75 / 2.0).abs() < 1e-15);
     let cross = PoreShape::cross(0.75, 0.5).unwrap();
-    assert!((cross.area() - (2.0 * 1.5 * 0.5 - 0.25)).abs() < 1e-12);
+    assert!((cross.area() - (2.0 * 1.5 * 0.5 - 0.25)).abs() < 1e-14);
     for shape in [semi, cross] {
         let rec = run(&spec(
             Substrate::Pore(shape),
