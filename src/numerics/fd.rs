@@ -70,14 +70,7 @@ impl<P: Parameterisation> Fd<P> {
             r,
             rho,
         };
-        let length: f64 = fd
-            .view(0.0)
-            .r_s
-            .iter()
-            .zip(&fd.r)
-            .map(|(s, r)| fd.p.metric(*r, *s))
-            .sum::<f64>()
-            * fd.grid.ds;
+        let length: f64 = fd.view(0.0).g.iter().sum::<f64>() * fd.grid.ds;
         fd.flat = crate::model::secretion::FLAT_CURVATURE / length;
         fd
     }
@@ -204,7 +197,6 @@ impl<P: Parameterisation> Solver for Fd<P> {
         let eta = (0..n).map(|i| self.rho[i] * g[i]).collect();
         InterfaceView {
             r: self.r.clone(),
-            r_s,
             eta,
             rho: self.rho.clone(),
             g,

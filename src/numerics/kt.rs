@@ -255,17 +255,11 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
         let n = self.grid.cells;
         let decay = (-self.physics.whole.depletion_rate * t).exp();
         let r = u[..n].to_vec();
-        let r_s = u[n..2 * n].to_vec();
+        let sigma = &u[n..2 * n];
         let eta: Vec<f64> = u[2 * n..].iter().map(|z| decay * z).collect();
-        let g: Vec<f64> = (0..n).map(|i| self.p.metric(r[i], r_s[i])).collect();
+        let g: Vec<f64> = (0..n).map(|i| self.p.metric(r[i], sigma[i])).collect();
         let rho = (0..n).map(|i| eta[i] / g[i]).collect();
-        InterfaceView {
-            r,
-            r_s,
-            eta,
-            rho,
-            g,
-        }
+        InterfaceView { r, eta, rho, g }
     }
 
     fn health(&self, u: &[f64], t: f64) -> Health {

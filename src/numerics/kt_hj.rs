@@ -107,18 +107,25 @@ impl Workspace {
         for (((g, &a), &b), &s) in self.face_g.iter_mut().zip(r_l).zip(r_r).zip(sigma) {
             *g = p.metric(0.5 * (a + b), s);
         }
-        // `u = sign r` grows; its one-sided slopes are the sign times r's.
-        let sign = p.growth_sign();
         for ((g, &r), d) in self
             .cell_g
             .iter_mut()
             .zip(r)
             .zip(self.face_slope.windows(4))
         {
-            let (minus, plus) = eno2_slopes([d[0], d[1], d[2], d[3]]);
-            *g = p.metric(r, godunov_slope(sign * minus, sign * plus));
+            *g = upwind_metric(p, r, [d[0], d[1], d[2], d[3]]);
         }
     }
+}
+
+/// A cell's metric at the Godunov slope of its ENO2 one-sided slopes, from the face
+/// slopes `d` of faces `i − 1 ..= i + 2` around it ([`eno2_slopes`]).
+#[inline(always)]
+fn upwind_metric<P: Parameterisation>(p: &P, r: f64, d: [f64; 4]) -> f64 {
+    // `u = sign r` grows; its one-sided slopes are the sign times r's.
+    let sign = p.growth_sign();
+    let (minus, plus) = eno2_slopes(d);
+    p.metric(r, godunov_slope(sign * minus, sign * plus))
 }
 
 impl<P: Parameterisation> Driver<KtHjSystem<P>> {
@@ -219,11 +226,7 @@ impl<P: Parameterisation> KtHjSystem<P> {
         let i = i as isize;
         let face = |k: isize| (self.r_at(u, k) - self.r_at(u, k - 1)) * inv_ds;
         let d = [face(i - 1), face(i), face(i + 1), face(i + 2)];
-        let (minus, plus) = eno2_slopes(d);
-        let sign = self.p.growth_sign();
-        let g = self
-            .p
-            .metric(self.r_at(u, i), godunov_slope(sign * minus, sign * plus));
+        let g = upwind_metric(&self.p, self.r_at(u, i), d);
         // The steeper face slope: at a kink the health checks must see the corner's
         // slope (a mean of the two sides would be about 0 there).
         let steeper = if d[1].abs() > d[2].abs() { d[1] } else { d[2] };
@@ -371,17 +374,11 @@ impl<P: Parameterisation> Discretisation for KtHjSystem<P> {
     fn view(&self, u: &[f64], t: f64) -> InterfaceView {
         let n = self.grid.cells;
         let decay = (-self.physics.whole.depletion_rate * t).exp();
-        let (r_s, g): (Vec<f64>, Vec<f64>) = (0..n).map(|i| self.cell_geometry(u, i)).unzip();
+        let g: Vec<f64> = (0..n).map(|i| self.cell_geometry(u, i).1).collect();
         let r = u[..n].to_vec();
         let eta: Vec<f64> = u[n..].iter().map(|z| decay * z).collect();
         let rho = eta.iter().zip(&g).map(|(e, g)| e / g).collect();
-        InterfaceView {
-            r,
-            r_s,
-            eta,
-            rho,
-            g,
-        }
+        InterfaceView { r, eta, rho, g }
     }
 
     fn health(&self, u: &[f64], t: f64) -> Health {

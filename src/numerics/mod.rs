@@ -36,6 +36,13 @@ impl Front {
             Front::HamiltonJacobi => "hamilton-jacobi",
         }
     }
+    /// The scheme's short name on this front, as reports and charts label it.
+    pub fn scheme_label(self) -> &'static str {
+        match self {
+            Front::Slope => "kt",
+            Front::HamiltonJacobi => "kt-hj",
+        }
+    }
 }
 
 /// How the time step is chosen.
@@ -56,12 +63,11 @@ pub struct StepInfo {
     pub dt_limit: f64,
 }
 
-/// The interface as every scheme can report it: thickness `r`, slope `r_s` and the
-/// projected density `eta` at the cell centres.
+/// The interface as every scheme can report it: thickness `r`, projected density `eta`,
+/// density `rho` and metric `g` at the cell centres.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct InterfaceView {
     pub r: Vec<f64>,
-    pub r_s: Vec<f64>,
     pub eta: Vec<f64>,
     pub rho: Vec<f64>,
     /// The metric `g = |γ_s|` of each cell as the scheme measures it (`L = Σ g Δs`).

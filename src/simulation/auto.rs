@@ -130,7 +130,7 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     } else {
         Front::HamiltonJacobi
     };
-    let front = if concave { "kt" } else { "kt-hj" };
+    let front = s.numerics.front.scheme_label();
     let mut reason = if uniform {
         format!("{front}/ssp-rk3: the scene stays uniform along the interface, so only the time integrator errs, and its third order is cheapest (work-precision charts: circle)")
     } else {
@@ -290,10 +290,7 @@ fn finish(
         tolerance,
         choice: format!(
             "{}/{}+{}, {} cells ({copies} sectors of {}), safety {}",
-            match n.front {
-                Front::Slope => "kt",
-                Front::HamiltonJacobi => "kt-hj",
-            },
+            n.front.scheme_label(),
             n.integrator.name(),
             n.limiter.name(),
             n.cells,

@@ -273,17 +273,16 @@ impl Reduction {
         self.copies * if self.mirror { 2 } else { 1 }
     }
 
-    /// The whole interface's values from the solved sector's: reflected (negated, for
-    /// an odd field such as the slope) into its mirror half, repeated, and turned to
-    /// start at `offset`.
-    fn unfold(self, sector: &[f64], odd: bool) -> Vec<f64> {
+    /// The whole interface's values of an even field (every field a view holds) from
+    /// the solved sector's: reflected into its mirror half, repeated, and turned to start
+    /// at `offset`.
+    fn unfold(self, sector: &[f64]) -> Vec<f64> {
         if self.factor() == 1 {
             return sector.to_vec();
         }
         let mut one = sector.to_vec();
         if self.mirror {
-            let sign = if odd { -1.0 } else { 1.0 };
-            one.extend(sector.iter().rev().map(|v| sign * v));
+            one.extend(sector.iter().rev());
         }
         let mut whole = one.repeat(self.copies);
         whole.rotate_right(self.offset);
@@ -483,11 +482,10 @@ pub fn run_cancellable(
             diagnostics::measure(&v, t, &layout)
         } else {
             let whole = crate::numerics::InterfaceView {
-                r: red.unfold(&v.r, false),
-                r_s: red.unfold(&v.r_s, true),
-                eta: red.unfold(&v.eta, false),
-                rho: red.unfold(&v.rho, false),
-                g: red.unfold(&v.g, false),
+                r: red.unfold(&v.r),
+                eta: red.unfold(&v.eta),
+                rho: red.unfold(&v.rho),
+                g: red.unfold(&v.g),
             };
             diagnostics::measure(&whole, t, &layout)
         }
