@@ -287,3 +287,39 @@ fn run_limits_and_output_caps_hold_for_every_scheme() {
         &["asks for 200000 outputs; at most 100000"],
     );
 }
+
+/// Each rule a parameter's registry entry states beyond its kind refuses the value at its
+/// line, at both ends of its range where it has two.
+#[test]
+fn the_registry_rules_refuse_out_of_range_values() {
+    for (cells, words) in [
+        ("7", &["between 8 and 16777216", "got 7"]),
+        ("16777217", &["between 8 and 16777216", "got 16777217"]),
+    ] {
+        check(
+            &with("cells: 64", &format!("cells: {cells}")),
+            "numerics.cells",
+            9,
+            words,
+        );
+    }
+    check(
+        &with("cells: 64", "cells: 64\n  safety: 17"),
+        "numerics.safety",
+        10,
+        &["up to 16", "got 17"],
+    );
+    let polygon = with("shape: square", "shape: polygon\n  sides: 2");
+    check(&polygon, "geometry.sides", 3, &["3 to 100000 sides, got 2"]);
+    check(
+        &polygon.replace("sides: 2", "sides: 100001"),
+        "geometry.sides",
+        3,
+        &["got 100001"],
+    );
+    let cosine = with(
+        "  shape: square\n  perimeter: 9",
+        "  shape: cosine\n  mean: 2\n  amplitude: 0.5\n  wavenumber: 0",
+    );
+    check(&cosine, "geometry.wavenumber", 5, &["≥ 1", "shape `flat`", "got 0"]);
+}

@@ -2,6 +2,7 @@
 
 use super::error::SceneError;
 use super::params::{Params, Source};
+use super::registry::Param;
 use super::registry::{
     AMPLITUDE, ARM_LENGTH, CELLS, CELL_ERROR_LIMIT, CENTRE, CLOSURE_FRACTION, DEPLETION_RATE,
     DIFFUSIVITY, DT, END, FRONT, HEIGHT, INTEGRATOR, KAPPA0, KF0, MAX_STEPS, MEAN, OUTPUT_INTERVAL,
@@ -13,10 +14,10 @@ use crate::geometry::{Kind, PoreShape, ShapeName, Substrate, TrenchProfile};
 use crate::model::secretion::LawName;
 use crate::model::{Physics, SecretionLaw};
 use crate::numerics::reconstruction::Limiter;
-use crate::numerics::{Front, Integrator, MIN_CELLS};
+use crate::numerics::{Front, Integrator};
 use crate::simulation::{
     Numerics, RunSpec, Scheme, SchemeName, TimeSpec, DEFAULT_CELL_ERROR_LIMIT,
-    DEFAULT_CLOSURE_FRACTION, DEFAULT_MAX_STEPS, DEFAULT_SAFETY, MAX_SAFETY,
+    DEFAULT_CLOSURE_FRACTION, DEFAULT_MAX_STEPS, DEFAULT_SAFETY,
 };
 use std::f64::consts::TAU;
 
@@ -46,23 +47,80 @@ pub fn run_spec(p: &Params, src: Source) -> Result<RunSpec, SceneError> {
     Ok(spec)
 }
 
-fn required<T>(src: Source, key: &str, v: Option<T>, why: &str) -> Result<T, SceneError> {
+fn required<T>(src: Source, q: &Param, v: Option<T>, why: &str) -> Result<T, SceneError> {
     v.ok_or_else(|| {
-        let section = key.split('.').next().unwrap_or(key);
         let mut e = src.at(
-            section,
-            format!(
-                "missing key `{}`{why}",
-                key.rsplit('.').next().unwrap_or(key)
-            ),
+            q.section().name(),
+            format!("missing key `{}`{why}", q.name()),
         );
-        e.key = key.to_string();
+        e.key = q.key.to_string();
         e
     })
 }
 
 fn substrate(p: &Params, src: Source) -> Result<Substrate, SceneError> {
-    let name = required(src, SHAPE.key, p.text(src, SHAPE.key)?, "")?;
+    let shape = shape(p, src)?;
+    let why = format!(" (shape `{shape}` needs it)");
+    let need = |q: &Param| -> Result<f64, SceneError> { required(src, q, p.value(src, q)?, &why) };
+    let period = p.value(src, &PERIOD)?.unwrap_or(TAU);
+    Ok(match shape {
+        ShapeName::Cosine => Substrate::Trench(TrenchProfile::Cosine {
+            mean: need(&MEAN)?,
+            amplitude: need(&AMPLITUDE)?,
+            wavenumber: p.value::<u64>(src, &WAVENUMBER)?.unwrap_or(1) as u32,
+            period,
+        }),
+        ShapeName::Flat => Substrate::Trench(TrenchProfile::Flat {
+            height: p.value(src, &HEIGHT)?.unwrap_or(0.0),
+            period,
+        }),
+        ShapeName::PiecewiseLinear => {
+            let points: Vec<[f64; 2]> = required(src, &POINTS, p.value(src, &POINTS)?, &why)?;
+            check_profile(&points, period).map_err(|e| p.fail(src, POINTS.key, e))?;
+            Substrate::Trench(TrenchProfile::PiecewiseLinear { points, period })
+        }
+        ShapeName::Circle => Substrate::Pore(PoreShape::circle(need(&RADIUS)?)),
+        ShapeName::Semicircle => Substrate::Pore(PoreShape::semicircle(need(&RADIUS)?)),
+        ShapeName::Polygon | ShapeName::Triangle | ShapeName::Square | ShapeName::Hexagon => {
+            polygon(p, src, shape, &why)?
+        }
+        ShapeName::Cross => {
+            let (arm, width) = (need(&ARM_LENGTH)?, need(&WIDTH)?);
+            if arm <= width / 2.0 {
+                return Err(p.fail(
+                    src,
+                    ARM_LENGTH.key,
+                    format!(
+                        "must exceed width/2 = {} for the arms to exist, got {arm}",
+                        width / 2.0
+                    ),
+                ));
+            }
+            Substrate::Pore(PoreShape::cross(arm, width).map_err(|e| {
+                p.fail(
+                    src,
+                    ARM_LENGTH.key,
+                    format!("arm_length {arm} and width {width} make no cross: {e}"),
+                )
+            })?)
+        }
+        ShapeName::StarPolygon => {
+            let vertices: Vec<[f64; 2]> = required(src, &VERTICES, p.value(src, &VERTICES)?, &why)?;
+            let centre: Option<[f64; 2]> = p.value(src, &CENTRE)?;
+            if let Some(c) = centre.filter(|c| !c[0].is_finite() || !c[1].is_finite()) {
+                return Err(p.fail(src, CENTRE.key, format!("must be finite, got {c:?}")));
+            }
+            Substrate::Pore(
+                PoreShape::star_polygon(&vertices, centre)
+                    .map_err(|e| p.fail(src, VERTICES.key, e.to_string()))?,
+            )
+        }
+    })
+}
+
+/// The shape, and the refusal of every geometry key it does not take.
+fn shape(p: &Params, src: Source) -> Result<ShapeName, SceneError> {
+    let name = required(src, &SHAPE, p.value::<String>(src, &SHAPE)?, "")?;
     let shape = name.parse::<ShapeName>().map_err(|_| {
         let of = |kind| {
             ShapeName::ALL
@@ -98,150 +156,73 @@ fn substrate(p: &Params, src: Source) -> Result<Substrate, SceneError> {
             ));
         }
     }
-    let why = format!(" (shape `{shape}` needs it)");
-    let period = p.positive(src, PERIOD.key)?.unwrap_or(TAU);
-    Ok(match shape {
-        ShapeName::Cosine => {
-            let mean = required(src, MEAN.key, p.finite(src, MEAN.key)?, &why)?;
-            let amplitude = required(src, AMPLITUDE.key, p.finite(src, AMPLITUDE.key)?, &why)?;
-            let wavenumber = p.count(src, WAVENUMBER.key)?.unwrap_or(1);
-            if wavenumber == 0 || wavenumber > u64::from(u32::MAX) {
-                return Err(p.fail(src, WAVENUMBER.key, format!("must be a whole number ≥ 1 (use shape `flat` for a flat trench), got {wavenumber}")));
-            }
-            Substrate::Trench(TrenchProfile::Cosine {
-                mean,
-                amplitude,
-                wavenumber: wavenumber as u32,
-                period,
-            })
+    Ok(shape)
+}
+
+/// A piecewise-linear trench's points: at least two, finite, with x increasing strictly
+/// within one period.
+fn check_profile(points: &[[f64; 2]], period: f64) -> Result<(), String> {
+    if points.len() < 2 {
+        return Err(format!("needs at least 2 points, got {}", points.len()));
+    }
+    for (i, pt) in points.iter().enumerate() {
+        if !pt[0].is_finite() || !pt[1].is_finite() {
+            return Err(format!("point {i} is not finite: {pt:?}"));
         }
-        ShapeName::Flat => Substrate::Trench(TrenchProfile::Flat {
-            height: p.finite(src, HEIGHT.key)?.unwrap_or(0.0),
-            period,
-        }),
-        ShapeName::PiecewiseLinear => {
-            let points = required(src, POINTS.key, p.pairs(src, POINTS.key)?, &why)?;
-            let key = POINTS.key;
-            if points.len() < 2 {
-                return Err(p.fail(
-                    src,
-                    key,
-                    format!("needs at least 2 points, got {}", points.len()),
-                ));
-            }
-            for (i, pt) in points.iter().enumerate() {
-                if !pt[0].is_finite() || !pt[1].is_finite() {
-                    return Err(p.fail(src, key, format!("point {i} is not finite: {pt:?}")));
-                }
-                if pt[0] < 0.0 || pt[0] >= period {
-                    return Err(p.fail(
-                        src,
-                        key,
-                        format!("point {i} has x = {} outside [0, period = {period})", pt[0]),
-                    ));
-                }
-                if i > 0 && pt[0] <= points[i - 1][0] {
-                    return Err(p.fail(
-                        src,
-                        key,
-                        format!(
-                            "x must increase strictly: point {i} has x = {} after {}",
-                            pt[0],
-                            points[i - 1][0]
-                        ),
-                    ));
-                }
-            }
-            Substrate::Trench(TrenchProfile::PiecewiseLinear { points, period })
+        if pt[0] < 0.0 || pt[0] >= period {
+            return Err(format!(
+                "point {i} has x = {} outside [0, period = {period})",
+                pt[0]
+            ));
         }
-        ShapeName::Circle | ShapeName::Semicircle => {
-            let r = required(src, RADIUS.key, p.positive(src, RADIUS.key)?, &why)?;
-            Substrate::Pore(if shape == ShapeName::Circle {
-                PoreShape::circle(r)
-            } else {
-                PoreShape::semicircle(r)
-            })
+        if i > 0 && pt[0] <= points[i - 1][0] {
+            return Err(format!(
+                "x must increase strictly: point {i} has x = {} after {}",
+                pt[0],
+                points[i - 1][0]
+            ));
         }
-        ShapeName::Polygon | ShapeName::Triangle | ShapeName::Square | ShapeName::Hexagon => {
-            let sides = match shape {
-                ShapeName::Triangle => 3,
-                ShapeName::Square => 4,
-                ShapeName::Hexagon => 6,
-                _ => required(src, SIDES.key, p.count(src, SIDES.key)?, &why)?,
-            };
-            if !(3..=100_000).contains(&sides) {
-                return Err(p.fail(
-                    src,
-                    SIDES.key,
-                    format!("a polygon needs 3 to 100000 sides, got {sides}"),
-                ));
-            }
-            let side = match (p.positive(src, SIDE.key)?, p.positive(src, PERIMETER.key)?) {
-                (Some(_), Some(_)) => {
-                    return Err(p.fail(
-                        src,
-                        SIDE.key,
-                        "give `side` or `perimeter`, not both".into(),
-                    ))
-                }
-                (Some(s), None) => s,
-                (None, Some(per)) => per / sides as f64,
-                (None, None) => {
-                    return Err(src.at(
-                        "geometry",
-                        format!("shape `{shape}` needs `side` or `perimeter`"),
-                    ))
-                }
-            };
-            let rotation = p.finite(src, ROTATION.key)?.unwrap_or(0.0);
-            Substrate::Pore(PoreShape::regular_polygon(
-                sides as usize,
-                side,
-                rotation.to_radians(),
+    }
+    Ok(())
+}
+
+/// A regular polygon, by its side or its perimeter (not both).
+fn polygon(p: &Params, src: Source, shape: ShapeName, why: &str) -> Result<Substrate, SceneError> {
+    let sides = match shape {
+        ShapeName::Triangle => 3,
+        ShapeName::Square => 4,
+        ShapeName::Hexagon => 6,
+        _ => required(src, &SIDES, p.value(src, &SIDES)?, why)?,
+    };
+    let side = match (
+        p.value::<f64>(src, &SIDE)?,
+        p.value::<f64>(src, &PERIMETER)?,
+    ) {
+        (Some(_), Some(_)) => {
+            return Err(p.fail(src, SIDE.key, "give `side` or `perimeter`, not both".into()))
+        }
+        (Some(s), None) => s,
+        (None, Some(per)) => per / sides as f64,
+        (None, None) => {
+            return Err(src.at(
+                "geometry",
+                format!("shape `{shape}` needs `side` or `perimeter`"),
             ))
         }
-        ShapeName::Cross => {
-            let arm = required(src, ARM_LENGTH.key, p.positive(src, ARM_LENGTH.key)?, &why)?;
-            let width = required(src, WIDTH.key, p.positive(src, WIDTH.key)?, &why)?;
-            if arm <= width / 2.0 {
-                return Err(p.fail(
-                    src,
-                    ARM_LENGTH.key,
-                    format!(
-                        "must exceed width/2 = {} for the arms to exist, got {arm}",
-                        width / 2.0
-                    ),
-                ));
-            }
-            Substrate::Pore(PoreShape::cross(arm, width).map_err(|e| {
-                p.fail(
-                    src,
-                    ARM_LENGTH.key,
-                    format!("arm_length {arm} and width {width} make no cross: {e}"),
-                )
-            })?)
-        }
-        ShapeName::StarPolygon => {
-            let vertices = required(src, VERTICES.key, p.pairs(src, VERTICES.key)?, &why)?;
-            let centre = p.pair(src, CENTRE.key)?;
-            if let Some(c) = centre {
-                if !c[0].is_finite() || !c[1].is_finite() {
-                    return Err(p.fail(src, CENTRE.key, format!("must be finite, got {c:?}")));
-                }
-            }
-            Substrate::Pore(
-                PoreShape::star_polygon(&vertices, centre)
-                    .map_err(|e| p.fail(src, VERTICES.key, e.to_string()))?,
-            )
-        }
-    })
+    };
+    let rotation: f64 = p.value(src, &ROTATION)?.unwrap_or(0.0);
+    Ok(Substrate::Pore(PoreShape::regular_polygon(
+        sides as usize,
+        side,
+        rotation.to_radians(),
+    )))
 }
 
 fn physics(p: &Params, src: Source) -> Result<Physics, SceneError> {
     let d = Physics::default();
-    let kappa0 = p.positive(src, KAPPA0.key)?;
+    let kappa0 = p.value(src, &KAPPA0)?;
     let law = p
-        .text(src, SECRETION_LAW.key)?
+        .value::<String>(src, &SECRETION_LAW)?
         .map(|name| name.parse::<LawName>());
     let secretion_law = match (law, kappa0) {
         (Some(Ok(LawName::ConcaveSmooth)), Some(kappa0)) => SecretionLaw::ConcaveSmooth { kappa0 },
@@ -264,120 +245,65 @@ fn physics(p: &Params, src: Source) -> Result<Physics, SceneError> {
         (Some(Err(e)), None) => return Err(p.fail(src, SECRETION_LAW.key, e.to_string())),
     };
     Ok(Physics {
-        diffusivity: required(
-            src,
-            DIFFUSIVITY.key,
-            p.non_negative(src, DIFFUSIVITY.key)?,
-            "",
-        )?,
-        depletion_rate: p
-            .non_negative(src, DEPLETION_RATE.key)?
-            .unwrap_or(d.depletion_rate),
-        kf0: p.positive(src, KF0.key)?.unwrap_or(d.kf0),
-        rho0: p.positive(src, RHO0.key)?.unwrap_or(d.rho0),
+        diffusivity: required(src, &DIFFUSIVITY, p.value(src, &DIFFUSIVITY)?, "")?,
+        depletion_rate: p.value(src, &DEPLETION_RATE)?.unwrap_or(d.depletion_rate),
+        kf0: p.value(src, &KF0)?.unwrap_or(d.kf0),
+        rho0: p.value(src, &RHO0)?.unwrap_or(d.rho0),
         secretion_law,
     })
 }
 
+/// The parameters `scheme: auto` chooses itself, so a manifest of it may not give them.
+const CHOSEN_BY_AUTO: [&Param; 8] = [
+    &INTEGRATOR,
+    &CELLS,
+    &DT,
+    &SAFETY,
+    &SYMMETRY,
+    &RECONSTRUCTION,
+    &FRONT,
+    &TIME_TOLERANCE,
+];
+
 fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
-    let name = required(src, SCHEME.key, p.text(src, SCHEME.key)?, "")?;
+    let name = required(src, &SCHEME, p.value::<String>(src, &SCHEME)?, "")?;
     let named = name
         .parse::<SchemeName>()
         .map_err(|e| p.fail(src, SCHEME.key, e.to_string()))?;
+    let tolerance = p.value(src, &TOLERANCE)?;
     let scheme = match named {
-        SchemeName::Kt | SchemeName::Auto => Scheme::Kt,
+        SchemeName::Auto => return auto(p, src, tolerance),
+        SchemeName::Kt => Scheme::Kt,
         SchemeName::Fd => Scheme::Fd,
     };
-    let tolerance = p.positive(src, TOLERANCE.key)?;
-    if named == SchemeName::Auto {
-        // The tool picks the method, grid and step; asking for them as well is a mistake.
-        for key in [
-            "integrator",
-            "cells",
-            "dt",
-            "safety",
-            "symmetry",
-            "reconstruction",
-            "front",
-            "time_tolerance",
-        ] {
-            let key = format!("numerics.{key}");
-            if p.has(&key) {
-                return Err(p.fail(src, &key, "is chosen by `scheme: auto`; give `tolerance` only (and `max_steps`, `closure_fraction`, `cell_error_limit` if needed)".into()));
-            }
-        }
-        let Some(tolerance) = tolerance else {
-            return Err(p.fail(src, TOLERANCE.key, "`scheme: auto` needs `tolerance`: the interface-position error to meet, in mm (largest over the interface of |r − r_exact| at every output)".into()));
-        };
-        let mut n = Numerics::auto(tolerance);
-        (n.max_steps, n.closure_fraction, n.cell_error_limit) = limits(p, src)?;
-        return Ok(n);
-    }
     if tolerance.is_some() {
         return Err(p.fail(src, TOLERANCE.key, format!("applies to `scheme: auto` only; scheme `{name}` runs the grid and step it is given")));
     }
-    let integrator = match (scheme, p.text(src, INTEGRATOR.key)?.as_deref()) {
-        (_, None) => Integrator::SspRk3,
-        (Scheme::Fd, Some(_)) => {
-            return Err(p.fail(
-                src,
-                INTEGRATOR.key,
-                "scheme `fd` is semi-implicit with its own time stepping; `integrator` applies to `kt` only".into(),
-            ))
+    // fd is the paper's finite differences, with its own time stepping and upwind front.
+    let kt_only = |q: &Param, why: &str| -> Result<(), SceneError> {
+        if scheme == Scheme::Fd && p.has(q.key) {
+            return Err(p.fail(src, q.key, why.into()));
         }
-        (_, Some(name)) => name
-            .parse::<Integrator>()
-            .map_err(|e| p.fail(src, INTEGRATOR.key, e.to_string()))?,
+        Ok(())
     };
-    let cells = required(src, CELLS.key, p.count(src, CELLS.key)?, "")?;
-    if cells < MIN_CELLS as u64 || cells > 1 << 24 {
-        return Err(p.fail(
-            src,
-            CELLS.key,
-            format!("must be between {MIN_CELLS} and {}, got {cells}", 1 << 24),
-        ));
-    }
-    let safety = p.positive(src, SAFETY.key)?.unwrap_or(DEFAULT_SAFETY);
-    if safety > MAX_SAFETY {
-        return Err(p.fail(
-            src,
-            SAFETY.key,
-            format!("is the fraction of the stability limit to use: ≤ 1 for results, up to {MAX_SAFETY} to map where a method fails; got {safety}"),
-        ));
-    }
-    let dt = p.positive(src, DT.key)?;
+    kt_only(&INTEGRATOR, "scheme `fd` is semi-implicit with its own time stepping; `integrator` applies to `kt` only")?;
+    kt_only(
+        &RECONSTRUCTION,
+        "applies to `kt` only (`fd` is finite differences)",
+    )?;
+    kt_only(
+        &FRONT,
+        "applies to `kt` only (`fd` updates the front by upwind differences already)",
+    )?;
+    let integrator = p.named(src, &INTEGRATOR)?.unwrap_or(Integrator::SspRk3);
+    let cells: u64 = required(src, &CELLS, p.value(src, &CELLS)?, "")?;
+    let safety = p.value(src, &SAFETY)?.unwrap_or(DEFAULT_SAFETY);
+    let dt = p.value(src, &DT)?;
     let (max_steps, closure_fraction, cell_error_limit) = limits(p, src)?;
-    let limiter = match (scheme, p.text(src, RECONSTRUCTION.key)?.as_deref()) {
-        (_, None) => Limiter::Minmod,
-        (Scheme::Fd, Some(_)) => {
-            return Err(p.fail(
-                src,
-                RECONSTRUCTION.key,
-                "applies to `kt` only (`fd` is finite differences)".into(),
-            ))
-        }
-        (_, Some(name)) => name
-            .parse::<Limiter>()
-            .map_err(|e| p.fail(src, RECONSTRUCTION.key, e.to_string()))?,
-    };
-    let front = match (scheme, p.text(src, FRONT.key)?.as_deref()) {
-        (_, None) => Front::Slope,
-        (Scheme::Fd, Some(_)) => {
-            return Err(p.fail(
-                src,
-                FRONT.key,
-                "applies to `kt` only (`fd` updates the front by upwind differences already)"
-                    .into(),
-            ))
-        }
-        (_, Some(name)) => name
-            .parse::<Front>()
-            .map_err(|e| p.fail(src, FRONT.key, e.to_string()))?,
-    };
     Ok(Numerics {
         scheme,
-        front,
-        time_tolerance: p.positive(src, TIME_TOLERANCE.key)?,
+        front: p.named(src, &FRONT)?.unwrap_or(Front::Slope),
+        time_tolerance: p.value(src, &TIME_TOLERANCE)?,
         integrator,
         cells: cells as usize,
         safety,
@@ -385,39 +311,42 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
         max_steps,
         closure_fraction,
         cell_error_limit,
-        symmetry: p.boolean(src, SYMMETRY.key)?.unwrap_or(false),
-        limiter,
+        symmetry: p.value(src, &SYMMETRY)?.unwrap_or(false),
+        limiter: p.named(src, &RECONSTRUCTION)?.unwrap_or(Limiter::Minmod),
     })
+}
+
+/// `scheme: auto`: the tool picks the method, grid and step; asking for them as well is a
+/// mistake.
+fn auto(p: &Params, src: Source, tolerance: Option<f64>) -> Result<Numerics, SceneError> {
+    if let Some(q) = CHOSEN_BY_AUTO.iter().find(|q| p.has(q.key)) {
+        return Err(p.fail(src, q.key, "is chosen by `scheme: auto`; give `tolerance` only (and `max_steps`, `closure_fraction`, `cell_error_limit` if needed)".into()));
+    }
+    let Some(tolerance) = tolerance else {
+        return Err(p.fail(src, TOLERANCE.key, "`scheme: auto` needs `tolerance`: the interface-position error to meet, in mm (largest over the interface of |r − r_exact| at every output)".into()));
+    };
+    let mut n = Numerics::auto(tolerance);
+    (n.max_steps, n.closure_fraction, n.cell_error_limit) = limits(p, src)?;
+    Ok(n)
 }
 
 /// `(max_steps, closure_fraction, cell_error_limit)`: the limits that end a run, which
 /// every scheme and `auto` take alike.
 fn limits(p: &Params, src: Source) -> Result<(u64, f64, f64), SceneError> {
-    let max_steps = p.count(src, MAX_STEPS.key)?.unwrap_or(DEFAULT_MAX_STEPS);
-    if max_steps == 0 {
-        return Err(p.fail(src, MAX_STEPS.key, "must be ≥ 1, got 0".into()));
-    }
-    let closure_fraction = p
-        .positive(src, CLOSURE_FRACTION.key)?
-        .unwrap_or(DEFAULT_CLOSURE_FRACTION);
-    if closure_fraction >= 1.0 {
-        return Err(p.fail(
-            src,
-            CLOSURE_FRACTION.key,
-            format!("must be < 1, got {closure_fraction}"),
-        ));
-    }
-    let cell_error_limit = p
-        .positive(src, CELL_ERROR_LIMIT.key)?
-        .unwrap_or(DEFAULT_CELL_ERROR_LIMIT);
-    Ok((max_steps, closure_fraction, cell_error_limit))
+    Ok((
+        p.value(src, &MAX_STEPS)?.unwrap_or(DEFAULT_MAX_STEPS),
+        p.value(src, &CLOSURE_FRACTION)?
+            .unwrap_or(DEFAULT_CLOSURE_FRACTION),
+        p.value(src, &CELL_ERROR_LIMIT)?
+            .unwrap_or(DEFAULT_CELL_ERROR_LIMIT),
+    ))
 }
 
 fn time(p: &Params, src: Source) -> Result<TimeSpec, SceneError> {
-    let end = required(src, END.key, p.positive(src, END.key)?, "")?;
+    let end = required(src, &END, p.value(src, &END)?, "")?;
     match (
-        p.positive(src, OUTPUT_INTERVAL.key)?,
-        p.numbers(src, OUTPUT_TIMES.key)?,
+        p.value::<f64>(src, &OUTPUT_INTERVAL)?,
+        p.value::<Vec<f64>>(src, &OUTPUT_TIMES)?,
     ) {
         (Some(_), Some(_)) => Err(p.fail(
             src,
@@ -442,14 +371,15 @@ fn time(p: &Params, src: Source) -> Result<TimeSpec, SceneError> {
                     format!("lists {} outputs; at most {MAX_OUTPUTS}", times.len()),
                 ));
             }
-            for &v in &times {
-                if !v.is_finite() || !(0.0..=end).contains(&v) {
-                    return Err(p.fail(
-                        src,
-                        OUTPUT_TIMES.key,
-                        format!("{v} lies outside [0, end = {end}]"),
-                    ));
-                }
+            if let Some(v) = times
+                .iter()
+                .find(|v| !v.is_finite() || !(0.0..=end).contains(*v))
+            {
+                return Err(p.fail(
+                    src,
+                    OUTPUT_TIMES.key,
+                    format!("{v} lies outside [0, end = {end}]"),
+                ));
             }
             Ok(TimeSpec::at(end, &times))
         }

@@ -20,8 +20,8 @@
 
 use super::build::run_spec;
 use super::error::SceneError;
-use super::params::{show, Params, Source};
-use super::registry::{self, keys, list_valued, Fallback, Id, Kind, Section, Sign};
+use super::params::{show, Params, Source, Typed};
+use super::registry::{self, keys, list_valued, Fallback, Id, Kind, Section};
 use crate::simulation::RunSpec;
 use serde_yaml_ng::{Mapping, Value};
 use std::path::Path;
@@ -557,42 +557,27 @@ fn describe(p: &Params, spec: &RunSpec, generic: Vec<(String, String)>) -> Vec<(
 fn generic_values(p: &Params, src: Source) -> Result<Vec<(String, String)>, SceneError> {
     let mut out = Vec::new();
     for q in registry::params().filter(|q| matches!(q.id, Id::UnlessDefault)) {
-        let text = match q.kind {
-            Kind::Number(sign) => {
-                let v = match sign {
-                    Sign::Finite => p.finite(src, q.key)?,
-                    Sign::Positive => p.positive(src, q.key)?,
-                    Sign::NonNegative => p.non_negative(src, q.key)?,
-                };
-                let default = match q.default {
-                    Fallback::Value(d) => d.parse::<f64>().ok(),
-                    _ => None,
-                };
-                v.filter(|v| Some(*v) != default).map(|v| format!("{v:?}"))
-            }
-            Kind::Count => p.count(src, q.key)?.map(|v| v.to_string()),
-            Kind::Flag => p.boolean(src, q.key)?.map(|v| v.to_string()),
-            Kind::Name(names) => match p.text(src, q.key)? {
-                Some(t) if !names.contains(&t.as_str()) => {
-                    let e = crate::names::UnknownName {
-                        what: q.name(),
-                        got: t,
-                        expected: names,
-                    };
-                    return Err(p.fail(src, q.key, e.to_string()));
-                }
-                t => t,
-            },
-            Kind::Numbers | Kind::Pairs | Kind::Pair => {
-                return Err(p.fail(src, q.key, "lists are not generic parameters yet".into()))
-            }
+        let Some(value) = p.get(src, q)? else {
+            continue;
         };
-        let default = match q.default {
-            Fallback::Value(d) => Some(d),
-            _ => None,
+        if let (Typed::Name(t), Kind::Name(names)) = (&value, q.kind) {
+            if !names.contains(&t.as_str()) {
+                let e = crate::names::UnknownName {
+                    what: q.name(),
+                    got: t.clone(),
+                    expected: names,
+                };
+                return Err(p.fail(src, q.key, e.to_string()));
+            }
+        }
+        let text = value.id_text();
+        let at_default = match (q.default, &value) {
+            (Fallback::Value(d), Typed::Number(v)) => d.parse::<f64>().ok() == Some(*v),
+            (Fallback::Value(d), _) => d == text,
+            _ => false,
         };
-        if let Some(t) = text.filter(|t| Some(t.as_str()) != default) {
-            out.push((q.key.to_string(), t));
+        if !at_default {
+            out.push((q.key.to_string(), text));
         }
     }
     out.sort();

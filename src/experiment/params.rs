@@ -1,9 +1,11 @@
 //! One run's resolved parameters: dotted keys (`physics.diffusivity`) to scalar YAML
-//! values, each remembering where in the file it came from, with typed getters whose
-//! errors name the file, line and key.
+//! values, each remembering where in the file it came from, read by their registry
+//! entries: [`Params::get`] checks a value against its parameter's kind and rule, with
+//! errors that name the file, line and key.
 
 use super::error::SceneError;
 use super::locate::locate;
+use super::registry::{Check, Kind, Param, Sign};
 use serde_yaml_ng::Value;
 use std::collections::BTreeMap;
 
@@ -60,7 +62,114 @@ pub fn show(v: &Value) -> String {
     }
 }
 
+/// A value of the kind its parameter declares.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Typed {
+    Number(f64),
+    Count(u64),
+    Flag(bool),
+    Name(String),
+    Numbers(Vec<f64>),
+    Pairs(Vec<[f64; 2]>),
+    Pair([f64; 2]),
+}
+
+impl Typed {
+    /// Its text in a run's id.
+    pub fn id_text(&self) -> String {
+        match self {
+            Typed::Number(v) => format!("{v:?}"),
+            Typed::Count(n) => n.to_string(),
+            Typed::Flag(b) => b.to_string(),
+            Typed::Name(s) => s.clone(),
+            Typed::Numbers(v) => format!("{v:?}"),
+            Typed::Pairs(v) => format!("{v:?}"),
+            Typed::Pair(v) => format!("{v:?}"),
+        }
+    }
+}
+
+/// The Rust type of a kind's values.
+pub trait FromTyped: Sized {
+    fn from_typed(v: Typed) -> Option<Self>;
+}
+
+macro_rules! from_typed {
+    ($($t:ty => $variant:ident),+ $(,)?) => {$(
+        impl FromTyped for $t {
+            fn from_typed(v: Typed) -> Option<Self> {
+                match v {
+                    Typed::$variant(x) => Some(x),
+                    _ => None,
+                }
+            }
+        }
+    )+};
+}
+
+from_typed! {
+    f64 => Number,
+    u64 => Count,
+    bool => Flag,
+    String => Name,
+    Vec<f64> => Numbers,
+    Vec<[f64; 2]> => Pairs,
+    [f64; 2] => Pair,
+}
+
+/// A getter asked for another kind than its registry entry declares: a slip in the
+/// program, not in the manifest.
+fn wrong_kind(q: &Param) -> ! {
+    panic!("`{}` is read as another kind than the registry's", q.key)
+}
+
 impl Params {
+    /// `q`'s value, checked against its kind (a number's sign, a whole number, a name, a
+    /// list of pairs, …) and then its rule ([`Param::check`]); `None` when absent.
+    pub fn get(&self, src: Source, q: &Param) -> Result<Option<Typed>, SceneError> {
+        let key = q.key;
+        let value = match q.kind {
+            Kind::Number(Sign::Finite) => self.finite(src, key)?.map(Typed::Number),
+            Kind::Number(Sign::Positive) => self.positive(src, key)?.map(Typed::Number),
+            Kind::Number(Sign::NonNegative) => self.non_negative(src, key)?.map(Typed::Number),
+            Kind::Count => self.count(src, key)?.map(Typed::Count),
+            Kind::Flag => self.boolean(src, key)?.map(Typed::Flag),
+            Kind::Name(_) => self.text(src, key)?.map(Typed::Name),
+            Kind::Numbers => self.numbers(src, key)?.map(Typed::Numbers),
+            Kind::Pairs => self.pairs(src, key)?.map(Typed::Pairs),
+            Kind::Pair => self.pair(src, key)?.map(Typed::Pair),
+        };
+        let rule = match (&value, q.check) {
+            (Some(Typed::Number(v)), Check::Number(rule)) => rule(*v),
+            (Some(Typed::Count(n)), Check::Count(rule)) => rule(*n),
+            _ => Ok(()),
+        };
+        rule.map_err(|message| self.fail(src, key, message))?;
+        Ok(value)
+    }
+
+    /// `q`'s value as the Rust type of its kind (`f64`, `u64`, `bool`, `String`,
+    /// `Vec<f64>`, `Vec<[f64; 2]>`, `[f64; 2]`).
+    pub fn value<T: FromTyped>(&self, src: Source, q: &Param) -> Result<Option<T>, SceneError> {
+        Ok(self
+            .get(src, q)?
+            .map(|v| T::from_typed(v).unwrap_or_else(|| wrong_kind(q))))
+    }
+
+    /// A name parameter's value as its enum (whose `FromStr` error is the message).
+    pub fn named<T>(&self, src: Source, q: &Param) -> Result<Option<T>, SceneError>
+    where
+        T: std::str::FromStr,
+        T::Err: std::fmt::Display,
+    {
+        self.value::<String>(src, q)?
+            .map(|t| {
+                t.parse::<T>()
+                    .map_err(|e| self.fail(src, q.key, e.to_string()))
+            })
+            .transpose()
+    }
+
     pub fn insert(&mut self, key: String, value: Value, origin: Vec<String>) {
         self.entries.insert(key, Entry { value, origin });
     }
@@ -81,7 +190,7 @@ impl Params {
     }
 
     /// A number (integers are numbers too); `None` when absent.
-    pub fn f64(&self, src: Source, key: &str) -> Result<Option<f64>, SceneError> {
+    fn f64(&self, src: Source, key: &str) -> Result<Option<f64>, SceneError> {
         let Some(e) = self.entry(key) else {
             return Ok(None);
         };
@@ -95,7 +204,7 @@ impl Params {
         }
     }
 
-    pub fn finite(&self, src: Source, key: &str) -> Result<Option<f64>, SceneError> {
+    fn finite(&self, src: Source, key: &str) -> Result<Option<f64>, SceneError> {
         match self.f64(src, key)? {
             Some(v) if !v.is_finite() => {
                 Err(self.fail(src, key, format!("must be a finite number, got {v}")))
@@ -104,14 +213,14 @@ impl Params {
         }
     }
 
-    pub fn positive(&self, src: Source, key: &str) -> Result<Option<f64>, SceneError> {
+    fn positive(&self, src: Source, key: &str) -> Result<Option<f64>, SceneError> {
         match self.finite(src, key)? {
             Some(v) if v <= 0.0 => Err(self.fail(src, key, format!("must be > 0, got {v}"))),
             v => Ok(v),
         }
     }
 
-    pub fn non_negative(&self, src: Source, key: &str) -> Result<Option<f64>, SceneError> {
+    fn non_negative(&self, src: Source, key: &str) -> Result<Option<f64>, SceneError> {
         match self.finite(src, key)? {
             Some(v) if v < 0.0 => Err(self.fail(src, key, format!("must be ≥ 0, got {v}"))),
             v => Ok(v),
@@ -119,7 +228,7 @@ impl Params {
     }
 
     /// A whole number ≥ 0.
-    pub fn count(&self, src: Source, key: &str) -> Result<Option<u64>, SceneError> {
+    fn count(&self, src: Source, key: &str) -> Result<Option<u64>, SceneError> {
         let Some(e) = self.entry(key) else {
             return Ok(None);
         };
@@ -133,7 +242,7 @@ impl Params {
         }
     }
 
-    pub fn text(&self, src: Source, key: &str) -> Result<Option<String>, SceneError> {
+    fn text(&self, src: Source, key: &str) -> Result<Option<String>, SceneError> {
         let Some(e) = self.entry(key) else {
             return Ok(None);
         };
@@ -147,7 +256,7 @@ impl Params {
         }
     }
 
-    pub fn boolean(&self, src: Source, key: &str) -> Result<Option<bool>, SceneError> {
+    fn boolean(&self, src: Source, key: &str) -> Result<Option<bool>, SceneError> {
         let Some(e) = self.entry(key) else {
             return Ok(None);
         };
@@ -191,7 +300,7 @@ impl Params {
     }
 
     /// A list of `[a, b]` pairs of numbers.
-    pub fn pairs(&self, src: Source, key: &str) -> Result<Option<Vec<[f64; 2]>>, SceneError> {
+    fn pairs(&self, src: Source, key: &str) -> Result<Option<Vec<[f64; 2]>>, SceneError> {
         self.list(src, key, "a list of [x, y] pairs", |p| match p {
             Value::Sequence(xy) if xy.len() == 2 => Some([xy[0].as_f64()?, xy[1].as_f64()?]),
             _ => None,
@@ -199,12 +308,12 @@ impl Params {
     }
 
     /// A list of numbers.
-    pub fn numbers(&self, src: Source, key: &str) -> Result<Option<Vec<f64>>, SceneError> {
+    fn numbers(&self, src: Source, key: &str) -> Result<Option<Vec<f64>>, SceneError> {
         self.list(src, key, "a list of numbers", Value::as_f64)
     }
 
     /// A pair `[x, y]`.
-    pub fn pair(&self, src: Source, key: &str) -> Result<Option<[f64; 2]>, SceneError> {
+    fn pair(&self, src: Source, key: &str) -> Result<Option<[f64; 2]>, SceneError> {
         let Some(e) = self.entry(key) else {
             return Ok(None);
         };

@@ -158,6 +158,15 @@ pub enum Stored {
     Nothing,
 }
 
+/// A rule a value must satisfy beyond its kind (its sign, a whole number), and the
+/// message when it does not; checked as the manifest is read, with the key's location.
+#[derive(Clone, Copy)]
+pub enum Check {
+    Any,
+    Number(fn(f64) -> Result<(), String>),
+    Count(fn(u64) -> Result<(), String>),
+}
+
 /// One parameter.
 #[derive(Clone, Copy)]
 pub struct Param {
@@ -171,6 +180,8 @@ pub struct Param {
     pub stored: Stored,
     /// A column of the file's root summary (one value per run).
     pub summary: bool,
+    /// What a value must satisfy beyond its kind.
+    pub check: Check,
 }
 
 impl Param {
@@ -216,6 +227,7 @@ const fn geometry(
         id: Id::Written,
         stored: Stored::Written,
         summary,
+        check: Check::Any,
     }
 }
 
@@ -260,14 +272,25 @@ pub const AMPLITUDE: Param = geometry(
     false,
 );
 /// `geometry.wavenumber`.
-pub const WAVENUMBER: Param = geometry(
-    "geometry.wavenumber",
-    Count,
-    Value("1"),
-    "",
-    "cosine trench: waves per period",
-    false,
-);
+pub const WAVENUMBER: Param = Param {
+    check: Check::Count(|n| {
+        if n == 0 || n > u64::from(u32::MAX) {
+            Err(format!(
+                "must be a whole number ≥ 1 (use shape `flat` for a flat trench), got {n}"
+            ))
+        } else {
+            Ok(())
+        }
+    }),
+    ..geometry(
+        "geometry.wavenumber",
+        Count,
+        Value("1"),
+        "",
+        "cosine trench: waves per period",
+        false,
+    )
+};
 /// `geometry.height`.
 pub const HEIGHT: Param = geometry(
     "geometry.height",
@@ -296,14 +319,23 @@ pub const RADIUS: Param = geometry(
     false,
 );
 /// `geometry.sides`.
-pub const SIDES: Param = geometry(
-    "geometry.sides",
-    Count,
-    Required,
-    "",
-    "polygon: number of sides (3 to 100000)",
-    false,
-);
+pub const SIDES: Param = Param {
+    check: Check::Count(|n| {
+        if (3..=100_000).contains(&n) {
+            Ok(())
+        } else {
+            Err(format!("a polygon needs 3 to 100000 sides, got {n}"))
+        }
+    }),
+    ..geometry(
+        "geometry.sides",
+        Count,
+        Required,
+        "",
+        "polygon: number of sides (3 to 100000)",
+        false,
+    )
+};
 /// `geometry.perimeter`.
 pub const PERIMETER: Param = geometry(
     "geometry.perimeter",
@@ -379,6 +411,7 @@ pub const DIFFUSIVITY: Param = Param {
         Some(Attr::Num(c.spec.physics.diffusivity))
     }),
     summary: true,
+    check: Check::Any,
 };
 /// `physics.depletion_rate`.
 pub const DEPLETION_RATE: Param = Param {
@@ -392,6 +425,7 @@ pub const DEPLETION_RATE: Param = Param {
         Some(Attr::Num(c.spec.physics.depletion_rate))
     }),
     summary: true,
+    check: Check::Any,
 };
 /// `physics.kf0`.
 pub const KF0: Param = Param {
@@ -403,6 +437,7 @@ pub const KF0: Param = Param {
     id: Id::Slot(3, |s| Some(num(s.physics.kf0))),
     stored: Stored::Attr("kf0", |c| Some(Attr::Num(c.spec.physics.kf0))),
     summary: true,
+    check: Check::Any,
 };
 /// `physics.rho0`.
 pub const RHO0: Param = Param {
@@ -414,6 +449,7 @@ pub const RHO0: Param = Param {
     id: Id::Slot(4, |s| Some(num(s.physics.rho0))),
     stored: Stored::Attr("rho0", |c| Some(Attr::Num(c.spec.physics.rho0))),
     summary: true,
+    check: Check::Any,
 };
 /// `physics.secretion_law`.
 pub const SECRETION_LAW: Param = Param {
@@ -427,6 +463,7 @@ pub const SECRETION_LAW: Param = Param {
         Some(Attr::Text(c.spec.physics.secretion_law.name().into()))
     }),
     summary: true,
+    check: Check::Any,
 };
 /// `physics.kappa0`.
 pub const KAPPA0: Param = Param {
@@ -444,6 +481,7 @@ pub const KAPPA0: Param = Param {
         _ => None,
     }),
     summary: false,
+    check: Check::Any,
 };
 /// `numerics.scheme`.
 pub const SCHEME: Param = Param {
@@ -455,6 +493,7 @@ pub const SCHEME: Param = Param {
     id: Id::Slot(6, |s| Some(s.numerics.scheme.name().into())),
     stored: Stored::Attr("scheme", |c| Some(Attr::Text(c.numerics.scheme.name().into()))),
     summary: true,
+    check: Check::Any,
 };
 /// `numerics.cells`.
 pub const CELLS: Param = Param {
@@ -466,6 +505,14 @@ pub const CELLS: Param = Param {
     id: Id::Slot(9, |s| Some(s.numerics.cells.to_string())),
     stored: Stored::Attr("cells", |c| Some(Attr::Int(c.numerics.cells as i64))),
     summary: true,
+    check: Check::Count(|n| {
+        let (min, max) = (crate::numerics::MIN_CELLS, crate::numerics::MAX_CELLS);
+        if (min as u64..=max as u64).contains(&n) {
+            Ok(())
+        } else {
+            Err(format!("must be between {min} and {max}, got {n}"))
+        }
+    }),
 };
 /// `numerics.integrator`.
 pub const INTEGRATOR: Param = Param {
@@ -479,6 +526,7 @@ pub const INTEGRATOR: Param = Param {
         Some(Attr::Text(c.numerics.stepping().into()))
     }),
     summary: false,
+    check: Check::Any,
 };
 /// `numerics.safety`.
 pub const SAFETY: Param = Param {
@@ -490,6 +538,14 @@ pub const SAFETY: Param = Param {
     id: Id::Slot(10, |s| Some(num(s.numerics.safety))),
     stored: Stored::Attr("safety", |c| Some(Attr::Num(c.numerics.safety))),
     summary: false,
+    check: Check::Number(|v| {
+        let max = crate::simulation::MAX_SAFETY;
+        if v > max {
+            Err(format!("is the fraction of the stability limit to use: ≤ 1 for results, up to {max} to map where a method fails; got {v}"))
+        } else {
+            Ok(())
+        }
+    }),
 };
 /// `numerics.dt`.
 pub const DT: Param = Param {
@@ -503,6 +559,7 @@ pub const DT: Param = Param {
         Some(Attr::Num(c.numerics.dt.unwrap_or(f64::NAN)))
     }),
     summary: false,
+    check: Check::Any,
 };
 /// `numerics.max_steps`.
 pub const MAX_STEPS: Param = Param {
@@ -516,6 +573,13 @@ pub const MAX_STEPS: Param = Param {
         Some(Attr::Int(c.numerics.max_steps as i64))
     }),
     summary: false,
+    check: Check::Count(|n| {
+        if n == 0 {
+            Err("must be ≥ 1, got 0".into())
+        } else {
+            Ok(())
+        }
+    }),
 };
 /// `numerics.closure_fraction`.
 pub const CLOSURE_FRACTION: Param = Param {
@@ -529,6 +593,13 @@ pub const CLOSURE_FRACTION: Param = Param {
         Some(Attr::Num(c.numerics.closure_fraction))
     }),
     summary: false,
+    check: Check::Number(|v| {
+        if v >= 1.0 {
+            Err(format!("must be < 1, got {v}"))
+        } else {
+            Ok(())
+        }
+    }),
 };
 /// `numerics.cell_error_limit`.
 pub const CELL_ERROR_LIMIT: Param = Param {
@@ -542,6 +613,7 @@ pub const CELL_ERROR_LIMIT: Param = Param {
         Some(Attr::Num(c.numerics.cell_error_limit))
     }),
     summary: false,
+    check: Check::Any,
 };
 /// `numerics.symmetry`.
 pub const SYMMETRY: Param = Param {
@@ -554,6 +626,7 @@ pub const SYMMETRY: Param = Param {
     // What it did is stored: `symmetry_copies`.
     stored: Stored::Nothing,
     summary: false,
+    check: Check::Any,
 };
 /// `numerics.tolerance`.
 pub const TOLERANCE: Param = Param {
@@ -568,6 +641,7 @@ pub const TOLERANCE: Param = Param {
     // Stored with what auto picked and why, as `auto_tolerance`.
     stored: Stored::Nothing,
     summary: false,
+    check: Check::Any,
 };
 /// `numerics.reconstruction`.
 pub const RECONSTRUCTION: Param = Param {
@@ -585,6 +659,7 @@ pub const RECONSTRUCTION: Param = Param {
         }))
     }),
     summary: false,
+    check: Check::Any,
 };
 /// `numerics.front`.
 pub const FRONT: Param = Param {
@@ -602,6 +677,7 @@ pub const FRONT: Param = Param {
             .then(|| Attr::Text(c.numerics.front.name().into()))
     }),
     summary: false,
+    check: Check::Any,
 };
 /// `numerics.time_tolerance`.
 pub const TIME_TOLERANCE: Param = Param {
@@ -615,6 +691,7 @@ pub const TIME_TOLERANCE: Param = Param {
         c.numerics.time_tolerance.map(Attr::Num)
     }),
     summary: false,
+    check: Check::Any,
 };
 /// `time.end`.
 pub const END: Param = Param {
@@ -626,6 +703,7 @@ pub const END: Param = Param {
     id: Id::Slot(17, |s| Some(num(s.time.end))),
     stored: Stored::Attr("end_time", |c| Some(Attr::Num(c.spec.time.end))),
     summary: false,
+    check: Check::Any,
 };
 /// `time.output_interval`.
 pub const OUTPUT_INTERVAL: Param = Param {
@@ -637,6 +715,7 @@ pub const OUTPUT_INTERVAL: Param = Param {
     id: Id::Never,
     stored: Stored::Nothing,
     summary: false,
+    check: Check::Any,
 };
 /// `time.output_times`.
 pub const OUTPUT_TIMES: Param = Param {
@@ -648,6 +727,7 @@ pub const OUTPUT_TIMES: Param = Param {
     id: Id::Never,
     stored: Stored::Nothing,
     summary: false,
+    check: Check::Any,
 };
 
 /// Every parameter, section by section, in the order the "expected one of" messages
@@ -856,6 +936,13 @@ pub(crate) mod tests {
         id: Id::UnlessDefault,
         stored: Stored::UnlessDefault("test_dummy"),
         summary: false,
+        check: Check::Number(|v| {
+            if v > 10.0 {
+                Err(format!("must be ≤ 10, got {v}"))
+            } else {
+                Ok(())
+            }
+        }),
     };
 
     const SCENE: &str = "\
@@ -878,8 +965,8 @@ time: {end: 0.01, output_interval: 0.005}
         crate::experiment::parse_manifest(text, "dummy.yaml")
     }
 
-    /// A parameter added to the registry alone parses, is validated with a located
-    /// error, enters the id only away from its default, sweeps, is written with the run
+    /// A parameter added to the registry alone parses, is validated (its kind and its
+    /// rule) with a located error, enters the id only away from its default, sweeps, is written with the run
     /// and reads back (as its default where a file lacks it).
     #[test]
     fn a_parameter_added_to_the_registry_alone_works_end_to_end() {
@@ -895,6 +982,10 @@ time: {end: 0.01, output_interval: 0.005}
         assert_eq!(e.key, "physics.test_dummy");
         assert_eq!(e.position.map(|p| p.0), Some(5));
         assert!(e.to_string().contains("must be > 0, got -1"), "{e}");
+        // Its rule (`check`) too, with the same location.
+        let e = parse(&with_dummy("11")).expect_err("above its rule's bound");
+        assert_eq!(e.position.map(|p| p.0), Some(5));
+        assert!(e.to_string().contains("must be ≤ 10, got 11"), "{e}");
         let swept = parse(&with_dummy("[1, 2, 3]")).expect("a sweep");
         assert_eq!(swept.runs.len(), 3);
         assert_eq!(swept.axes[0].key, "physics.test_dummy");

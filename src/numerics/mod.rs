@@ -18,6 +18,9 @@ pub use integrators::Integrator;
 /// Smallest grid (or symmetry sector) a scheme is run on: the stencils reach two cells
 /// each way.
 pub const MIN_CELLS: usize = 8;
+/// The finest grid a manifest may ask for: a bound against typing errors (2^24 cells, far
+/// beyond any converged scene), not a limit of the schemes.
+pub const MAX_CELLS: usize = 1 << 24;
 
 crate::named! {
     /// How `kt` advances the front (the thickness `r`).
