@@ -321,5 +321,10 @@ fn the_registry_rules_refuse_out_of_range_values() {
         "  shape: square\n  perimeter: 9",
         "  shape: cosine\n  mean: 2\n  amplitude: 0.5\n  wavenumber: 0",
     );
-    check(&cosine, "geometry.wavenumber", 5, &["≥ 1", "shape `flat`", "got 0"]);
+    check(
+        &cosine,
+        "geometry.wavenumber",
+        5,
+        &["≥ 1", "shape `flat`", "got 0"],
+    );
 }

@@ -85,25 +85,71 @@ pub fn load_manifest(path: &Path) -> Result<Manifest, SceneError> {
 /// The values one axis takes: each a set of entries (key, value, origin).
 type Choice = Vec<(String, Value, Vec<String>)>;
 
+/// The sweep axes, each a key and its values, in the order they multiply.
+type Axes = Vec<(String, Vec<Choice>)>;
+
 pub fn parse_manifest(text: &str, file: &str) -> Result<Manifest, SceneError> {
     let src = Source { file, text };
-    let file_error = |message: String| SceneError {
+    let root = root_mapping(src)?;
+    let name = match root.get("name") {
+        None => file_stem(file),
+        Some(Value::String(s)) => s.clone(),
+        Some(other) => return Err(src.at("name", format!("expected a name, got {}", show(other)))),
+    };
+    let max_runs = max_runs(src, &root)?;
+    let (base, axes) = parameters(src, &root)?;
+    let total = grid_size(src, &axes, max_runs)?;
+    let runs = expand(src, &base, &axes, total)?;
+    refuse_repeats(file, &runs)?;
+    Ok(Manifest {
+        name,
+        file: file.to_string(),
+        text: text.to_string(),
+        axes: axes
+            .iter()
+            .map(|(k, c)| {
+                let mut sets: Vec<String> =
+                    c.iter().flatten().map(|(key, _, _)| key.clone()).collect();
+                sets.sort();
+                sets.dedup();
+                Axis {
+                    key: k.clone(),
+                    len: c.len(),
+                    sets,
+                }
+            })
+            .collect(),
+        runs,
+    })
+}
+
+/// An error of the whole file, with no key or line.
+fn file_error(file: &str, message: String) -> SceneError {
+    SceneError {
         file: file.to_string(),
         position: None,
         key: String::new(),
         message,
-    };
-    if text.trim().is_empty() {
+    }
+}
+
+/// The file's top-level mapping, with no unknown key and every section there.
+fn root_mapping(src: Source) -> Result<Mapping, SceneError> {
+    if src.text.trim().is_empty() {
         return Err(file_error(
+            src.file,
             "the file is empty: a manifest needs geometry, physics, numerics and time".into(),
         ));
     }
-    let root: Value = serde_yaml_ng::from_str(text).map_err(|e| yaml_error(file, &e))?;
+    let root: Value = serde_yaml_ng::from_str(src.text).map_err(|e| yaml_error(src.file, &e))?;
     let Value::Mapping(root) = root else {
-        return Err(file_error(format!(
-            "expected a mapping of geometry, physics, numerics and time, got {}",
-            show(&root)
-        )));
+        return Err(file_error(
+            src.file,
+            format!(
+                "expected a mapping of geometry, physics, numerics and time, got {}",
+                show(&root)
+            ),
+        ));
     };
     for (k, _) in &root {
         let k = key_name(src, k, &[])?;
@@ -118,56 +164,36 @@ pub fn parse_manifest(text: &str, file: &str) -> Result<Manifest, SceneError> {
         if !root.contains_key(required) {
             return Err(SceneError {
                 key: required.into(),
-                ..file_error(format!("missing key `{required}`"))
+                ..file_error(src.file, format!("missing key `{required}`"))
             });
         }
     }
-    let name = match root.get("name") {
-        None => file_stem(file),
-        Some(Value::String(s)) => s.clone(),
-        Some(other) => return Err(src.at("name", format!("expected a name, got {}", show(other)))),
-    };
-    let max_runs = match root.get("max_runs") {
-        None => DEFAULT_MAX_RUNS,
-        Some(v) => match v.as_u64() {
-            Some(n) if (1..=MAX_RUNS_LIMIT).contains(&n) => n,
-            _ => {
-                return Err(src.at(
-                    "max_runs",
-                    format!(
-                        "must be a whole number from 1 to {MAX_RUNS_LIMIT}, got {}",
-                        show(v)
-                    ),
-                ))
-            }
-        },
-    };
+    Ok(root)
+}
 
+fn max_runs(src: Source, root: &Mapping) -> Result<u64, SceneError> {
+    let Some(v) = root.get("max_runs") else {
+        return Ok(DEFAULT_MAX_RUNS);
+    };
+    match v.as_u64() {
+        Some(n) if (1..=MAX_RUNS_LIMIT).contains(&n) => Ok(n),
+        _ => Err(src.at(
+            "max_runs",
+            format!(
+                "must be a whole number from 1 to {MAX_RUNS_LIMIT}, got {}",
+                show(v)
+            ),
+        )),
+    }
+}
+
+/// The parameters every run shares, and the axes: lists and ranges in the sections, a
+/// list of geometries, the cases.
+fn parameters(src: Source, root: &Mapping) -> Result<(Params, Axes), SceneError> {
     let mut base = Params::default();
-    let mut axes: Vec<(String, Vec<Choice>)> = Vec::new();
-    // Geometry: one mapping, or a list of them (an axis over shapes).
+    let mut axes: Axes = Vec::new();
     match root.get("geometry") {
-        Some(Value::Sequence(shapes)) => {
-            if shapes.is_empty() {
-                return Err(src.at("geometry", "the list of geometries is empty".into()));
-            }
-            let mut choices = Vec::new();
-            for g in shapes {
-                let Value::Mapping(m) = g else {
-                    return Err(src.at(
-                        "geometry",
-                        format!("each geometry must be a mapping, got {}", show(g)),
-                    ));
-                };
-                choices.extend(expand_section(
-                    src,
-                    "geometry",
-                    m,
-                    &keys(Section::Geometry),
-                )?);
-            }
-            axes.push(("geometry".into(), choices));
-        }
+        Some(Value::Sequence(shapes)) => axes.push(("geometry".into(), geometries(src, shapes)?)),
         Some(Value::Mapping(m)) => section(
             src,
             "geometry",
@@ -185,25 +211,49 @@ pub fn parse_manifest(text: &str, file: &str) -> Result<Manifest, SceneError> {
                 ),
             ))
         }
-        None => unreachable!(),
+        None => unreachable!("root_mapping refuses a manifest without geometry"),
     }
-    for (name, keys) in [
-        ("physics", keys(Section::Physics)),
-        ("numerics", keys(Section::Numerics)),
-        ("time", keys(Section::Time)),
-    ] {
+    for s in [Section::Physics, Section::Numerics, Section::Time] {
+        let name = s.name();
         match root.get(name) {
-            Some(Value::Mapping(m)) => section(src, name, m, &keys, &mut base, &mut axes)?,
+            Some(Value::Mapping(m)) => section(src, name, m, &keys(s), &mut base, &mut axes)?,
             Some(other) => {
                 return Err(src.at(name, format!("expected a mapping, got {}", show(other))))
             }
-            None => unreachable!(),
+            None => unreachable!("root_mapping refuses a manifest without {name}"),
         }
     }
     if let Some(cases) = root.get("cases") {
         axes.push(("cases".into(), parse_cases(src, cases)?));
     }
+    Ok((base, axes))
+}
 
+/// A list of geometries: one axis over shapes (each may itself sweep).
+fn geometries(src: Source, shapes: &[Value]) -> Result<Vec<Choice>, SceneError> {
+    if shapes.is_empty() {
+        return Err(src.at("geometry", "the list of geometries is empty".into()));
+    }
+    let mut choices = Vec::new();
+    for g in shapes {
+        let Value::Mapping(m) = g else {
+            return Err(src.at(
+                "geometry",
+                format!("each geometry must be a mapping, got {}", show(g)),
+            ));
+        };
+        choices.extend(expand_section(
+            src,
+            "geometry",
+            m,
+            &keys(Section::Geometry),
+        )?);
+    }
+    Ok(choices)
+}
+
+/// The number of runs the axes multiply to, refused beyond `max_runs`.
+fn grid_size(src: Source, axes: &Axes, max_runs: u64) -> Result<u64, SceneError> {
     let total = axes
         .iter()
         .try_fold(1u64, |acc, (_, c)| acc.checked_mul(c.len() as u64))
@@ -221,7 +271,16 @@ pub fn parse_manifest(text: &str, file: &str) -> Result<Manifest, SceneError> {
             ),
         ));
     }
+    Ok(total)
+}
 
+/// Every run of the grid, the last axis varying fastest, each checked and given its id.
+fn expand(
+    src: Source,
+    base: &Params,
+    axes: &Axes,
+    total: u64,
+) -> Result<Vec<PlannedRun>, SceneError> {
     let mut runs = Vec::with_capacity(total as usize);
     let mut index = vec![0usize; axes.len()];
     for _ in 0..total {
@@ -248,35 +307,24 @@ pub fn parse_manifest(text: &str, file: &str) -> Result<Manifest, SceneError> {
             index[a] = 0;
         }
     }
+    Ok(runs)
+}
+
+/// Two runs with one id would be one run stored twice: a list repeats a value.
+fn refuse_repeats(file: &str, runs: &[PlannedRun]) -> Result<(), SceneError> {
     let mut seen = std::collections::HashMap::new();
     for (i, r) in runs.iter().enumerate() {
         if let Some(j) = seen.insert(r.id.clone(), i) {
-            return Err(file_error(format!(
-                "runs {j} and {i} have identical parameters (id {}): a list repeats a value",
-                r.id
-            )));
+            return Err(file_error(
+                file,
+                format!(
+                    "runs {j} and {i} have identical parameters (id {}): a list repeats a value",
+                    r.id
+                ),
+            ));
         }
     }
-    Ok(Manifest {
-        name,
-        file: file.to_string(),
-        text: text.to_string(),
-        axes: axes
-            .iter()
-            .map(|(k, c)| {
-                let mut sets: Vec<String> =
-                    c.iter().flatten().map(|(key, _, _)| key.clone()).collect();
-                sets.sort();
-                sets.dedup();
-                Axis {
-                    key: k.clone(),
-                    len: c.len(),
-                    sets,
-                }
-            })
-            .collect(),
-        runs,
-    })
+    Ok(())
 }
 
 fn yaml_error(file: &str, e: &serde_yaml_ng::Error) -> SceneError {
