@@ -162,25 +162,7 @@ pub(crate) fn health_of(
             (first, second) = (rho[2], rho[3.min(len + 1)]);
         }
         let (r, r_s, eta, g) = (&r[..len], &r_s[..len], &eta[..len], &g[..len]);
-        let rho_block = &rho[2..len + 2];
-        h.finite &= r
-            .iter()
-            .zip(r_s)
-            .zip(eta)
-            .zip(rho_block)
-            .fold(true, |ok, (((r, s), e), p)| {
-                ok & r.is_finite() & s.is_finite() & e.is_finite() & p.is_finite()
-            });
-        h.min_rho = rho_block.iter().fold(h.min_rho, |m, &x| m.min(x));
-        h.max_rho = rho_block.iter().fold(h.max_rho, |m, &x| m.max(x));
-        h.min_r = r.iter().fold(h.min_r, |m, &x| m.min(x));
-        h.max_abs_slope = r_s.iter().fold(h.max_abs_slope, |m, &x| m.max(x.abs()));
-        if polar {
-            h.max_slope_ratio = r_s
-                .iter()
-                .zip(r)
-                .fold(h.max_slope_ratio, |m, (s, r)| m.max(s.abs() / r.abs()));
-        }
+        h.bounds_of_block(r, r_s, eta, &rho[2..len + 2], polar);
         for (j, (e, g)) in eta.iter().zip(g).enumerate() {
             eta_lanes[j % 4] += e;
             g_lanes[j % 4] += g;
@@ -209,6 +191,32 @@ pub(crate) fn health_of(
         h.zigzag_fraction = zigzags as f64 / n as f64;
     }
     h
+}
+
+impl Health {
+    /// Folds one block of cells into the finiteness, extrema and slope checks, each a
+    /// separate pass (see [`health_of`]).
+    #[inline(always)]
+    fn bounds_of_block(&mut self, r: &[f64], r_s: &[f64], eta: &[f64], rho: &[f64], polar: bool) {
+        self.finite &= r
+            .iter()
+            .zip(r_s)
+            .zip(eta)
+            .zip(rho)
+            .fold(true, |ok, (((r, s), e), p)| {
+                ok & r.is_finite() & s.is_finite() & e.is_finite() & p.is_finite()
+            });
+        self.min_rho = rho.iter().fold(self.min_rho, |m, &x| m.min(x));
+        self.max_rho = rho.iter().fold(self.max_rho, |m, &x| m.max(x));
+        self.min_r = r.iter().fold(self.min_r, |m, &x| m.min(x));
+        self.max_abs_slope = r_s.iter().fold(self.max_abs_slope, |m, &x| m.max(x.abs()));
+        if polar {
+            self.max_slope_ratio = r_s
+                .iter()
+                .zip(r)
+                .fold(self.max_slope_ratio, |m, (s, r)| m.max(s.abs() / r.abs()));
+        }
+    }
 }
 
 /// Whether `b` is a strict extremum between `a` and `c` by more than round-off. Written
