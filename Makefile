@@ -67,6 +67,7 @@ charts: build $(VENV)/.installed
 	  echo "== $$m"; $(BIN) run $$m -j 1 --quiet; \
 	done
 	$(VENV)/bin/python scripts/charts.py
+	$(VENV)/bin/python scripts/splice_results.py results/accuracy.md
 
 # Stability maps (experiments/stability/): where each method fails over D, the step as
 # a multiple of its stability limit and the grid; and the concave-only law's flicker.
@@ -98,6 +99,7 @@ auto-cost: build $(VENV)/.installed
 	@set -e; out=$$($(BIN) run experiments/auto/reference-length-sweep.yaml -o results/auto-cost/reference-length-sweep.h5 --quiet); \
 	echo "$$out" | grep 'sweep time'
 	$(VENV)/bin/python scripts/auto_cost.py
+	$(VENV)/bin/python scripts/splice_results.py results/auto-cost.md
 
 # Speed against a method-of-lines solve of the same right-hand side: scipy's BDF on a
 # NumPy port of kt's Hamilton–Jacobi front (checked against the binary first) and
@@ -106,6 +108,7 @@ auto-cost: build $(VENV)/.installed
 bdf-compare: build $(VENV)/.installed
 	@mkdir -p results
 	$(VENV)/bin/python scripts/bdf_compare.py --repeats $(or $(REPEATS),1) --out results/bdf-compare
+	$(VENV)/bin/python scripts/splice_results.py results/bdf-compare.md
 
 # The unattended check: the short manifests of experiments/nightly/, recomputed, then
 # `tissuegrowth check` on each file with the bound its `# check-bound:` line states.
@@ -140,8 +143,11 @@ test: lint $(VENV)/.installed
 	$(CARGO) build --release --locked
 	TISSUEGROWTH_BIN=$(CURDIR)/$(BIN) $(VENV)/bin/pytest -q -rs tests/python
 
-bench: deps
+# The kernel benchmarks, and their table in docs/performance.md (results/bench.md).
+bench: deps $(VENV)/.installed
 	$(CARGO) bench --locked --bench step
+	$(VENV)/bin/python scripts/bench_table.py
+	$(VENV)/bin/python scripts/splice_results.py results/bench.md
 
 clean:
 	$(CARGO) clean

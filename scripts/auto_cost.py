@@ -15,7 +15,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from tgplot import RESULTS, periodic_interp
+from tgplot import RESULTS, block, periodic_interp
 
 MANIFESTS = ["circle-validation", "cosine-trench", "polygon-pores", "cosine-length-sweep",
              "bioscaffold-pores"]
@@ -114,6 +114,8 @@ def main():
         all_met &= met
     lines.append(f"| **all in the total** | | {total_fixed:.2f} | {total_auto:.2f} | {total_auto / total_fixed:.2f} | "
                  f"{'yes' if all_met else 'NO'} | |")
+    start = next(i for i, line in enumerate(lines) if line.startswith("| manifest"))
+    lines[start:] = block("cost", lines[start:])
     lines += ["", outside]
     lines += ["", "## Is the estimate an upper bound where auto trusted it most?", "",
               "The length sweep at D = 0.1 and 1 against a solve on 4x the cells "
@@ -125,6 +127,8 @@ def main():
     estimates = check_estimates(DIR / "auto-cosine-length-sweep.h5", DIR / "reference-length-sweep.h5")
     for d, cells, rule, est, dist, own in estimates:
         lines.append(f"| {d:g} | {cells} | {rule} | {est:.2e} | {dist:.2e} | {own:.2e} | {dist + own:.2e} |")
+    start = next(i for i, line in enumerate(lines) if line.startswith("| D (mm²/d)"))
+    lines[start:] = block("estimate", lines[start:])
     out = Path(RESULTS) / "auto-cost.md"
     out.write_text("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -19,6 +19,8 @@ import scipy.sparse as sp
 import xarray as xr
 from scipy.integrate import solve_ivp
 
+from tgplot import block
+
 ROOT = Path(__file__).resolve().parents[1]
 TIMING = ROOT / "experiments" / "timing"
 # The scene of experiments/timing/bdf-cosine.yaml; kf0, rho0 and the constant law are
@@ -181,7 +183,7 @@ def main():
              "|---|---|---|---|"]
     for label, (cost, walls, L) in rows.items():
         lines.append(f"| {label} | {cost} | {statistics.median(walls):.4f} | {abs(L - L_ref):.2e} |")
-    table = "\n".join(lines) + "\n"
+    table = "\n".join(block("bdf", lines)) + "\n"
     print("\n" + table)
     report = ROOT / "results" / "bdf-compare.md"
     report.parent.mkdir(exist_ok=True)

@@ -23,7 +23,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from tgplot import RESULTS, periodic_interp, run, save, summary
+from tgplot import RESULTS, block, periodic_interp, run, save, summary
 
 SCENES = {"circle": "circular pore vs closed form", "cosine": "cosine trench, D = 0.0075",
           "square": "square pore, D = 0.005"}
@@ -106,6 +106,7 @@ def main():
     detail = ["", "| scene | method | cells | steps | wall (s) | interface (mm) | cells (rel.) | A_T (rel.) | outcome |",
               "|---|---|---|---|---|---|---|---|---|"]
     refs, failed = [], []
+    finest = ["| scene | " + " | ".join(f"`{m}`" for m in METHODS) + " |", "|---|" + "---|" * len(METHODS)]
     autos = ["", "`scheme: auto`: what it picked at each tolerance, its own estimate, and its true interface "
              "error at the final time, the largest over the cells (the tolerance bounds the maximum).", "",
              "| scene | tolerance (mm) | cells | wall (s) | estimate (mm) | true error (mm) | auto_met | true error within tolerance |",
@@ -135,6 +136,7 @@ def main():
             ps = order(rows, m)
             cells_of[m] = (f"{ps[-1]:.2f} [" + ", ".join(f"{p:.2f}" for p in ps) + "]") if ps else "—"
         md.append(f"| {scene} | " + " | ".join(cells_of[m] for m in METHODS) + " |")
+        finest.append(f"| {title} | " + " | ".join(cells_of[m].split(" ")[0] for m in METHODS) + " |")
         if scene != "circle":
             hj = order(rows, "kt-hj/imex-ssp2+mc")
             if not hj or hj[-1] < HJ_MIN_ORDER:
@@ -164,6 +166,7 @@ def main():
     fig.suptitle("Work-precision: error at the final time against wall time, grids of 32 to 1024 cells "
                  "(cell-number errors of exactly 0 drawn at 1e-17)")
     save(fig, "work_precision")
+    md += ["", "The orders 512 → 1024 alone:", "", *block("orders", finest)]
     md += autos + ["", "References:"] + refs + detail
     out = Path(RESULTS) / "accuracy.md"
     out.write_text("\n".join(md) + "\n")

@@ -68,3 +68,9 @@ def save(fig, name):
     plt.close(fig)
     print(f"wrote {path}")
     return path
+
+
+def block(name, lines):
+    """`lines` marked as the table `name`, which scripts/splice_results.py copies into the
+    docs that ask for it."""
+    return [f"<!-- block: {name} -->", *lines, "<!-- /block -->"]
