@@ -5,12 +5,15 @@ use super::params::{Params, Source};
 use super::registry::Param;
 use super::registry::{
     AMPLITUDE, ARM_LENGTH, CELLS, CELL_ERROR_LIMIT, CENTRE, CLOSURE_FRACTION, DEPLETION_RATE,
-    DIFFUSIVITY, DT, END, FRONT, HEIGHT, INTEGRATOR, KAPPA0, KF0, MAX_STEPS, MEAN, OUTPUT_INTERVAL,
-    OUTPUT_TIMES, PERIMETER, PERIOD, POINTS, RADIUS, RECONSTRUCTION, RHO0, ROTATION, SAFETY,
-    SCHEME, SECRETION_LAW, SHAPE, SIDE, SIDES, SYMMETRY, TIME_TOLERANCE, TOLERANCE, VERTICES,
-    WAVENUMBER, WIDTH,
+    DIFFUSIVITY, DT, END, FILE, FRONT, HEIGHT, INTEGRATOR, KAPPA0, KF0, MAX_STEPS, MEAN,
+    OUTPUT_INTERVAL, OUTPUT_TIMES, PERIMETER, PERIOD, POINTS, RADIUS, RECONSTRUCTION, RHO0,
+    ROTATION, SAFETY, SCALE, SCHEME, SECRETION_LAW, SHAPE, SIDE, SIDES, SYMMETRY, TIME_TOLERANCE,
+    TOLERANCE, VERTICES, WAVENUMBER, WIDTH,
 };
-use crate::geometry::{Kind, PoreShape, ShapeName, Substrate, TrenchProfile};
+use crate::geometry::{
+    outline, Kind, Outline, PoreShape, ShapeName, StarShapeError, Substrate, TracedFile,
+    TrenchProfile,
+};
 use crate::model::secretion::LawName;
 use crate::model::{Physics, SecretionLaw};
 use crate::numerics::reconstruction::Limiter;
@@ -104,6 +107,7 @@ fn substrate(p: &Params, src: Source) -> Result<Substrate, SceneError> {
                 )
             })?)
         }
+        ShapeName::Outline => Substrate::Pore(outline(p, src)?),
         ShapeName::StarPolygon => {
             let vertices: Vec<[f64; 2]> = required(src, &VERTICES, p.value(src, &VERTICES)?, &why)?;
             let centre: Option<[f64; 2]> = p.value(src, &CENTRE)?;
@@ -184,6 +188,69 @@ fn check_profile(points: &[[f64; 2]], period: f64) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// A pore traced as an outline, from `points` or a `file` (relative to the manifest),
+/// scaled by `scale`.
+fn outline(p: &Params, src: Source) -> Result<PoreShape, SceneError> {
+    let scale: f64 = p.value(src, &SCALE)?.unwrap_or(1.0);
+    let points: Option<Vec<[f64; 2]>> = p.value(src, &POINTS)?;
+    let file: Option<String> = p.value(src, &FILE)?;
+    let (outline, traced, key) = match (points, file) {
+        (Some(_), Some(_)) => {
+            return Err(p.fail(src, FILE.key, "give `points` or `file`, not both".into()))
+        }
+        (None, None) => {
+            return Err(src.at(
+                "geometry",
+                "shape `outline` needs `points` or `file`".into(),
+            ))
+        }
+        (Some(points), None) => {
+            let scaled: Vec<[f64; 2]> = points
+                .iter()
+                .map(|q| [q[0] * scale, q[1] * scale])
+                .collect();
+            let outline = Outline::new(&scaled)
+                .map_err(|e| p.fail(src, POINTS.key, e.describe(|i| format!("point {i}"))))?;
+            (outline, None, POINTS.key)
+        }
+        (None, Some(file)) => {
+            let (outline, traced) = outline_file(&file, scale, src)
+                .map_err(|message| p.fail(src, FILE.key, message))?;
+            (outline, Some(traced), FILE.key)
+        }
+    };
+    let mut shape = PoreShape::star_polygon(outline.points(), None).map_err(|e| {
+        let message = match e {
+            StarShapeError::NotStarShaped(_, x, y) => format!("the outline is not star-shaped about its centroid ({x:.6}, {y:.6}): `kt` and `fd` describe a pore by its radius R(θ) about one centre, and no scheme for general curves exists yet"),
+            other => other.to_string(),
+        };
+        p.fail(src, key, message)
+    })?;
+    shape.traced = traced.map(std::sync::Arc::new);
+    Ok(shape)
+}
+
+/// An outline file's outline and its provenance, or what is wrong with it (naming the
+/// file as resolved and its line).
+fn outline_file(file: &str, scale: f64, src: Source) -> Result<(Outline, TracedFile), String> {
+    let path = std::path::Path::new(src.file)
+        .parent()
+        .unwrap_or(std::path::Path::new(""))
+        .join(file);
+    let bytes = std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let text = String::from_utf8(bytes)
+        .map_err(|_| format!("{} is not a text file (UTF-8)", path.display()))?;
+    let read = outline::parse_points(&text, scale)
+        .map_err(|(line, why)| format!("{}:{line}: {why}", path.display()))?;
+    let points: Vec<[f64; 2]> = read.iter().map(|(q, _)| *q).collect();
+    let outline = Outline::new(&points).map_err(|e| {
+        let at = |i: usize| format!("line {}", read.get(i).map_or(0, |r| r.1));
+        format!("{}: {}", path.display(), e.describe(at))
+    })?;
+    let digest = super::hash::fnv1a(text.bytes());
+    Ok((outline, TracedFile { text, digest }))
 }
 
 /// A regular polygon, by its side or its perimeter (not both).

@@ -608,7 +608,7 @@ fn generic_values(p: &Params, src: Source) -> Result<Vec<(String, String)>, Scen
         let Some(value) = p.get(src, q)? else {
             continue;
         };
-        if let (Typed::Name(t), Kind::Name(names)) = (&value, q.kind) {
+        if let (Typed::Text(t), Kind::Name(names)) = (&value, q.kind) {
             if !names.contains(&t.as_str()) {
                 let e = crate::names::UnknownName {
                     what: q.name(),
@@ -632,15 +632,12 @@ fn generic_values(p: &Params, src: Source) -> Result<Vec<(String, String)>, Scen
     Ok(out)
 }
 
-/// `r` and the first 12 hex digits of the 64-bit FNV-1a hash of the parameters: stable
-/// across platforms and versions (unlike Rust's `DefaultHasher`).
+/// `r` and the first 12 hex digits of the FNV-1a hash of the parameters.
 fn run_id(params: &[(String, String)]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for (k, v) in params {
-        for b in k.bytes().chain([b'=']).chain(v.bytes()).chain([b';']) {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-    }
+    let h = super::hash::fnv1a(
+        params
+            .iter()
+            .flat_map(|(k, v)| k.bytes().chain([b'=']).chain(v.bytes()).chain([b';'])),
+    );
     format!("r{:012x}", h >> 16)
 }

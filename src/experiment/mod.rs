@@ -6,6 +6,7 @@
 
 mod build;
 mod error;
+mod hash;
 pub mod locate;
 mod manifest;
 mod params;

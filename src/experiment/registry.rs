@@ -83,6 +83,8 @@ pub enum Kind {
     Flag,
     /// One of these names.
     Name(&'static [&'static str]),
+    /// Any text (a file's path).
+    Text,
     /// A list of numbers (a value in its own right, not a sweep).
     Numbers,
     /// A list of `[x, y]` pairs.
@@ -104,6 +106,7 @@ impl Kind {
             Kind::Count => "whole number".into(),
             Kind::Flag => "true or false".into(),
             Kind::Name(names) => crate::names::one_of(names),
+            Kind::Text => "text".into(),
             Kind::Numbers => "list of numbers".into(),
             Kind::Pairs => "list of [x, y]".into(),
             Kind::Pair => "[x, y]".into(),
@@ -232,7 +235,7 @@ const fn geometry(
 }
 
 use Fallback::{Absent, Required, Value};
-use Kind::{Count, Flag, Name, Number, Numbers, Pair, Pairs};
+use Kind::{Count, Flag, Name, Number, Numbers, Pair, Pairs, Text};
 use Sign::{Finite, NonNegative, Positive};
 
 /// `geometry.shape`.
@@ -306,7 +309,7 @@ pub const POINTS: Param = geometry(
     Pairs,
     Required,
     "mm",
-    "piecewise-linear trench: [x, h] with x increasing in [0, period)",
+    "piecewise-linear trench: [x, h] with x increasing in [0, period); outline: [x, y] along a pore's boundary, either way round",
     false,
 );
 /// `geometry.radius`.
@@ -397,6 +400,24 @@ pub const CENTRE: Param = geometry(
     Absent("the area centroid"),
     "mm",
     "star polygon: the centre it is star-shaped about",
+    false,
+);
+/// `geometry.file`.
+pub const FILE: Param = geometry(
+    "geometry.file",
+    Text,
+    Absent("give points or file"),
+    "",
+    "outline: a file of `x y` lines (whitespace or comma, `#` comments), relative to the manifest; its bytes enter the run id and are stored with the run",
+    false,
+);
+/// `geometry.scale`.
+pub const SCALE: Param = geometry(
+    "geometry.scale",
+    Number(Positive),
+    Value("1"),
+    "mm per unit",
+    "outline: what the points are multiplied by (0.001 for µm)",
     false,
 );
 /// `physics.diffusivity`.
@@ -749,6 +770,8 @@ pub const PARAMS: &[Param] = &[
     WIDTH,
     VERTICES,
     CENTRE,
+    FILE,
+    SCALE,
     DIFFUSIVITY,
     DEPLETION_RATE,
     KF0,
@@ -793,7 +816,27 @@ pub const DERIVED: &[(u8, &str, IdText)] = &[
     (22, "numerics.auto", |s| {
         s.numerics.scheme.is_auto().then(|| AUTO_REVISION.into())
     }),
+    (23, "geometry.file_fnv1a", |s| {
+        traced(s).map(|t| format!("{:016x}", t.digest))
+    }),
 ];
+
+/// The outline file a run's pore was traced from, if any.
+fn traced(s: &RunSpec) -> Option<&crate::geometry::TracedFile> {
+    match &s.substrate {
+        crate::geometry::Substrate::Pore(p) => p.traced.as_deref(),
+        crate::geometry::Substrate::Trench(_) => None,
+    }
+}
+
+/// An attribute's value from what a run was computed with (`None`: not written).
+type AttrOf = fn(&Computed) -> Option<Attr>;
+
+/// Attributes of a run that are no parameter's: the text of the outline file its pore was
+/// traced from (its digest is in the id, and so stored as `file_fnv1a`).
+const DERIVED_ATTRS: &[(&str, AttrOf)] = &[("outline_text", |c| {
+    traced(c.spec).map(|t| Attr::Text(t.text.clone()))
+})];
 
 #[cfg(not(test))]
 const EXTRA: &[Param] = &[];
@@ -842,6 +885,11 @@ pub fn attributes(c: &Computed, planned: &[(String, String)]) -> Vec<(String, At
                 }
             }
             Stored::Written | Stored::Nothing => {}
+        }
+    }
+    for (name, f) in DERIVED_ATTRS {
+        if let Some(v) = f(c) {
+            out.push((name.to_string(), v));
         }
     }
     out
@@ -1062,7 +1110,7 @@ time: {end: 0.01, output_interval: 0.005}
             .chain(DERIVED.iter().map(|d| d.0))
             .collect();
         slots.sort();
-        assert_eq!(slots, (1..=22).collect::<Vec<u8>>());
+        assert_eq!(slots, (1..=23).collect::<Vec<u8>>());
         for p in params().filter(|p| matches!(p.id, Id::UnlessDefault)) {
             assert!(matches!(p.default, Fallback::Value(_)), "{}", p.key);
             assert!(matches!(p.stored, Stored::UnlessDefault(_)), "{}", p.key);

@@ -6,10 +6,12 @@
 //! `σ = r_s` as the exact cell average `(r(s+) - r(s-)) / Δs`, which is what a
 //! finite-volume scheme evolves and never smooths a vertex away.
 
+pub mod outline;
 mod pore;
 mod quadrature;
 mod trench;
 
+pub use outline::{Outline, OutlineError, TracedFile};
 pub use pore::{PoreShape, StarShapeError};
 
 pub use trench::TrenchProfile;
@@ -37,6 +39,7 @@ crate::named! {
         Hexagon = "hexagon",
         Cross = "cross",
         StarPolygon = "star-polygon",
+        Outline = "outline",
     }
 }
 
@@ -63,6 +66,7 @@ impl ShapeName {
             }
             ShapeName::Cross => &["arm_length", "width"],
             ShapeName::StarPolygon => &["vertices", "centre"],
+            ShapeName::Outline => &["points", "file", "scale"],
         }
     }
 }

@@ -62,6 +62,8 @@ pub struct PoreShape {
     symmetry: Symmetry,
     /// Angle of one mirror line through the centre, where the constructor knows one.
     mirror: Option<f64>,
+    /// The outline file it was traced from, if any.
+    pub traced: Option<std::sync::Arc<super::outline::TracedFile>>,
 }
 
 impl PoreShape {
@@ -77,6 +79,7 @@ impl PoreShape {
             corners: vec![],
             symmetry: Symmetry::Any,
             mirror: Some(0.0),
+            traced: None,
         }
     }
 
@@ -102,6 +105,7 @@ impl PoreShape {
             symmetry: Symmetry::Order(1),
             // The vertical through the centroid.
             mirror: Some(PI / 2.0),
+            traced: None,
         }
     }
 
@@ -223,6 +227,7 @@ impl PoreShape {
             corners: vertices.to_vec(),
             symmetry: Symmetry::Order(1),
             mirror: None,
+            traced: None,
         })
     }
 

@@ -1,0 +1,209 @@
+//! Traced pore outlines (`shape: outline`): as points or a file, cleaned of what tracing
+//! leaves, refused with file, line and key where they are not a simple closed curve, the
+//! file's bytes in the run id, and the real traced pores of experiments/data run to 21
+//! days with their cells conserved.
+mod common;
+use common::Scratch;
+use tissuegrowth::experiment::{parse_manifest, Manifest, SceneError};
+use tissuegrowth::simulation::{run, Outcome};
+
+const DATA: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/experiments/data/scaffold-pores"
+);
+
+fn scene(geometry: &str) -> String {
+    format!(
+        "name: outline\ngeometry: {geometry}\nphysics: {{diffusivity: 0.001, depletion_rate: 0.1}}\n\
+         numerics: {{scheme: kt, front: hamilton-jacobi, integrator: imex-ssp2, cells: 128}}\n\
+         time: {{end: 2, output_interval: 1}}\n"
+    )
+}
+
+/// The manifest as if it were the file `dir/outline.yaml` (outline files resolve beside it).
+fn parse_in(dir: &std::path::Path, text: &str) -> Result<Manifest, SceneError> {
+    let file = dir.join("outline.yaml");
+    parse_manifest(text, file.to_str().expect("a UTF-8 path"))
+}
+
+fn tissue_area(m: &Manifest) -> Vec<f64> {
+    run(&m.runs[0].spec).series.tissue_area
+}
+
+#[test]
+fn an_outline_of_a_square_runs_as_the_square_does() {
+    let dir = Scratch::new("outline-square");
+    let square = parse_in(&dir.0, &scene("{shape: square, side: 1}")).expect("the square");
+    // The same square as traced: clockwise, in µm, its first point repeated, one point
+    // doubled.
+    let traced = "{shape: outline, scale: 0.001, points: [[-500, -500], [-500, 500], [-500, 500], [500, 500], [500, -500], [-500, -500]]}";
+    let outline = parse_in(&dir.0, &scene(traced)).expect("the traced square");
+    let (a, b) = (tissue_area(&square), tissue_area(&outline));
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        // Measured: 1.4e-17 mm² at most (the same R(θ) sampled at the same angles).
+        assert!((x - y).abs() <= 1e-15 * x.abs().max(1e-3), "{x} {y}");
+    }
+}
+
+#[test]
+fn an_outline_file_is_read_beside_the_manifest_and_its_bytes_enter_the_id() {
+    let dir = Scratch::new("outline-file");
+    dir.write(
+        "pore.dat",
+        "# x y in µm\n0 0\n1000, 0\n1000 1000\n0 1000\n0 0\n",
+    );
+    let geometry = "{shape: outline, file: pore.dat, scale: 0.001}";
+    let first = parse_in(&dir.0, &scene(geometry)).expect("the file");
+    let again = parse_in(&dir.0, &scene(geometry)).expect("the same file");
+    assert_eq!(first.runs[0].id, again.runs[0].id);
+    let points = parse_in(
+        &dir.0,
+        &scene("{shape: outline, points: [[0, 0], [1, 0], [1, 1], [0, 1]]}"),
+    )
+    .expect("the points");
+    assert_eq!(tissue_area(&first), tissue_area(&points));
+    // The same path with other bytes (a comment only) is another run.
+    dir.write(
+        "pore.dat",
+        "# x y in micrometres\n0 0\n1000, 0\n1000 1000\n0 1000\n0 0\n",
+    );
+    let changed = parse_in(&dir.0, &scene(geometry)).expect("the changed file");
+    assert_ne!(first.runs[0].id, changed.runs[0].id);
+    let digest = |m: &Manifest| {
+        m.runs[0]
+            .params
+            .iter()
+            .find(|(k, _)| k == "geometry.file_fnv1a")
+            .map(|(_, v)| v.clone())
+    };
+    assert!(digest(&first).is_some());
+    assert_ne!(digest(&first), digest(&changed));
+    // Shapes without a file have no digest, so no existing id changed.
+    let square = parse_in(&dir.0, &scene("{shape: square, side: 1}")).expect("the square");
+    assert_eq!(digest(&square), None);
+}
+
+/// Asserts the error names `key`, sits on line 2 (the geometry), and says each of `words`.
+fn refused(dir: &std::path::Path, geometry: &str, key: &str, words: &[&str]) {
+    let e = parse_in(dir, &scene(geometry)).expect_err(geometry);
+    let shown = e.to_string();
+    assert_eq!(e.key, key, "{shown}");
+    assert_eq!(e.position.map(|p| p.0), Some(2), "{shown}");
+    for w in words {
+        assert!(shown.contains(w), "`{w}` missing from: {shown}");
+    }
+}
+
+#[test]
+fn bad_outlines_are_refused_with_file_line_and_key() {
+    let dir = Scratch::new("outline-bad");
+    let f = "geometry.file";
+    let p = "geometry.points";
+    refused(
+        &dir.0,
+        "{shape: outline, file: missing.dat}",
+        f,
+        &["cannot read", "missing.dat"],
+    );
+    dir.write("words.dat", "0 0\n1 0\none 1\n");
+    refused(
+        &dir.0,
+        "{shape: outline, file: words.dat}",
+        f,
+        &["words.dat:3:", "expected two numbers"],
+    );
+    dir.write("bowtie.dat", "# a bow tie\n0 0\n1 1\n1 0\n0 1\n");
+    refused(
+        &dir.0,
+        "{shape: outline, file: bowtie.dat}",
+        f,
+        &[
+            "crosses itself",
+            "from line 2 to line 3",
+            "from line 4 to line 5",
+        ],
+    );
+    dir.write("two.dat", "0 0\n1 0\n0 0\n");
+    refused(
+        &dir.0,
+        "{shape: outline, file: two.dat}",
+        f,
+        &["at least 3 distinct points, got 2"],
+    );
+    refused(
+        &dir.0,
+        "{shape: outline, points: [[0, 0], [1, 0], [2, 0]]}",
+        p,
+        &["encloses no area"],
+    );
+    refused(
+        &dir.0,
+        "{shape: outline, points: [[0, 0], [1, .nan], [1, 1]]}",
+        p,
+        &["point 1 is not a finite number"],
+    );
+    // A C-shaped pore is a simple outline, but not one R(θ) can describe.
+    refused(
+        &dir.0,
+        "{shape: outline, points: [[0, 0], [3, 0], [3, 1], [1, 1], [1, 2], [3, 2], [3, 3], [0, 3]]}",
+        p,
+        &["not star-shaped about its centroid", "no scheme for general curves"],
+    );
+    refused(
+        &dir.0,
+        "{shape: outline, file: two.dat, points: [[0, 0], [1, 0], [1, 1]]}",
+        f,
+        &["not both"],
+    );
+    let e = parse_in(&dir.0, &scene("{shape: outline, scale: 2}")).expect_err("no outline");
+    assert!(e.to_string().contains("needs `points` or `file`"), "{e}");
+    refused(
+        &dir.0,
+        "{shape: square, side: 1, file: two.dat}",
+        f,
+        &["does not take `file`"],
+    );
+}
+
+/// Every traced pore and void of the public data set (41 each, 4 to 95 points, µm) is a
+/// simple outline star-shaped about its centroid, and runs to 21 days (or closes) with its
+/// cells conserved to round-off.
+#[test]
+fn the_real_traced_pores_run_with_their_cells_conserved() {
+    let mut files: Vec<String> = std::fs::read_dir(DATA)
+        .expect("experiments/data/scaffold-pores")
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".dat"))
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), 82, "{files:?}");
+    let dir = std::path::Path::new(DATA);
+    let mut closed = 0;
+    for name in &files {
+        let text = scene(&format!("{{shape: outline, file: {name}, scale: 0.001}}")).replace(
+            "end: 2, output_interval: 1",
+            "end: 21, output_times: [7, 14, 21]",
+        );
+        let m = parse_in(dir, &text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let rec = run(&m.runs[0].spec);
+        assert!(
+            matches!(rec.outcome, Outcome::Completed | Outcome::PoreClosed),
+            "{name}: {:?} {}",
+            rec.outcome,
+            rec.detail
+        );
+        closed += usize::from(rec.outcome == Outcome::PoreClosed);
+        // Measured: at most 5.6e-15 over the 82.
+        assert!(
+            rec.max_cell_error() < 5e-14,
+            "{name}: {}",
+            rec.max_cell_error()
+        );
+        assert!(rec.series.tissue_area.iter().all(|a| a.is_finite()));
+    }
+    // Pores about 0.5 mm across and the voids left in them close before 21 days at
+    // v0 = kf0 ρ0 = 0.016 mm/day (measured: the pores at 14.9–19.8 days, the voids at
+    // 4.0–18.0).
+    assert_eq!(closed, files.len());
+}
