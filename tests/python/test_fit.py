@@ -1,12 +1,14 @@
 """`tissuegrowth fit`: the error map eps(A, D) = alpha eps_PTA + eps_kappa on the shipped
-synthetic data recovers the (A, D) the data were made at; the map is stored as /fit,
-readable with xarray; bad data are refused before anything runs."""
+synthetic data recovers the (A, D) the data were made at; data made off the grid and at
+a finer resolution than the fit's runs put the minimiser in the grid cell of their truth;
+the map is stored as /fit, readable with xarray; bad data are refused before anything runs."""
 import shutil
 import subprocess
 import sys
 
 import h5py
 import numpy as np
+import pandas as pd
 import pytest
 import xarray as xr
 
@@ -16,6 +18,7 @@ MANIFEST = ROOT / "experiments" / "bioscaffold-error-map.yaml"
 DATA = ROOT / "experiments" / "data"
 AREAS = DATA / "bidan-synthetic-areas.csv"
 INTERFACE = DATA / "bidan-synthetic-interface.csv"
+OFFGRID = ROOT / "tests" / "fixtures" / "fit"
 
 
 def truth():
@@ -128,6 +131,105 @@ def test_recovery_does_not_hang_on_one_noise_draw(binary, fitted, tmp_path, seed
     with h5py.File(copy, "r") as f:
         assert f["fit"].attrs["best_depletion_rate"] == pytest.approx(a, rel=1e-9)
         assert f["fit"].attrs["best_diffusivity"] == pytest.approx(d, rel=1e-9)
+
+
+AREA_COLUMNS = ["shape", "day", "area_mm2"]
+INTERFACE_COLUMNS = ["shape", "day", "x_mm", "y_mm"]
+
+
+def write_data(truth_h5, out, stride=4):
+    """Measurements without noise from the runs of truth_h5: the tissue area on every
+    output day, the interface on days 7, 14 and 21 (every stride-th point)."""
+    summary = xr.open_dataset(truth_h5, engine="h5netcdf")
+    areas, interfaces = [], []
+    for rid, shape in zip(summary.id.values, summary.shape.values):
+        run = xr.open_dataset(truth_h5, group=f"runs/{rid}", engine="h5netcdf")
+        assert run.attrs["outcome"] == "completed", (rid, shape)
+        areas.append(run.tissue_area.sel(time=run.time > 0).to_dataframe().assign(shape=shape))
+        traced = run[["x", "y"]].sel(time=[7, 14, 21]).isel(s=slice(None, None, stride))
+        interfaces.append(traced.to_dataframe().assign(shape=shape))
+    names = {"time": "day", "tissue_area": "area_mm2", "x": "x_mm", "y": "y_mm"}
+    paths = out / "areas.csv", out / "interface.csv"
+    for frames, path, columns in zip([areas, interfaces], paths, [AREA_COLUMNS, INTERFACE_COLUMNS]):
+        pd.concat(frames).reset_index().rename(columns=names)[columns].to_csv(path, index=False)
+    return paths
+
+
+@pytest.fixture(scope="module")
+def offgrid(binary, tmp_path_factory):
+    """Data made at offgrid-truth.yaml (an (A, D) inside a grid cell, 4x the cells and a
+    quarter of the step fraction of the fits' runs), and the fits of the two grids to
+    them: {grid name: (its /fit dataset, its runs' summary)}, and the truth's summary."""
+    tmp = tmp_path_factory.mktemp("offgrid")
+    truth_h5 = tmp / "truth.h5"
+    subprocess.run([binary, "run", OFFGRID / "offgrid-truth.yaml", "-o", truth_h5, "-q"],
+                   check=True, capture_output=True)
+    areas, interface = write_data(truth_h5, tmp)
+    fits = {}
+    for grid in ["offgrid-grid", "offgrid-finer-grid"]:
+        out = tmp / f"{grid}.h5"
+        proc = subprocess.run([binary, "fit", OFFGRID / f"{grid}.yaml", "--data", areas,
+                               "--interface", interface, "-o", out, "-q"], capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stderr
+        fits[grid] = (xr.open_dataset(out, group="fit", engine="h5netcdf"),
+                      xr.open_dataset(out, engine="h5netcdf"))
+    return fits, xr.open_dataset(truth_h5, engine="h5netcdf")
+
+
+def cell_of(grid, value):
+    """The indices of the grid values either side of value, and how far across it lies."""
+    i = int(np.searchsorted(grid, value))
+    return [i - 1, i], (value - grid[i - 1]) / (grid[i] - grid[i - 1])
+
+
+def test_an_off_grid_truth_in_finer_data_is_found_in_its_grid_cell(offgrid):
+    fits, truth = offgrid
+    (a,), (d,) = np.unique(truth.depletion_rate), np.unique(truth.diffusivity)
+    for name, (fit, runs) in fits.items():
+        # The data are finer than the runs: 1024 cells to 256, and 786-1763 steps to the
+        # runs' 34-233 (median 62 on the coarse grid, 71 on the finer).
+        (data_cells,), (run_cells,) = np.unique(truth.cells), np.unique(runs.cells)
+        assert data_cells == 4 * run_cells
+        assert truth.steps.min() > 3 * runs.steps.max()  # 786 > 3 x 233 = 699
+        assert (fit.excluded == 0).all()  # every grid point compared
+        ia, a_frac = cell_of(fit.depletion_rate.values, a)
+        jd, d_frac = cell_of(np.log10(fit.diffusivity.values), np.log10(d))
+        cell = fit.isel(depletion_rate=ia, diffusivity=jd)
+        a_cell, d_cell = list(cell.depletion_rate.values), list(cell.diffusivity.values)
+        # The truth lies inside a cell, on no grid line and off its midpoint: 35 % of the
+        # way across in A and in log D on the coarse grid, 70 % on the finer.
+        for frac in a_frac, d_frac:
+            assert 0.2 < frac < 0.8 and abs(frac - 0.5) > 0.1, (name, a_frac, d_frac)
+        best = fit.attrs
+        assert best["best_depletion_rate"] in a_cell, (name, best["best_depletion_rate"], a_cell)
+        assert best["best_diffusivity"] in d_cell, (name, best["best_diffusivity"], d_cell)
+        # Each part alone too: eps_PTA (independent of D under the constant law: the area
+        # rate is kf0 N(t)) picks A, eps_kappa picks both.
+        assert best["best_pta_depletion_rate"] in a_cell
+        assert best["best_kappa_depletion_rate"] in a_cell
+        assert best["best_kappa_diffusivity"] in d_cell
+        # The minimiser beats every point outside the cell by a factor: measured 1.71 on
+        # the coarse grid (31.6 against 54.2 at A = 0.1, D = 1e-4), 1.22 on the finer (17.0
+        # against 20.8 at A = 0.09, D = 10^-3.75).
+        inside = fit.depletion_rate.isin(a_cell) & fit.diffusivity.isin(d_cell)
+        ratio = float(fit.epsilon.where(~inside).min() / fit.epsilon.min())
+        assert ratio > {"offgrid-grid": 1.2, "offgrid-finer-grid": 1.05}[name], (name, ratio)
+
+
+def test_a_finer_fit_grid_moves_the_minimiser_closer_to_an_off_grid_truth(offgrid):
+    fits, truth = offgrid
+    (a,), (d,) = np.unique(truth.depletion_rate), np.unique(truth.diffusivity)
+
+    def off(name):
+        attrs = fits[name][0].attrs
+        return abs(attrs["best_depletion_rate"] - a), abs(np.log10(attrs["best_diffusivity"] / d))
+
+    (coarse_a, coarse_d), (fine_a, fine_d) = off("offgrid-grid"), off("offgrid-finer-grid")
+    # Measured: A off by 0.007 then 0.003 /day; log10 D off by 0.325 then 0.075: the coarse
+    # grid's minimiser (0.08, 1e-3) is its cell's far corner in D (A and D trade off in
+    # eps_kappa), the finer grid's (0.09, 10^-3.25) its cell's near corner in both.
+    assert fine_a < 0.6 * coarse_a  # 0.003 < 0.0042
+    assert fine_d < 0.5 * coarse_d  # 0.075 < 0.16
 
 
 AREA_HEADER = "shape,day,area_mm2\n"
