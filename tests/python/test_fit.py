@@ -204,9 +204,10 @@ def test_an_off_grid_truth_in_finer_data_is_found_in_its_grid_cell(offgrid):
         assert best["best_depletion_rate"] in a_cell, (name, best["best_depletion_rate"], a_cell)
         assert best["best_diffusivity"] in d_cell, (name, best["best_diffusivity"], d_cell)
         # Each part alone too: eps_PTA (independent of D under the constant law: the area
-        # rate is kf0 N(t)) picks A, eps_kappa picks both.
+        # rate is kf0 N(t)) picks A, eps_kappa D. Not eps_kappa's A: its valley runs from
+        # low A and high D to high A and low D (here it picks the cell's corners, but at
+        # D = 1.5e-3 it picks A = 0.1 on the finer grid, outside [0.08, 0.09]).
         assert best["best_pta_depletion_rate"] in a_cell
-        assert best["best_kappa_depletion_rate"] in a_cell
         assert best["best_kappa_diffusivity"] in d_cell
         # The minimiser beats every point outside the cell by a factor: measured 1.71 on
         # the coarse grid (31.6 against 54.2 at A = 0.1, D = 1e-4), 1.22 on the finer (17.0
