@@ -106,6 +106,49 @@ fn read_parts(dir: &Path) -> HashMap<String, StoredRun> {
 pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
     let start = Instant::now();
     let parts = parts_dir(&opts.out);
+    let (mut stored, dropped) = already_stored(m, opts, &parts)?;
+    let todo = longest_first(m, &stored);
+    let reused = m.runs.len() - todo.len();
+    check_writable(&parts)?;
+    let progress = Progress::new(m.runs.len(), reused, opts.quiet);
+    let (new_runs, mut write_seconds) = compute(&todo, opts, &parts, progress)?;
+    let computed = new_runs.len();
+    for r in new_runs {
+        stored.insert(r.id.clone(), r);
+    }
+    let runs: Vec<StoredRun> = m.runs.iter().filter_map(|p| stored.remove(&p.id)).collect();
+    let info = file_info(m, opts);
+    let t = Instant::now();
+    write_file(&opts.out, &info, &runs)
+        .map_err(|e| write_error(&parts, &opts.out, e.to_string()))?;
+    write_seconds += t.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(&parts);
+    if opts.cancel.load(Ordering::Relaxed) && runs.len() < m.runs.len() {
+        return Err(SweepError::Interrupted {
+            done: runs.len(),
+            total: m.runs.len(),
+            out: opts.out.display().to_string(),
+        });
+    }
+    Ok(Report {
+        total: m.runs.len(),
+        computed,
+        reused,
+        dropped,
+        failures: failures(&runs),
+        wall_seconds: start.elapsed().as_secs_f64(),
+        write_seconds,
+        runs,
+    })
+}
+
+/// The runs of `m` that the existing output and the parts already hold (none with
+/// `force`), and how many runs of the existing output `m` no longer has.
+fn already_stored(
+    m: &Manifest,
+    opts: &Options,
+    parts: &Path,
+) -> Result<(HashMap<String, StoredRun>, usize), SweepError> {
     let mut stored: HashMap<String, StoredRun> = HashMap::new();
     let mut dropped = 0;
     if opts.out.exists() {
@@ -121,36 +164,65 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
             }
         }
     }
-    stored.extend(read_parts(&parts));
+    stored.extend(read_parts(parts));
     if opts.force {
         stored.clear();
     }
+    Ok((stored, dropped))
+}
+
+/// The runs still to compute, longest first, taken one at a time by whichever worker is
+/// free: the greedy schedule that keeps one slow run from being started last.
+fn longest_first<'m>(m: &'m Manifest, stored: &HashMap<String, StoredRun>) -> Vec<&'m PlannedRun> {
     let mut todo: Vec<&PlannedRun> = m
         .runs
         .iter()
         .filter(|r| !stored.contains_key(&r.id))
         .collect();
-    // Longest first, taken one at a time by whichever worker is free: the greedy
-    // schedule that keeps one slow run from being started last.
     let cost: HashMap<&str, f64> = todo
         .iter()
         .map(|r| (r.id.as_str(), estimate(&r.spec).cell_updates))
         .collect();
     todo.sort_by(|a, b| cost[b.id.as_str()].total_cmp(&cost[a.id.as_str()]));
-    let reused = m.runs.len() - todo.len();
+    todo
+}
 
-    // Fail before computing anything when the output cannot be written at all.
+/// Fail before computing anything when the output cannot be written at all.
+fn check_writable(parts: &Path) -> Result<(), SweepError> {
     let probe = parts.join(format!(".probe-{}", std::process::id()));
-    std::fs::create_dir_all(&parts)
+    std::fs::create_dir_all(parts)
         .and_then(|_| std::fs::write(&probe, b""))
         .and_then(|_| std::fs::remove_file(&probe))
-        .map_err(|e| SweepError::Write {
-            path: parts.display().to_string(),
-            reason: e.to_string(),
-            kept: read_parts(&parts).len(),
-            parts: parts.display().to_string(),
-        })?;
-    let progress = Progress::new(m.runs.len(), reused, opts.quiet);
+        .map_err(|e| write_error(parts, parts, e.to_string()))
+}
+
+/// A write to `path` failed: the runs finished so far stay in `parts` for a resume.
+fn write_error(parts: &Path, path: &Path, reason: String) -> SweepError {
+    SweepError::Write {
+        path: path.display().to_string(),
+        reason,
+        kept: read_parts(parts).len(),
+        parts: parts.display().to_string(),
+    }
+}
+
+/// What the writer thread did: the runs it stored as parts, in the order they finished,
+/// whether it stopped on an error, and the seconds it spent writing.
+struct Written {
+    runs: Vec<StoredRun>,
+    result: Result<(), String>,
+    seconds: f64,
+}
+
+/// Compute `todo` on `opts.jobs` workers; each finished run is stored as a part as soon
+/// as it arrives, so that an interrupted sweep keeps it. The runs computed and the
+/// seconds spent writing them.
+fn compute(
+    todo: &[&PlannedRun],
+    opts: &Options,
+    parts: &Path,
+    progress: Progress,
+) -> Result<(Vec<StoredRun>, f64), SweepError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs)
         .build()
@@ -159,30 +231,11 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
             reason: e.to_string(),
         })?;
     let (tx, rx) = mpsc::sync_channel::<StoredRun>(2 * opts.jobs.max(1));
-    let writer_parts = parts.clone();
-    let writer = std::thread::spawn(move || -> (Vec<StoredRun>, Result<(), String>, f64) {
-        let mut done = Vec::new();
-        let mut write_seconds = 0.0;
-        for r in rx {
-            let t = Instant::now();
-            if let Err(e) = write_part(&writer_parts, &r) {
-                return (
-                    done,
-                    Err(format!("{}: {e}", writer_parts.display())),
-                    write_seconds,
-                );
-            }
-            write_seconds += t.elapsed().as_secs_f64();
-            progress.finished(&r);
-            done.push(r);
-        }
-        progress.close();
-        (done, Ok(()), write_seconds)
-    });
+    let writer = spawn_writer(rx, parts.to_path_buf(), progress);
     let next = AtomicUsize::new(0);
     pool.scope(|scope| {
         for _ in 0..opts.jobs {
-            let (tx, next, todo, cancel) = (tx.clone(), &next, &todo, &opts.cancel);
+            let (tx, next, cancel) = (tx.clone(), &next, &opts.cancel);
             scope.spawn(move |_| {
                 while let Some(planned) = todo.get(next.fetch_add(1, Ordering::Relaxed)) {
                     let Some(rec) = run_cancellable(&planned.spec, cancel) else {
@@ -197,22 +250,51 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         }
     });
     drop(tx);
-    let (new_runs, written, mut write_seconds) = writer
-        .join()
-        .unwrap_or_else(|_| (Vec::new(), Err("the writer thread panicked".into()), 0.0));
-    let write_error = |path: &Path, reason: String| SweepError::Write {
-        path: path.display().to_string(),
-        reason,
-        kept: read_parts(&parts).len(),
-        parts: parts.display().to_string(),
-    };
-    written.map_err(|reason| write_error(&parts, reason))?;
-    let computed = new_runs.len();
-    for r in new_runs {
-        stored.insert(r.id.clone(), r);
-    }
-    let runs: Vec<StoredRun> = m.runs.iter().filter_map(|p| stored.remove(&p.id)).collect();
-    let info = FileInfo {
+    let written = writer.join().unwrap_or_else(|_| Written {
+        runs: Vec::new(),
+        result: Err("the writer thread panicked".into()),
+        seconds: 0.0,
+    });
+    written
+        .result
+        .map_err(|reason| write_error(parts, parts, reason))?;
+    Ok((written.runs, written.seconds))
+}
+
+/// The one thread that writes HDF5 (it is not thread-safe): every run received is
+/// stored as a part of `parts`, until the channel closes or a write fails.
+fn spawn_writer(
+    rx: mpsc::Receiver<StoredRun>,
+    parts: PathBuf,
+    progress: Progress,
+) -> std::thread::JoinHandle<Written> {
+    std::thread::spawn(move || {
+        let mut done = Vec::new();
+        let mut write_seconds = 0.0;
+        for r in rx {
+            let t = Instant::now();
+            if let Err(e) = write_part(&parts, &r) {
+                return Written {
+                    runs: done,
+                    result: Err(format!("{}: {e}", parts.display())),
+                    seconds: write_seconds,
+                };
+            }
+            write_seconds += t.elapsed().as_secs_f64();
+            progress.finished(&r);
+            done.push(r);
+        }
+        progress.close();
+        Written {
+            runs: done,
+            result: Ok(()),
+            seconds: write_seconds,
+        }
+    })
+}
+
+fn file_info(m: &Manifest, opts: &Options) -> FileInfo {
+    FileInfo {
         name: m.name.clone(),
         manifest: m.text.clone(),
         manifest_file: m.file.clone(),
@@ -220,35 +302,17 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         created: crate::store::now_utc(),
         shard: opts.shard.map(|(i, n)| format!("{i}/{n}")),
         tool_version: env!("CARGO_PKG_VERSION").into(),
-    };
-    let t = Instant::now();
-    write_file(&opts.out, &info, &runs).map_err(|e| write_error(&opts.out, e.to_string()))?;
-    write_seconds += t.elapsed().as_secs_f64();
-    let _ = std::fs::remove_dir_all(&parts);
-    if opts.cancel.load(Ordering::Relaxed) && runs.len() < m.runs.len() {
-        return Err(SweepError::Interrupted {
-            done: runs.len(),
-            total: m.runs.len(),
-            out: opts.out.display().to_string(),
-        });
     }
-    let failures = runs
-        .iter()
+}
+
+/// Runs that ended with a numerical failure: (id, outcome).
+fn failures(runs: &[StoredRun]) -> Vec<(String, String)> {
+    runs.iter()
         .filter_map(|r| {
             let res = r.results();
             res.failed().then(|| (r.id.clone(), res.outcome))
         })
-        .collect();
-    Ok(Report {
-        total: m.runs.len(),
-        computed,
-        reused,
-        dropped,
-        failures,
-        wall_seconds: start.elapsed().as_secs_f64(),
-        write_seconds,
-        runs,
-    })
+        .collect()
 }
 
 /// The manifest restricted to shard `i` of `n`, balanced by each run's estimated cost.
@@ -301,80 +365,10 @@ pub enum MergeError {
 /// are only read; the output is written atomically, so an interrupted merge is simply
 /// run again.
 pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<usize, MergeError> {
-    let name = |p: &Path| p.display().to_string();
-    let mut info: Option<(String, FileInfo)> = None;
-    let mut by_id: HashMap<String, (String, StoredRun)> = HashMap::new();
-    for input in inputs {
-        if input
-            .canonicalize()
-            .ok()
-            .is_some_and(|c| out.canonicalize().ok() == Some(c))
-        {
-            return Err(MergeError::OutputIsInput(name(out)));
-        }
-        let (fi, runs) = read_file(input).map_err(MergeError::Read)?;
-        let fi = fi.ok_or_else(|| MergeError::NoManifest(name(input)))?;
-        match &info {
-            None => info = Some((name(input), fi)),
-            Some((first, f0)) => {
-                if f0.manifest != fi.manifest {
-                    return Err(MergeError::Manifest {
-                        a: first.clone(),
-                        b: name(input),
-                    });
-                }
-                if f0.tool_version != fi.tool_version {
-                    return Err(MergeError::Version {
-                        a: first.clone(),
-                        va: f0.tool_version.clone(),
-                        b: name(input),
-                        vb: fi.tool_version.clone(),
-                    });
-                }
-            }
-        }
-        for r in runs {
-            if let Some((other, _)) = by_id.get(&r.id) {
-                return Err(MergeError::Overlap {
-                    id: r.id.clone(),
-                    a: other.clone(),
-                    b: name(input),
-                });
-            }
-            by_id.insert(r.id.clone(), (name(input), r));
-        }
-    }
-    let Some((_, mut info)) = info else {
-        return Err(MergeError::Missing {
-            count: 0,
-            total: 0,
-            list: "no input files".into(),
-        });
-    };
+    let (mut info, mut by_id) = read_shards(inputs, out)?;
     let m = crate::experiment::parse_manifest(&info.manifest, &info.manifest_file)
         .map_err(MergeError::Manifest2)?;
-    let missing: Vec<&str> = m
-        .runs
-        .iter()
-        .map(|r| r.id.as_str())
-        .filter(|id| !by_id.contains_key(*id))
-        .collect();
-    if !missing.is_empty() {
-        let mut list = missing
-            .iter()
-            .take(20)
-            .copied()
-            .collect::<Vec<_>>()
-            .join(", ");
-        if missing.len() > 20 {
-            list += ", …";
-        }
-        return Err(MergeError::Missing {
-            count: missing.len(),
-            total: m.runs.len(),
-            list,
-        });
-    }
+    check_complete(&m, &by_id)?;
     let mut runs = Vec::with_capacity(m.runs.len());
     for p in &m.runs {
         runs.push(by_id.remove(&p.id).map(|(_, r)| r).expect("checked above"));
@@ -385,8 +379,103 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<usize, MergeError> {
     info.shard = None;
     info.created = crate::store::now_utc();
     write_file(out, &info, &runs).map_err(|e| MergeError::Write {
-        path: name(out),
+        path: shown(out),
         reason: e.to_string(),
     })?;
     Ok(runs.len())
+}
+
+/// Runs by id, each with the shard file it came from.
+type ShardRuns = HashMap<String, (String, StoredRun)>;
+
+fn shown(p: &Path) -> String {
+    p.display().to_string()
+}
+
+/// The file information of the first shard and every run of the shards by id, with the
+/// shard it came from; shards of different manifests or versions, and a run in two
+/// shards, are refused.
+fn read_shards(inputs: &[PathBuf], out: &Path) -> Result<(FileInfo, ShardRuns), MergeError> {
+    let mut info: Option<(String, FileInfo)> = None;
+    let mut by_id: ShardRuns = HashMap::new();
+    for input in inputs {
+        if input
+            .canonicalize()
+            .ok()
+            .is_some_and(|c| out.canonicalize().ok() == Some(c))
+        {
+            return Err(MergeError::OutputIsInput(shown(out)));
+        }
+        let (fi, runs) = read_file(input).map_err(MergeError::Read)?;
+        let fi = fi.ok_or_else(|| MergeError::NoManifest(shown(input)))?;
+        match &info {
+            None => info = Some((shown(input), fi)),
+            Some((first, f0)) => same_sweep(first, f0, &shown(input), &fi)?,
+        }
+        for r in runs {
+            if let Some((other, _)) = by_id.get(&r.id) {
+                return Err(MergeError::Overlap {
+                    id: r.id.clone(),
+                    a: other.clone(),
+                    b: shown(input),
+                });
+            }
+            by_id.insert(r.id.clone(), (shown(input), r));
+        }
+    }
+    let Some((_, info)) = info else {
+        return Err(MergeError::Missing {
+            count: 0,
+            total: 0,
+            list: "no input files".into(),
+        });
+    };
+    Ok((info, by_id))
+}
+
+/// Shards `a` and `b` (with their file information) are of one sweep: one manifest,
+/// one version.
+fn same_sweep(a: &str, fa: &FileInfo, b: &str, fb: &FileInfo) -> Result<(), MergeError> {
+    if fa.manifest != fb.manifest {
+        return Err(MergeError::Manifest {
+            a: a.to_string(),
+            b: b.to_string(),
+        });
+    }
+    if fa.tool_version != fb.tool_version {
+        return Err(MergeError::Version {
+            a: a.to_string(),
+            va: fa.tool_version.clone(),
+            b: b.to_string(),
+            vb: fb.tool_version.clone(),
+        });
+    }
+    Ok(())
+}
+
+/// Every run of `m` is in one of the shards.
+fn check_complete(m: &Manifest, by_id: &ShardRuns) -> Result<(), MergeError> {
+    let missing: Vec<&str> = m
+        .runs
+        .iter()
+        .map(|r| r.id.as_str())
+        .filter(|id| !by_id.contains_key(*id))
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    let mut list = missing
+        .iter()
+        .take(20)
+        .copied()
+        .collect::<Vec<_>>()
+        .join(", ");
+    if missing.len() > 20 {
+        list += ", …";
+    }
+    Err(MergeError::Missing {
+        count: missing.len(),
+        total: m.runs.len(),
+        list,
+    })
 }
