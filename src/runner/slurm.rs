@@ -32,8 +32,53 @@ fn quote(p: &Path) -> String {
     format!("'{}'", p.display().to_string().replace('\'', r"'\''"))
 }
 
+/// The job's paths as the scripts name them: absolute, so that the jobs run from any
+/// directory Slurm starts them in.
+struct Paths {
+    dir: PathBuf,
+    manifest: PathBuf,
+    bin: PathBuf,
+    merged: PathBuf,
+    /// The `#SBATCH --partition` line, or nothing.
+    partition: String,
+}
+
 /// Write `array.sbatch` and `merge.sbatch` into `job.dir`; return the submit command.
 pub fn write_scripts(job: &Job) -> Result<String, Box<dyn std::error::Error>> {
+    check(job)?;
+    std::fs::create_dir_all(&job.dir)?;
+    let dir = absolute(&job.dir)?.canonicalize()?;
+    let p = Paths {
+        manifest: absolute(&job.manifest)?.canonicalize()?,
+        bin: absolute(&job.binary)?,
+        merged: dir.join(format!("{}.h5", job.name)),
+        partition: job
+            .partition
+            .as_ref()
+            .map(|p| format!("#SBATCH --partition={p}\n"))
+            .unwrap_or_default(),
+        dir,
+    };
+    let array = array_script(job, &p);
+    let merge = merge_script(job, &p);
+    for (file, text) in [("array.sbatch", &array), ("merge.sbatch", &merge)] {
+        std::fs::write(p.dir.join(file), text)?;
+    }
+    let n = job.shards;
+    Ok(format!(
+        "wrote {d}/array.sbatch ({n} tasks) and {d}/merge.sbatch; submit with:\n  \
+         jid=$(sbatch --parsable {a}) && sbatch --dependency=afterok:${{jid%%;*}} {m}\n\
+         merged result: {out}",
+        d = p.dir.display(),
+        a = quote(&p.dir.join("array.sbatch")),
+        m = quote(&p.dir.join("merge.sbatch")),
+        out = p.merged.display(),
+    ))
+}
+
+/// Refused before anything is written: each would make a script that sbatch rejects or
+/// misreads (`--time` and `--mem` are words of an `#SBATCH` line).
+fn check(job: &Job) -> Result<(), Box<dyn std::error::Error>> {
     if job.shards == 0 {
         return Err("--shards must be at least 1".into());
     }
@@ -45,18 +90,13 @@ pub fn write_scripts(job: &Job) -> Result<String, Box<dyn std::error::Error>> {
             return Err(format!("{what} must be one word, got `{v}`").into());
         }
     }
-    std::fs::create_dir_all(&job.dir)?;
-    let dir = absolute(&job.dir)?.canonicalize()?;
-    let manifest = absolute(&job.manifest)?.canonicalize()?;
-    let bin = absolute(&job.binary)?;
+    Ok(())
+}
+
+/// The job array: task I runs shard I of N.
+fn array_script(job: &Job, p: &Paths) -> String {
     let n = job.shards;
-    let partition = job
-        .partition
-        .as_ref()
-        .map(|p| format!("#SBATCH --partition={p}\n"))
-        .unwrap_or_default();
-    let merged = dir.join(format!("{}.h5", job.name));
-    let array = format!(
+    format!(
         "#!/bin/bash\n\
          # Shards of {manifest}: task I runs shard I of {n}. Resubmit failed shards alone with\n\
          #   sbatch --array=I[,J…] {script}\n\
@@ -71,19 +111,25 @@ pub fn write_scripts(job: &Job) -> Result<String, Box<dyn std::error::Error>> {
          set -euo pipefail\n\
          cd {dirq}\n\
          exec {bin} run {manq} --shard \"${{SLURM_ARRAY_TASK_ID}}/{n}\" -o \"shard-${{SLURM_ARRAY_TASK_ID}}-of-{n}.h5\" -j \"${{SLURM_CPUS_PER_TASK:-1}}\" --quiet\n",
-        manifest = manifest.display(),
-        script = dir.join("array.sbatch").display(),
+        manifest = p.manifest.display(),
+        script = p.dir.join("array.sbatch").display(),
         name = job.name,
         cpus = job.cpus,
         time = job.time,
         mem = job.mem,
-        logs = dir.display(),
-        dirq = quote(&dir),
-        bin = quote(&bin),
-        manq = quote(&manifest),
-    );
+        partition = p.partition,
+        logs = p.dir.display(),
+        dirq = quote(&p.dir),
+        bin = quote(&p.bin),
+        manq = quote(&p.manifest),
+    )
+}
+
+/// The merge job, which the submit command starts only once every array task succeeded.
+fn merge_script(job: &Job, p: &Paths) -> String {
+    let n = job.shards;
     let shard_files: Vec<String> = (1..=n).map(|i| format!("shard-{i}-of-{n}.h5")).collect();
-    let merge = format!(
+    format!(
         "#!/bin/bash\n\
          # Merge the {n} shards of {manifest} once every array task has succeeded.\n\
          #SBATCH --job-name=tg-{name}-merge\n\
@@ -96,26 +142,15 @@ pub fn write_scripts(job: &Job) -> Result<String, Box<dyn std::error::Error>> {
          cd {dirq}\n\
          {bin} merge {files} -o {out}\n\
          {bin} check {out} --max-cell-error 1\n",
-        manifest = manifest.display(),
+        manifest = p.manifest.display(),
         name = job.name,
         time = job.time,
         mem = job.mem,
-        logs = dir.display(),
-        dirq = quote(&dir),
-        bin = quote(&bin),
+        partition = p.partition,
+        logs = p.dir.display(),
+        dirq = quote(&p.dir),
+        bin = quote(&p.bin),
         files = shard_files.join(" "),
-        out = quote(&merged),
-    );
-    for (file, text) in [("array.sbatch", &array), ("merge.sbatch", &merge)] {
-        std::fs::write(dir.join(file), text)?;
-    }
-    Ok(format!(
-        "wrote {d}/array.sbatch ({n} tasks) and {d}/merge.sbatch; submit with:\n  \
-         jid=$(sbatch --parsable {a}) && sbatch --dependency=afterok:${{jid%%;*}} {m}\n\
-         merged result: {out}",
-        d = dir.display(),
-        a = quote(&dir.join("array.sbatch")),
-        m = quote(&dir.join("merge.sbatch")),
-        out = merged.display(),
-    ))
+        out = quote(&p.merged),
+    )
 }
