@@ -49,6 +49,7 @@ use super::{solve, RunRecord, RunSpec, Scheme};
 use crate::model::SecretionLaw;
 use crate::numerics::reconstruction::Limiter;
 use crate::numerics::{Front, Integrator};
+use std::ops::ControlFlow;
 use std::sync::atomic::AtomicBool;
 
 /// First grid of the ladder.
@@ -110,110 +111,164 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     let Scheme::Auto { tolerance } = spec.numerics.scheme else {
         return solve(spec, cancel);
     };
-    let Start {
-        spec: mut s,
-        first_choice,
-        mut reason,
-        cells: first,
-    } = start(spec);
-    let mut cells = first;
-    let mut ladder: Vec<String> = Vec::new();
-    let mut total = 0.0;
-    let mut prev: Option<RunRecord> = None;
-    let mut prev_diff: Option<f64> = None;
-    let mut prev_order: Option<f64> = None;
+    let mut ladder = Ladder::new(start(spec), tolerance);
     loop {
-        s.numerics.cells = cells;
-        let rec = solve(&s, cancel)?;
-        total += rec.wall_seconds;
-        let entry = |rec: &RunRecord, diff: f64| {
-            format!(
-                "{cells}:{}:{}:{:.3}:{diff:.3e}",
-                rec.numerics.integrator.name(),
-                rec.outcome.name(),
-                rec.wall_seconds
-            )
-        };
+        ladder.s.numerics.cells = ladder.cells;
+        let rec = solve(&ladder.s, cancel)?;
+        ladder.total += rec.wall_seconds;
+        if let ControlFlow::Break(done) = ladder.climb(rec, cancel)? {
+            return Some(done);
+        }
+    }
+}
+
+/// Where the ladder stands between two solves.
+struct Ladder {
+    /// The spec solved next (its cells set from `cells` before each solve).
+    s: RunSpec,
+    first_choice: Integrator,
+    reason: String,
+    /// The ladder's first grid.
+    first: usize,
+    /// The grid solved next.
+    cells: usize,
+    tolerance: f64,
+    /// Every solve so far, as [`AutoInfo::ladder`] lists them.
+    entries: Vec<String>,
+    /// Seconds of every solve so far.
+    total: f64,
+    /// The last solve that did not fail, which the next grid's is compared with.
+    prev: Option<RunRecord>,
+    /// The difference and observed order of the comparison before.
+    prev_diff: Option<f64>,
+    prev_order: Option<f64>,
+}
+
+impl Ladder {
+    fn new(start: Start, tolerance: f64) -> Self {
+        Ladder {
+            s: start.spec,
+            first_choice: start.first_choice,
+            reason: start.reason,
+            first: start.cells,
+            cells: start.cells,
+            tolerance,
+            entries: Vec::new(),
+            total: 0.0,
+            prev: None,
+            prev_diff: None,
+            prev_order: None,
+        }
+    }
+
+    fn entry(&self, rec: &RunRecord, diff: f64) -> String {
+        format!(
+            "{}:{}:{}:{:.3}:{diff:.3e}",
+            self.cells,
+            rec.numerics.integrator.name(),
+            rec.outcome.name(),
+            rec.wall_seconds
+        )
+    }
+
+    /// The run returned, with what the ladder found.
+    fn finish(&mut self, rec: RunRecord, estimate: f64, met: bool, why: &str) -> RunRecord {
+        let ladder = std::mem::take(&mut self.entries);
+        finish(rec, self.tolerance, estimate, met, why, ladder, self.total)
+    }
+
+    /// Take the solve on `self.cells`: return a run, or set up the next solve.
+    fn climb(&mut self, rec: RunRecord, cancel: &AtomicBool) -> Option<ControlFlow<RunRecord>> {
         if rec.status.flicker_max > super::FLICKER_FRACTION {
-            // The concave-only law switching on and off on flat sides: the active region
-            // then spreads about a cell per step, so the result follows the step, and a
-            // grid ladder at a fixed step ratio converges to the wrong limit.
-            ladder.push(entry(&rec, f64::NAN));
-            let why = format!(
-                "{reason}; the concave-only law flickers at {:.0} % of the cells at {cells} cells \
-                 (straight sides): the result depends on the time step, so no grid meets a \
-                 tolerance; returned as solved, not met",
-                100.0 * rec.status.flicker_max
-            );
-            return Some(finish(rec, tolerance, f64::NAN, false, &why, ladder, total));
+            return Some(ControlFlow::Break(self.flickering(rec)));
         }
-        if rec.outcome.is_failure() && s.numerics.integrator != Integrator::SspRk3 {
-            ladder.push(entry(&rec, f64::NAN));
-            reason += &format!(
-                "; imex-ssp2 ended `{}` at {cells} cells, so ssp-rk3 from there",
-                rec.outcome.name()
+        if rec.outcome.is_failure() && self.s.numerics.integrator != Integrator::SspRk3 {
+            self.entries.push(self.entry(&rec, f64::NAN));
+            self.reason += &format!(
+                "; imex-ssp2 ended `{}` at {} cells, so ssp-rk3 from there",
+                rec.outcome.name(),
+                self.cells
             );
-            s.numerics.integrator = Integrator::SspRk3;
-            prev = None;
-            prev_diff = None;
-            prev_order = None;
-            continue;
+            self.s.numerics.integrator = Integrator::SspRk3;
+            self.prev = None;
+            self.prev_diff = None;
+            self.prev_order = None;
+            return Some(ControlFlow::Continue(()));
         }
-        let Some(coarse) = prev.take() else {
-            ladder.push(entry(&rec, f64::NAN));
-            if rec.outcome.is_failure() && 2 * cells <= MAX_CELLS {
-                // Both integrators failed on this grid: a coarse-grid failure (the
-                // stability maps show IMEX oscillating on coarse grids only), so refine.
-                reason += &format!(
-                    "; ssp-rk3 ended `{}` at {cells} cells, so {} from {} cells",
-                    rec.outcome.name(),
-                    first_choice.name(),
-                    2 * cells
-                );
-                s.numerics.integrator = first_choice;
-                cells *= 2;
-                continue;
-            }
-            if rec.outcome.is_failure() {
-                return Some(finish(
-                    rec,
-                    tolerance,
-                    f64::NAN,
-                    false,
-                    &reason,
-                    ladder,
-                    total,
-                ));
-            }
-            prev = Some(rec);
-            cells *= 2;
-            continue;
-        };
+        match self.prev.take() {
+            None => Some(self.first_of_pair(rec)),
+            Some(coarse) => self.compare(&coarse, rec, cancel),
+        }
+    }
+
+    /// The concave-only law switching on and off on flat sides: the active region then
+    /// spreads about a cell per step, so the result follows the step, and a grid ladder
+    /// at a fixed step ratio converges to the wrong limit.
+    fn flickering(&mut self, rec: RunRecord) -> RunRecord {
+        self.entries.push(self.entry(&rec, f64::NAN));
+        let why = format!(
+            "{}; the concave-only law flickers at {:.0} % of the cells at {} cells \
+             (straight sides): the result depends on the time step, so no grid meets a \
+             tolerance; returned as solved, not met",
+            self.reason,
+            100.0 * rec.status.flicker_max,
+            self.cells
+        );
+        self.finish(rec, f64::NAN, false, &why)
+    }
+
+    /// A solve with none to compare with: kept for the next grid's.
+    fn first_of_pair(&mut self, rec: RunRecord) -> ControlFlow<RunRecord> {
+        self.entries.push(self.entry(&rec, f64::NAN));
+        let cells = self.cells;
+        if rec.outcome.is_failure() && 2 * cells <= MAX_CELLS {
+            // Both integrators failed on this grid: a coarse-grid failure (the
+            // stability maps show IMEX oscillating on coarse grids only), so refine.
+            self.reason += &format!(
+                "; ssp-rk3 ended `{}` at {cells} cells, so {} from {} cells",
+                rec.outcome.name(),
+                self.first_choice.name(),
+                2 * cells
+            );
+            self.s.numerics.integrator = self.first_choice;
+            self.cells *= 2;
+            return ControlFlow::Continue(());
+        }
+        if rec.outcome.is_failure() {
+            let why = self.reason.clone();
+            return ControlFlow::Break(self.finish(rec, f64::NAN, false, &why));
+        }
+        self.prev = Some(rec);
+        self.cells *= 2;
+        ControlFlow::Continue(())
+    }
+
+    /// A solve compared with the one on half its cells: accepted (after the time check),
+    /// the last of the ladder, or kept for the next grid's.
+    fn compare(
+        &mut self,
+        coarse: &RunRecord,
+        rec: RunRecord,
+        cancel: &AtomicBool,
+    ) -> Option<ControlFlow<RunRecord>> {
+        let (cells, first, tolerance) = (self.cells, self.first, self.tolerance);
         // The largest difference over the interface: a mean would not see a notch at a
         // kink (a few cells lagging by tenths of a mm on the slope front).
-        let (_, diff) = difference(&coarse, &rec);
-        ladder.push(entry(&rec, diff));
-        let observed = prev_diff
-            .filter(|d| *d > 0.0 && diff > 0.0)
-            .map(|d| (d / diff).log2());
-        let order = observed.map_or(1.0, |p| p.clamp(MIN_ORDER, MAX_ORDER));
-        let estimate = diff / (2f64.powf(order) - 1.0);
-        let asymptotic = matches!(
-            (prev_order, observed),
-            (Some(a), Some(b)) if (a - b).abs() <= ORDER_AGREEMENT
-        );
-        let accepted = if estimate <= ACCEPT * tolerance {
-            Some("|r_N - r_2N| / (2^p - 1) <= tolerance / 2")
-        } else if estimate <= tolerance && asymptotic {
-            Some("|r_N - r_2N| / (2^p - 1) <= tolerance with p steady over the last four grids")
-        } else {
-            None
-        };
+        let (_, diff) = difference(coarse, &rec);
+        self.entries.push(self.entry(&rec, diff));
+        let Richardson {
+            observed,
+            order,
+            estimate,
+            accepted,
+        } = self.richardson(diff);
         if let Some(rule) = accepted.filter(|_| !rec.outcome.is_failure()) {
-            let why =
-                format!("{reason}; grid doubled from {first} cells until {rule}, p = {order:.2}");
-            let checked = time_check(&s, &rec, estimate, tolerance, cancel)?;
-            total += checked.seconds;
+            let why = format!(
+                "{}; grid doubled from {first} cells until {rule}, p = {order:.2}",
+                self.reason
+            );
+            let checked = time_check(&self.s, &rec, estimate, tolerance, cancel)?;
+            self.total += checked.seconds;
             let time = checked.estimate;
             // Space took most of the budget and time the rest: a finer grid (whose step is
             // smaller too) may meet both.
@@ -221,33 +276,65 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
             if !refine {
                 let why = format!("{why}; {}", checked.reason);
                 let rec = checked.rec.unwrap_or(rec);
-                let met = checked.met;
-                return Some(finish(
-                    rec,
-                    tolerance,
-                    estimate + time,
-                    met,
-                    &why,
-                    ladder,
-                    total,
-                ));
+                let done = self.finish(rec, estimate + time, checked.met, &why);
+                return Some(ControlFlow::Break(done));
             }
-            reason += &format!(
+            self.reason += &format!(
                 "; at {cells} cells space ({estimate:.2e}) and time ({time:.2e}) together exceed \
                  the tolerance, so the grid goes on"
             );
         } else if 2 * cells > MAX_CELLS || rec.outcome.is_failure() {
             let why = format!(
-                "{reason}; grid doubled from {first} cells: not met by the last grid of the \
-                 ladder, p = {order:.2}"
+                "{}; grid doubled from {first} cells: not met by the last grid of the \
+                 ladder, p = {order:.2}",
+                self.reason
             );
-            return Some(finish(rec, tolerance, estimate, false, &why, ladder, total));
+            return Some(ControlFlow::Break(self.finish(rec, estimate, false, &why)));
         }
-        prev_diff = Some(diff);
-        prev_order = observed;
-        prev = Some(rec);
-        cells *= 2;
+        self.prev_diff = Some(diff);
+        self.prev_order = observed;
+        self.prev = Some(rec);
+        self.cells *= 2;
+        Some(ControlFlow::Continue(()))
     }
+
+    /// Richardson's estimate from `diff`, the difference of the last two solves, and
+    /// the rule by which it accepts the finer grid, if one does.
+    fn richardson(&self, diff: f64) -> Richardson {
+        let observed = self
+            .prev_diff
+            .filter(|d| *d > 0.0 && diff > 0.0)
+            .map(|d| (d / diff).log2());
+        let order = observed.map_or(1.0, |p| p.clamp(MIN_ORDER, MAX_ORDER));
+        let estimate = diff / (2f64.powf(order) - 1.0);
+        let asymptotic = matches!(
+            (self.prev_order, observed),
+            (Some(a), Some(b)) if (a - b).abs() <= ORDER_AGREEMENT
+        );
+        let accepted = if estimate <= ACCEPT * self.tolerance {
+            Some("|r_N - r_2N| / (2^p - 1) <= tolerance / 2")
+        } else if estimate <= self.tolerance && asymptotic {
+            Some("|r_N - r_2N| / (2^p - 1) <= tolerance with p steady over the last four grids")
+        } else {
+            None
+        };
+        Richardson {
+            observed,
+            order,
+            estimate,
+            accepted,
+        }
+    }
+}
+
+/// What the last two solves of the ladder say of the finer one's spatial error.
+struct Richardson {
+    /// The order observed over the last three solves (`None` until three exist).
+    observed: Option<f64>,
+    /// The order the estimate assumes: the observed one, clamped.
+    order: f64,
+    estimate: f64,
+    accepted: Option<&'static str>,
 }
 
 /// Where the ladder starts: the method the charts and stability maps choose for the
