@@ -8,7 +8,7 @@ use super::layout::*;
 use super::record::Attr;
 use super::write::{describe, io, put_attr, replace_whole};
 use crate::measured::{ErrorMap, Measurements};
-use hdf5::{File, Result};
+use hdf5::{Dataset, File, Group, H5Type, Result};
 use ndarray::{Array2, ArrayView1};
 use std::path::Path;
 
@@ -21,95 +21,121 @@ pub fn write_fit(path: &Path, map: &ErrorMap, data: &Measurements) -> Result<()>
             f.unlink(FIT)?;
         }
         let g = f.create_group(FIT)?;
-        let scale = |name: &str, v: &[f64], units: &str, long: &str| -> Result<hdf5::Dataset> {
-            let ds = g
-                .new_dataset_builder()
-                .with_data(ArrayView1::from(v))
-                .create(name)?;
-            dimscale::set_scale(&ds, name)?;
-            describe(&ds, units, long)?;
-            Ok(ds)
-        };
-        let a = scale(
-            FIT_A,
-            &map.depletion_rate,
-            "1/day",
-            "depletion rate of active cells A",
-        )?;
-        let d = scale(FIT_D, &map.diffusivity, "mm^2/day", "cell diffusivity D")?;
-        let shape = (map.depletion_rate.len(), map.diffusivity.len());
-        let grid = |name: &str, v: &[f64], units: &str, long: &str| -> Result<()> {
-            let arr = Array2::from_shape_vec(shape, v.to_vec())
-                .map_err(|e| hdf5::Error::from(e.to_string()))?;
-            let ds = g.new_dataset_builder().with_data(&arr).create(name)?;
-            describe(&ds, units, long)?;
-            dimscale::attach(&ds, &a, 0)?;
-            dimscale::attach(&ds, &d, 1)
-        };
-        grid(
-            "epsilon",
-            &map.epsilon,
-            "1/mm",
-            "total error alpha eps_pta + eps_kappa (NaN where excluded)",
-        )?;
-        grid(
-            "epsilon_pta",
-            &map.epsilon_pta,
-            "mm^2",
-            "sum over shapes and days of |A_T model - A_T data|",
-        )?;
-        grid(
-            "epsilon_kappa",
-            &map.epsilon_kappa,
-            "1/mm",
-            "sum over traced points of |kappa model - kappa data|^2 dl",
-        )?;
-        let arr = Array2::from_shape_vec(shape, map.excluded.clone())
-            .map_err(|e| hdf5::Error::from(e.to_string()))?;
-        let ds = g.new_dataset_builder().with_data(&arr).create("excluded")?;
-        describe(
-            &ds,
-            "1",
-            "0 compared; 1 pore closed before the traced interface's day; 2 numerical failure; 3 no run of a measured shape",
-        )?;
-        dimscale::attach(&ds, &a, 0)?;
-        dimscale::attach(&ds, &d, 1)?;
-        let text = |s: &str| Attr::Text(s.to_string());
-        let best = |b: Option<(usize, usize)>, v: &[f64]| {
-            b.map_or((f64::NAN, f64::NAN, f64::NAN), |(i, j)| {
-                (map.depletion_rate[i], map.diffusivity[j], map.at(v, (i, j)))
-            })
-        };
-        let (ba, bd, be) = best(map.best, &map.epsilon);
-        let (pa, pd, _) = best(map.best_pta, &map.epsilon_pta);
-        let (ka, kd, _) = best(map.best_kappa, &map.epsilon_kappa);
-        let interfaces: Vec<String> = map
-            .interfaces
-            .iter()
-            .map(|(s, d)| format!("{s}:{d}"))
-            .collect();
-        for (k, v) in [
-            ("alpha", Attr::Num(map.alpha)),
-            ("alpha_rule", text(&map.alpha_rule)),
-            ("kappa_window", Attr::Num(map.kappa_window)),
-            ("best_depletion_rate", Attr::Num(ba)),
-            ("best_diffusivity", Attr::Num(bd)),
-            ("best_epsilon", Attr::Num(be)),
-            ("best_pta_depletion_rate", Attr::Num(pa)),
-            ("best_pta_diffusivity", Attr::Num(pd)),
-            ("best_kappa_depletion_rate", Attr::Num(ka)),
-            ("best_kappa_diffusivity", Attr::Num(kd)),
-            ("shapes", text(&map.shapes.join(" "))),
-            ("area_days", text(&map.area_days.join(" "))),
-            ("interfaces", text(&interfaces.join(" "))),
-            ("areas_file", text(&data.areas_file)),
-            ("areas_csv", text(&data.areas_text)),
-            ("interface_file", text(&data.interface_file)),
-            ("interface_csv", text(&data.interface_text)),
-            ("created", text(&super::now_utc())),
-        ] {
+        write_maps(&g, map)?;
+        for (k, v) in fit_attrs(map, data) {
             put_attr(&g, k, &v)?;
         }
         f.close()
     })
+}
+
+/// The (A, D) grid as two netCDF coordinates, and the maps over it.
+fn write_maps(g: &Group, map: &ErrorMap) -> Result<()> {
+    let a = write_axis(
+        g,
+        FIT_A,
+        &map.depletion_rate,
+        "1/day",
+        "depletion rate of active cells A",
+    )?;
+    let d = write_axis(g, FIT_D, &map.diffusivity, "mm^2/day", "cell diffusivity D")?;
+    let grid = Grid {
+        g,
+        a: &a,
+        d: &d,
+        shape: (map.depletion_rate.len(), map.diffusivity.len()),
+    };
+    grid.write(
+        "epsilon",
+        &map.epsilon,
+        "1/mm",
+        "total error alpha eps_pta + eps_kappa (NaN where excluded)",
+    )?;
+    grid.write(
+        "epsilon_pta",
+        &map.epsilon_pta,
+        "mm^2",
+        "sum over shapes and days of |A_T model - A_T data|",
+    )?;
+    grid.write(
+        "epsilon_kappa",
+        &map.epsilon_kappa,
+        "1/mm",
+        "sum over traced points of |kappa model - kappa data|^2 dl",
+    )?;
+    grid.write(
+        "excluded",
+        &map.excluded,
+        "1",
+        "0 compared; 1 pore closed before the traced interface's day; 2 numerical failure; 3 no run of a measured shape",
+    )
+}
+
+fn write_axis(g: &Group, name: &str, v: &[f64], units: &str, long: &str) -> Result<Dataset> {
+    let ds = g
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(v))
+        .create(name)?;
+    dimscale::set_scale(&ds, name)?;
+    describe(&ds, units, long)?;
+    Ok(ds)
+}
+
+/// Where the maps over the grid go: the group, and the axes their dimensions attach to.
+struct Grid<'a> {
+    g: &'a Group,
+    a: &'a Dataset,
+    d: &'a Dataset,
+    shape: (usize, usize),
+}
+
+impl Grid<'_> {
+    /// Write `v`, row-major in (A, D), as dataset `name` over the grid.
+    fn write<T: H5Type + Clone>(&self, name: &str, v: &[T], units: &str, long: &str) -> Result<()> {
+        let arr = Array2::from_shape_vec(self.shape, v.to_vec())
+            .map_err(|e| hdf5::Error::from(e.to_string()))?;
+        let ds = self.g.new_dataset_builder().with_data(&arr).create(name)?;
+        describe(&ds, units, long)?;
+        dimscale::attach(&ds, self.a, 0)?;
+        dimscale::attach(&ds, self.d, 1)
+    }
+}
+
+/// The fit's scalars and its record as `/fit`'s attributes: α and how it was set, the
+/// minimisers (NaN where none), what was compared, and the data files verbatim.
+fn fit_attrs(map: &ErrorMap, data: &Measurements) -> Vec<(&'static str, Attr)> {
+    let text = |s: &str| Attr::Text(s.to_string());
+    let best = |b: Option<(usize, usize)>, v: &[f64]| {
+        b.map_or((f64::NAN, f64::NAN, f64::NAN), |(i, j)| {
+            (map.depletion_rate[i], map.diffusivity[j], map.at(v, (i, j)))
+        })
+    };
+    let (ba, bd, be) = best(map.best, &map.epsilon);
+    let (pa, pd, _) = best(map.best_pta, &map.epsilon_pta);
+    let (ka, kd, _) = best(map.best_kappa, &map.epsilon_kappa);
+    let interfaces: Vec<String> = map
+        .interfaces
+        .iter()
+        .map(|(s, d)| format!("{s}:{d}"))
+        .collect();
+    vec![
+        ("alpha", Attr::Num(map.alpha)),
+        ("alpha_rule", text(&map.alpha_rule)),
+        ("kappa_window", Attr::Num(map.kappa_window)),
+        ("best_depletion_rate", Attr::Num(ba)),
+        ("best_diffusivity", Attr::Num(bd)),
+        ("best_epsilon", Attr::Num(be)),
+        ("best_pta_depletion_rate", Attr::Num(pa)),
+        ("best_pta_diffusivity", Attr::Num(pd)),
+        ("best_kappa_depletion_rate", Attr::Num(ka)),
+        ("best_kappa_diffusivity", Attr::Num(kd)),
+        ("shapes", text(&map.shapes.join(" "))),
+        ("area_days", text(&map.area_days.join(" "))),
+        ("interfaces", text(&interfaces.join(" "))),
+        ("areas_file", text(&data.areas_file)),
+        ("areas_csv", text(&data.areas_text)),
+        ("interface_file", text(&data.interface_file)),
+        ("interface_csv", text(&data.interface_text)),
+        ("created", text(&super::now_utc())),
+    ]
 }
