@@ -138,64 +138,16 @@ impl StoredRun {
     /// The stored form of a finished run.
     pub fn new(planned: &PlannedRun, rec: &RunRecord) -> Self {
         let spec = &planned.spec;
-        let mut attrs: Vec<(String, Attr)> = Vec::new();
-        // Geometry parameters under their own names (`shape`, `radius`, …).
-        for (k, v) in &planned.params {
-            if let Some(g) = k.strip_prefix("geometry.") {
-                let value = v.trim_matches('"');
-                attrs.push((
-                    g.to_string(),
-                    value
-                        .parse::<f64>()
-                        .map(Attr::Num)
-                        .unwrap_or_else(|_| Attr::Text(value.to_string())),
-                ));
-            }
-        }
+        let mut attrs = geometry_attrs(planned);
         // What the run was computed with: for `scheme: auto`, what it picked.
         let nu = &rec.numerics;
-        let st = &rec.status;
         attrs.push(("id".into(), Attr::Text(planned.id.clone())));
         // Every other parameter as the registry stores it.
         let computed = Computed { spec, numerics: nu };
         attrs.extend(registry::attributes(&computed, &planned.params));
-        attrs.extend([
-            (
-                "symmetry_copies".into(),
-                Attr::Int((nu.cells / rec.sector_cells.max(1)) as i64),
-            ),
-            ("outcome".into(), Attr::Text(rec.outcome.name().into())),
-            ("outcome_time".into(), Attr::Num(rec.outcome_time)),
-            ("outcome_detail".into(), Attr::Text(rec.detail.clone())),
-            ("steps".into(), Attr::Int(st.steps as i64)),
-            ("dt_min".into(), Attr::Num(st.dt_min)),
-            ("dt_max".into(), Attr::Num(st.dt_max)),
-            (
-                "stability_ratio_max".into(),
-                Attr::Num(st.stability_ratio_max),
-            ),
-            (
-                "stability_violations".into(),
-                Attr::Int(st.stability_violations as i64),
-            ),
-            ("secretion_flicker_max".into(), Attr::Num(st.flicker_max)),
-            (
-                "secretion_flicker_time".into(),
-                Attr::Num(st.flicker_time.unwrap_or(f64::NAN)),
-            ),
-            ("wall_seconds".into(), Attr::Num(rec.wall_seconds)),
-            ("n0".into(), Attr::Num(rec.n0)),
-            ("max_cell_error".into(), Attr::Num(rec.max_cell_error())),
-        ]);
+        attrs.extend(result_attrs(rec));
         if let Some(a) = &rec.auto {
-            attrs.extend([
-                ("auto_tolerance".into(), Attr::Num(a.tolerance)),
-                ("auto_choice".into(), Attr::Text(a.choice.clone())),
-                ("auto_reason".into(), Attr::Text(a.reason.clone())),
-                ("auto_error_estimate".into(), Attr::Num(a.error_estimate)),
-                ("auto_met".into(), Attr::Int(i64::from(a.met))),
-                ("auto_ladder".into(), Attr::Text(a.ladder.clone())),
-            ]);
+            attrs.extend(auto_attrs(a));
         }
         let grid = crate::geometry::Grid::new(nu.cells, spec.substrate.shape().period());
         let flat = |f: &dyn Fn(&crate::simulation::Snapshot) -> &Vec<f64>| {
@@ -225,6 +177,69 @@ impl StoredRun {
             ],
         }
     }
+}
+
+/// Geometry parameters under their own names (`shape`, `radius`, …).
+fn geometry_attrs(planned: &PlannedRun) -> Vec<(String, Attr)> {
+    let mut attrs = Vec::new();
+    for (k, v) in &planned.params {
+        if let Some(g) = k.strip_prefix("geometry.") {
+            let value = v.trim_matches('"');
+            attrs.push((
+                g.to_string(),
+                value
+                    .parse::<f64>()
+                    .map(Attr::Num)
+                    .unwrap_or_else(|_| Attr::Text(value.to_string())),
+            ));
+        }
+    }
+    attrs
+}
+
+/// What the run did: its outcome and the counters of its time stepping.
+fn result_attrs(rec: &RunRecord) -> Vec<(String, Attr)> {
+    let st = &rec.status;
+    vec![
+        (
+            "symmetry_copies".into(),
+            Attr::Int((rec.numerics.cells / rec.sector_cells.max(1)) as i64),
+        ),
+        ("outcome".into(), Attr::Text(rec.outcome.name().into())),
+        ("outcome_time".into(), Attr::Num(rec.outcome_time)),
+        ("outcome_detail".into(), Attr::Text(rec.detail.clone())),
+        ("steps".into(), Attr::Int(st.steps as i64)),
+        ("dt_min".into(), Attr::Num(st.dt_min)),
+        ("dt_max".into(), Attr::Num(st.dt_max)),
+        (
+            "stability_ratio_max".into(),
+            Attr::Num(st.stability_ratio_max),
+        ),
+        (
+            "stability_violations".into(),
+            Attr::Int(st.stability_violations as i64),
+        ),
+        ("secretion_flicker_max".into(), Attr::Num(st.flicker_max)),
+        (
+            "secretion_flicker_time".into(),
+            Attr::Num(st.flicker_time.unwrap_or(f64::NAN)),
+        ),
+        ("wall_seconds".into(), Attr::Num(rec.wall_seconds)),
+        ("n0".into(), Attr::Num(rec.n0)),
+        ("max_cell_error".into(), Attr::Num(rec.max_cell_error())),
+    ]
+}
+
+/// What `scheme: auto` picked and why.
+fn auto_attrs(a: &AutoInfo) -> Vec<(String, Attr)> {
+    vec![
+        ("auto_tolerance".into(), Attr::Num(a.tolerance)),
+        ("auto_choice".into(), Attr::Text(a.choice.clone())),
+        ("auto_reason".into(), Attr::Text(a.reason.clone())),
+        ("auto_error_estimate".into(), Attr::Num(a.error_estimate)),
+        ("auto_met".into(), Attr::Int(i64::from(a.met))),
+        ("auto_ladder".into(), Attr::Text(a.ladder.clone())),
+    ]
 }
 
 #[cfg(test)]
