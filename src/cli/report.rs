@@ -3,6 +3,7 @@
 
 use tissuegrowth::experiment::registry;
 use tissuegrowth::experiment::Manifest;
+use tissuegrowth::fit::ErrorMap;
 use tissuegrowth::runner::Report;
 use tissuegrowth::simulation::{estimate, Outcome, SchemeName};
 use tissuegrowth::store::{Series, StoredRun};
@@ -11,7 +12,7 @@ use tissuegrowth::store::{Series, StoredRun};
 pub(super) fn fit_summary(
     m: &Manifest,
     rep: &Report,
-    map: &tissuegrowth::fit::ErrorMap,
+    map: &ErrorMap,
     out: &std::path::Path,
 ) -> String {
     let (na, nd) = (map.depletion_rate.len(), map.diffusivity.len());
@@ -33,23 +34,37 @@ pub(super) fn fit_summary(
     );
     s += &format!("alpha        {:.4} mm^-3 ({})\n", map.alpha, map.alpha_rule);
     s += &format!("kappa window {} mm\n", map.kappa_window);
+    s += &excluded_line(map);
+    s += &minima(map);
+    s += &error_table(map);
+    s += &format!("output       {} (group /fit)\n", out.display());
+    s
+}
+
+/// How many grid points were left out, by reason; nothing when none was.
+fn excluded_line(map: &ErrorMap) -> String {
+    use tissuegrowth::fit::objective::Excluded;
     let excluded: Vec<u8> = map.excluded.iter().copied().filter(|&c| c != 0).collect();
-    if !excluded.is_empty() {
-        use tissuegrowth::fit::objective::Excluded;
-        let mut parts = Vec::new();
-        for e in [Excluded::Closed, Excluded::Failed, Excluded::Missing] {
-            let n = excluded.iter().filter(|&&c| c == e.code()).count();
-            if n > 0 {
-                parts.push(format!("{n} {}", e.name()));
-            }
-        }
-        s += &format!(
-            "excluded     {} of {} grid points: {}\n",
-            excluded.len(),
-            na * nd,
-            parts.join("; ")
-        );
+    if excluded.is_empty() {
+        return String::new();
     }
+    let mut parts = Vec::new();
+    for e in [Excluded::Closed, Excluded::Failed, Excluded::Missing] {
+        let n = excluded.iter().filter(|&&c| c == e.code()).count();
+        if n > 0 {
+            parts.push(format!("{n} {}", e.name()));
+        }
+    }
+    format!(
+        "excluded     {} of {} grid points: {}\n",
+        excluded.len(),
+        map.depletion_rate.len() * map.diffusivity.len(),
+        parts.join("; ")
+    )
+}
+
+/// The minimiser of ε, with its two parts, and the minimisers of each part alone.
+fn minima(map: &ErrorMap) -> String {
     let at = |b: Option<(usize, usize)>| {
         b.map_or("none".to_string(), |(i, j)| {
             format!(
@@ -60,7 +75,7 @@ pub(super) fn fit_summary(
             )
         })
     };
-    s += &format!("minimum      {}", at(map.best));
+    let mut s = format!("minimum      {}", at(map.best));
     if let Some(b) = map.best {
         s += &format!(
             ", eps = {:.4e} (alpha eps_pta = {:.4e}, eps_kappa = {:.4e})",
@@ -72,7 +87,13 @@ pub(super) fn fit_summary(
     s += "\n";
     s += &format!("  eps_pta alone   {}\n", at(map.best_pta));
     s += &format!("  eps_kappa alone {}\n", at(map.best_kappa));
-    s += "eps over A (rows) and D (columns); * marks the minimum, - an excluded point\n";
+    s
+}
+
+/// ε over the grid, one row per A.
+fn error_table(map: &ErrorMap) -> String {
+    let mut s =
+        "eps over A (rows) and D (columns); * marks the minimum, - an excluded point\n".to_string();
     s += &format!("{:>10}", "A \\ D");
     for d in &map.diffusivity {
         s += &format!(" {d:>10.3e}");
@@ -80,7 +101,7 @@ pub(super) fn fit_summary(
     s += "\n";
     for (i, a) in map.depletion_rate.iter().enumerate() {
         s += &format!("{a:>10.4}");
-        for j in 0..nd {
+        for j in 0..map.diffusivity.len() {
             let v = map.at(&map.epsilon, (i, j));
             let mark = if map.best == Some((i, j)) { "*" } else { " " };
             if v.is_finite() {
@@ -91,7 +112,6 @@ pub(super) fn fit_summary(
         }
         s += "\n";
     }
-    s += &format!("output       {} (group /fit)\n", out.display());
     s
 }
 
