@@ -37,6 +37,7 @@ fn benches(c: &mut Criterion) {
             quiet: true,
             cancel: Default::default(),
             shard: None,
+            existing: Default::default(),
         };
         g.bench_function(format!("jobs-{jobs}"), |b| {
             b.iter(|| black_box(sweep(&m, &opts).expect("sweep")))

@@ -74,6 +74,30 @@ pub(super) struct RunArgs {
     /// results/<name>.shard-I-of-N.h5]; `merge` joins the shards.
     #[arg(long, value_name = "I/N")]
     pub(super) shard: Option<String>,
+    #[command(flatten)]
+    pub(super) existing: ExistingArgs,
+}
+
+/// What may become of the runs already in the output file.
+#[derive(clap::Args, Debug)]
+pub(super) struct ExistingArgs {
+    /// Write over a result file of another manifest (by default refused, the file left as
+    /// it was); its runs are set aside like any this manifest does not have.
+    #[arg(long)]
+    pub(super) replace: bool,
+    /// Drop the runs of the output file that this manifest does not have, instead of
+    /// setting them aside in OUT.set-aside.h5.
+    #[arg(long)]
+    pub(super) prune: bool,
+}
+
+impl ExistingArgs {
+    pub(super) fn existing(&self) -> tissuegrowth::runner::Existing {
+        tissuegrowth::runner::Existing {
+            replace: self.replace,
+            prune: self.prune,
+        }
+    }
 }
 
 #[derive(clap::Args, Debug)]
@@ -102,6 +126,8 @@ pub(super) struct FitArgs {
     /// Compare every traced interface, not only each shape's last.
     #[arg(long)]
     pub(super) all_interface_days: bool,
+    #[command(flatten)]
+    pub(super) existing: ExistingArgs,
     /// No progress output.
     #[arg(short, long)]
     pub(super) quiet: bool,

@@ -73,7 +73,8 @@ fn run(a: RunArgs) -> Result<Status, Box<dyn std::error::Error>> {
         Some((i, n)) => format!("{}.shard-{i}-of-{n}.h5", m.name),
         None => format!("{}.h5", m.name),
     };
-    let opts = sweep_options(a.output, &default_name, a.jobs, a.force, a.quiet, shard)?;
+    let mut opts = sweep_options(a.output, &default_name, a.jobs, a.force, a.quiet, shard)?;
+    opts.existing = a.existing.existing();
     let out = opts.out.clone();
     let Some(report) = sweep_unless_interrupted(&m, &opts)? else {
         return Ok(Status::Interrupted);
@@ -87,7 +88,7 @@ fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
     let m = load_manifest(&a.manifest)?;
     // The data are read before anything runs: a typo there should not cost a sweep.
     let measured = tissuegrowth::fit::data::load(&a.data, &a.interface)?;
-    let opts = sweep_options(
+    let mut opts = sweep_options(
         a.output,
         &format!("{}.h5", m.name),
         a.jobs,
@@ -95,6 +96,7 @@ fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
         a.quiet,
         None,
     )?;
+    opts.existing = a.existing.existing();
     let out = opts.out.clone();
     let Some(report) = sweep_unless_interrupted(&m, &opts)? else {
         return Ok(Status::Interrupted);
@@ -205,5 +207,6 @@ fn sweep_options(
         quiet,
         cancel,
         shard,
+        existing: tissuegrowth::runner::Existing::default(),
     })
 }

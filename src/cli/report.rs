@@ -335,11 +335,15 @@ pub(super) fn summary(m: &Manifest, rep: &Report, out: &std::path::Path) -> Stri
         s += "\n";
         s += &format!("worst N err  {worst:.3e}\n");
     }
-    if rep.dropped > 0 {
-        s += &format!(
-            "dropped      {} runs of the previous file that this manifest no longer has\n",
-            rep.dropped
-        );
+    match (&rep.set_aside_in, rep.not_in_manifest) {
+        (_, 0) => {}
+        (Some(path), n) => {
+            s += &format!(
+                "set aside    {n} runs this manifest no longer has, in {} (--prune drops them)\n",
+                path.display()
+            );
+        }
+        (None, n) => s += &format!("pruned       {n} runs this manifest no longer has\n"),
     }
     s += &format!("output       {}\n", out.display());
     s += &format!(

@@ -30,6 +30,32 @@ pub struct Options {
     pub cancel: Arc<AtomicBool>,
     /// `(I, N)` when this sweep is shard I of N (the manifest given is already sliced).
     pub shard: Option<(usize, usize)>,
+    /// What may happen to an existing output file's runs.
+    pub existing: Existing,
+}
+
+/// What a sweep may do with an existing output file that is not simply an earlier state
+/// of this manifest's. By default nothing computed is lost: a file of another manifest is
+/// refused, and the runs this manifest no longer has are set aside in a file beside it.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Existing {
+    /// Write over a result file of another manifest (its runs are set aside too).
+    pub replace: bool,
+    /// Drop the runs this manifest no longer has instead of setting them aside.
+    pub prune: bool,
+}
+
+/// Where the runs of `out` that its manifest no longer has are set aside: a result file of
+/// the tool beside it, under the manifest that made them (run that manifest on it to
+/// resume them, or `merge` it back).
+pub fn set_aside_path(out: &Path) -> PathBuf {
+    let stem = out
+        .file_stem()
+        .map(|s| s.to_os_string())
+        .unwrap_or_default();
+    let mut name = stem;
+    name.push(".set-aside.h5");
+    out.with_file_name(name)
 }
 
 /// What a sweep did.
@@ -39,8 +65,11 @@ pub struct Report {
     pub computed: usize,
     /// Runs taken from the existing file or from the parts of an interrupted sweep.
     pub reused: usize,
-    /// Runs not in this manifest that the previous file held and the new one drops.
-    pub dropped: usize,
+    /// Runs not in this manifest that the previous file (or an interrupted sweep's parts)
+    /// held: set aside in [`Report::set_aside_in`], or dropped with `--prune`.
+    pub not_in_manifest: usize,
+    /// The file they were set aside in (`None`: dropped, or there were none).
+    pub set_aside_in: Option<PathBuf>,
     /// Runs that ended with a numerical failure: (id, outcome).
     pub failures: Vec<(String, String)>,
     pub wall_seconds: f64,
@@ -54,6 +83,13 @@ pub struct Report {
 pub enum SweepError {
     #[error("{0}; the file was left as it was")]
     Existing(StoreError),
+    #[error("{path} holds the runs of manifest `{theirs}`, not of `{ours}`; the file was left as it was: give another -o, or --replace to write over it (its runs are set aside in {aside}, or dropped with --prune)")]
+    OtherManifest {
+        path: String,
+        theirs: String,
+        ours: String,
+        aside: String,
+    },
     #[error("cannot write {path}: {reason}; the {kept} runs finished so far are kept in {parts}: fix the cause and run the same command again to resume")]
     Write {
         path: String,
@@ -106,7 +142,11 @@ fn read_parts(dir: &Path) -> HashMap<String, StoredRun> {
 pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
     let start = Instant::now();
     let parts = parts_dir(&opts.out);
-    let (mut stored, dropped) = already_stored(m, opts, &parts)?;
+    let Stored {
+        runs: mut stored,
+        unwanted,
+        info: old_info,
+    } = already_stored(m, opts, &parts)?;
     let todo = longest_first(m, &stored);
     let reused = m.runs.len() - todo.len();
     check_writable(&parts)?;
@@ -119,6 +159,18 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
     let runs: Vec<StoredRun> = m.runs.iter().filter_map(|p| stored.remove(&p.id)).collect();
     let info = file_info(m, opts);
     let t = Instant::now();
+    let not_in_manifest = unwanted.len();
+    // Set aside first: a failure there leaves the previous result file as it was.
+    let set_aside_in = if opts.existing.prune || unwanted.is_empty() {
+        None
+    } else {
+        Some(set_aside(
+            &opts.out,
+            old_info.as_ref().unwrap_or(&info),
+            unwanted,
+            &parts,
+        )?)
+    };
     write_file(&opts.out, &info, &runs)
         .map_err(|e| write_error(&parts, &opts.out, e.to_string()))?;
     write_seconds += t.elapsed().as_secs_f64();
@@ -134,7 +186,8 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         total: m.runs.len(),
         computed,
         reused,
-        dropped,
+        not_in_manifest,
+        set_aside_in,
         failures: failures(&runs),
         wall_seconds: start.elapsed().as_secs_f64(),
         write_seconds,
@@ -142,33 +195,74 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
     })
 }
 
-/// The runs of `m` that the existing output and the parts already hold (none with
-/// `force`), and how many runs of the existing output `m` no longer has.
-fn already_stored(
-    m: &Manifest,
-    opts: &Options,
-    parts: &Path,
-) -> Result<(HashMap<String, StoredRun>, usize), SweepError> {
-    let mut stored: HashMap<String, StoredRun> = HashMap::new();
-    let mut dropped = 0;
+/// What an existing output and the parts of an interrupted sweep hold.
+struct Stored {
+    /// The runs of the manifest (none with `force`).
+    runs: HashMap<String, StoredRun>,
+    /// The runs it no longer has.
+    unwanted: Vec<StoredRun>,
+    /// The existing output's description of itself.
+    info: Option<FileInfo>,
+}
+
+/// The runs of `m` that the existing output and the parts already hold, and those they
+/// hold that `m` no longer has. A file of another manifest is refused unless
+/// `existing.replace`.
+fn already_stored(m: &Manifest, opts: &Options, parts: &Path) -> Result<Stored, SweepError> {
+    let mut found: Vec<StoredRun> = Vec::new();
+    let mut info = None;
     if opts.out.exists() {
         // Refuse a file that is not ours (or is damaged) before touching anything.
-        let (_, runs) = read_file(&opts.out).map_err(SweepError::Existing)?;
-        let wanted: std::collections::HashSet<&str> =
-            m.runs.iter().map(|r| r.id.as_str()).collect();
-        for r in runs {
-            if wanted.contains(r.id.as_str()) {
-                stored.insert(r.id.clone(), r);
-            } else {
-                dropped += 1;
+        let (file_info, runs) = read_file(&opts.out).map_err(SweepError::Existing)?;
+        if let Some(theirs) = file_info.as_ref().filter(|i| i.name != m.name) {
+            if !opts.existing.replace {
+                return Err(SweepError::OtherManifest {
+                    path: opts.out.display().to_string(),
+                    theirs: theirs.name.clone(),
+                    ours: m.name.clone(),
+                    aside: set_aside_path(&opts.out).display().to_string(),
+                });
             }
         }
+        info = file_info;
+        found.extend(runs);
     }
-    stored.extend(read_parts(parts));
+    found.extend(read_parts(parts).into_values());
+    let wanted: std::collections::HashSet<&str> = m.runs.iter().map(|r| r.id.as_str()).collect();
+    let mut stored = Stored {
+        runs: HashMap::new(),
+        unwanted: Vec::new(),
+        info,
+    };
+    let mut seen = std::collections::HashSet::new();
+    for r in found {
+        if wanted.contains(r.id.as_str()) {
+            stored.runs.insert(r.id.clone(), r);
+        } else if seen.insert(r.id.clone()) {
+            stored.unwanted.push(r);
+        }
+    }
     if opts.force {
-        stored.clear();
+        stored.runs.clear();
     }
-    Ok((stored, dropped))
+    Ok(stored)
+}
+
+/// Adds `runs` to the set-aside file beside `out` (keeping what it holds), under `info`.
+fn set_aside(
+    out: &Path,
+    info: &FileInfo,
+    mut runs: Vec<StoredRun>,
+    parts: &Path,
+) -> Result<PathBuf, SweepError> {
+    let path = set_aside_path(out);
+    if path.exists() {
+        let (_, earlier) = read_file(&path).map_err(SweepError::Existing)?;
+        let new: std::collections::HashSet<String> = runs.iter().map(|r| r.id.clone()).collect();
+        runs.extend(earlier.into_iter().filter(|e| !new.contains(&e.id)));
+    }
+    write_file(&path, info, &runs).map_err(|e| write_error(parts, &path, e.to_string()))?;
+    Ok(path)
 }
 
 /// The runs still to compute, longest first, taken one at a time by whichever worker is

@@ -1,6 +1,7 @@
 """Long sweeps: a sweep killed with SIGKILL mid-way leaves no broken file, and running
 the same command again computes only the missing runs; --force recomputes; a changed
-manifest gets new ids and never reuses stale runs."""
+manifest gets new ids and never reuses stale runs; nothing computed is lost silently (a
+file of another manifest is refused, runs an edited manifest no longer has are set aside)."""
 import contextlib
 import os
 import re
@@ -83,7 +84,7 @@ def test_a_changed_manifest_gets_new_ids(tool, tmp_path):
     manifest.write_text(SLOW.replace("count: 12", "count: 2").replace("end: 8", "end: 1").replace("cells: 320", "cells: 96"))
     out = tool("run", manifest, "-o", "out.h5").stdout
     assert count(r"computed\s+(\d+)", out) == 2 and count(r"reused (\d+)", out) == 0
-    assert "dropped      2 runs" in out
+    assert "set aside    2 runs this manifest no longer has, in out.set-aside.h5" in out
     with h5py.File(tmp_path / "out.h5", "r") as f:
         assert not before & set(f["runs"])
         assert all(f["runs"][r].attrs["cells"] == 96 for r in f["runs"])
@@ -229,3 +230,75 @@ def test_a_file_of_an_earlier_binary_resumes_with_nothing_recomputed(tool, tmp_p
     from compare_results import differences
 
     assert differences(fixture / "resume.h5", tmp_path / "resume.h5") == []
+
+
+def run_datasets(path):
+    """Every run's datasets, bytes by name, and its attributes but the wall time."""
+    with h5py.File(path, "r") as f:
+        return {rid: ({k: g[k][()].tobytes() for k in g},
+                      {k: v for k, v in g.attrs.items() if k != "wall_seconds"})
+                for rid, g in f["runs"].items()}
+
+
+def same_runs(a, b):
+    assert a.keys() == b.keys()
+    for rid in a:
+        assert a[rid][0] == b[rid][0], rid
+        assert a[rid][1].keys() == b[rid][1].keys(), rid
+        for k, v in a[rid][1].items():
+            np.testing.assert_array_equal(v, b[rid][1][k], err_msg=f"{rid} {k}")
+
+
+def test_a_file_of_another_manifest_is_refused_unless_replaced(tool, tmp_path):
+    small = SLOW.replace("count: 12", "count: 2").replace("end: 8", "end: 1")
+    (tmp_path / "slow.yaml").write_text(small)
+    (tmp_path / "other.yaml").write_text(small.replace("name: slow", "name: other").replace("cells: 320", "cells: 64"))
+    tool("run", "slow.yaml", "-o", "out.h5")
+    before = (tmp_path / "out.h5").read_bytes()
+    proc = tool("run", "other.yaml", "-o", "out.h5", check=False)
+    assert proc.returncode == 2, proc.stdout
+    assert "holds the runs of manifest `slow`, not of `other`" in proc.stderr, proc.stderr
+    assert "--replace" in proc.stderr
+    assert (tmp_path / "out.h5").read_bytes() == before
+    assert not (tmp_path / "out.set-aside.h5").exists()
+    # --replace writes over it; slow's runs are set aside, bitwise as they were.
+    slow_runs = run_datasets(tmp_path / "out.h5")
+    out = tool("run", "other.yaml", "-o", "out.h5", "--replace").stdout
+    assert "set aside    2 runs" in out
+    with h5py.File(tmp_path / "out.h5", "r") as f:
+        assert f.attrs["name"] == "other" and len(f["runs"]) == 2
+    same_runs(run_datasets(tmp_path / "out.set-aside.h5"), slow_runs)
+    with h5py.File(tmp_path / "out.set-aside.h5", "r") as f:
+        assert f.attrs["name"] == "slow"  # the manifest that made them
+    # And the set-aside file resumes under that manifest with nothing recomputed.
+    out = tool("run", "slow.yaml", "-o", "out.set-aside.h5").stdout
+    assert count(r"reused (\d+)", out) == 2 and count(r"computed\s+(\d+)", out) == 0
+
+
+def test_runs_an_edited_manifest_no_longer_has_are_kept_unless_pruned(tool, tmp_path):
+    manifest = tmp_path / "slow.yaml"
+    three = SLOW.replace("count: 12", "count: 3").replace("end: 8", "end: 1")
+    manifest.write_text(three)
+    tool("run", manifest, "-o", "out.h5")
+    first = run_datasets(tmp_path / "out.h5")
+    # The last depletion rate goes: its run is set aside, the other two reused.
+    manifest.write_text(three.replace("stop: 0.11, count: 3", "stop: 0.055, count: 2"))
+    out = tool("run", manifest, "-o", "out.h5").stdout
+    assert count(r"reused (\d+)", out) == 2 and count(r"computed\s+(\d+)", out) == 0
+    assert "set aside    1 runs" in out
+    kept, aside = run_datasets(tmp_path / "out.h5"), run_datasets(tmp_path / "out.set-aside.h5")
+    assert len(kept) == 2 and len(aside) == 1
+    same_runs({**kept, **aside}, first)
+    # A second edit adds to the set-aside file rather than replacing it.
+    manifest.write_text(three.replace("stop: 0.11, count: 3", "stop: 0, count: 1"))
+    tool("run", manifest, "-o", "out.h5")
+    same_runs({**run_datasets(tmp_path / "out.h5"), **run_datasets(tmp_path / "out.set-aside.h5")}, first)
+    # --prune drops them, and says so.
+    (tmp_path / "out.set-aside.h5").unlink()
+    manifest.write_text(three)
+    tool("run", manifest, "-o", "out.h5")
+    manifest.write_text(three.replace("stop: 0.11, count: 3", "stop: 0, count: 1"))
+    out = tool("run", manifest, "-o", "out.h5", "--prune").stdout
+    assert "pruned       2 runs this manifest no longer has" in out
+    assert not (tmp_path / "out.set-aside.h5").exists()
+    assert len(run_datasets(tmp_path / "out.h5")) == 1
