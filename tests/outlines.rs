@@ -207,3 +207,38 @@ fn the_real_traced_pores_run_with_their_cells_conserved() {
     // 4.0–18.0).
     assert_eq!(closed, files.len());
 }
+
+/// A label names a run (a traced pore's id) without entering its id, and is stored with
+/// it; a star polygon given as traced, with its first point repeated, is accepted.
+#[test]
+fn a_label_names_a_run_without_changing_its_id() {
+    let dir = Scratch::new("outline-label");
+    let square = "{shape: outline, points: [[0, 0], [1, 0], [1, 1], [0, 1]]}";
+    let labelled = "{shape: outline, label: PORE7, points: [[0, 0], [1, 0], [1, 1], [0, 1]]}";
+    let plain = parse_in(&dir.0, &scene(square)).expect("unlabelled");
+    let named = parse_in(&dir.0, &scene(labelled)).expect("labelled");
+    assert_eq!(plain.runs[0].id, named.runs[0].id);
+    assert_eq!(named.runs[0].label.as_deref(), Some("PORE7"));
+    assert_eq!(plain.runs[0].label, None);
+    let path = dir.0.join("labelled.h5");
+    let stored = tissuegrowth::store::StoredRun::new(&named.runs[0], &run(&named.runs[0].spec));
+    let info = tissuegrowth::store::FileInfo {
+        name: "outline".into(),
+        manifest: String::new(),
+        manifest_file: String::new(),
+        axes: vec![],
+        created: String::new(),
+        shard: None,
+        tool_version: String::new(),
+    };
+    tissuegrowth::store::write_file(&path, &info, &[stored]).expect("written");
+    let (_, back) = tissuegrowth::store::read_file(&path).expect("read");
+    assert_eq!(
+        back[0].attr("label"),
+        Some(&tissuegrowth::store::Attr::Text("PORE7".into()))
+    );
+    // A star polygon traced with its closing point repeated.
+    let closed = "{shape: star-polygon, vertices: [[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]}";
+    let m = parse_in(&dir.0, &scene(closed)).expect("a closed star polygon");
+    assert_eq!(tissue_area(&m), tissue_area(&plain));
+}

@@ -5,7 +5,7 @@ use super::params::{Params, Source};
 use super::registry::Param;
 use super::registry::{
     AMPLITUDE, ARM_LENGTH, CELLS, CELL_ERROR_LIMIT, CENTRE, CLOSURE_FRACTION, DEPLETION_RATE,
-    DIFFUSIVITY, DT, END, FILE, FRONT, HEIGHT, INTEGRATOR, KAPPA0, KF0, MAX_STEPS, MEAN,
+    DIFFUSIVITY, DT, END, FILE, FRONT, HEIGHT, INTEGRATOR, KAPPA0, KF0, LABEL, MAX_STEPS, MEAN,
     OUTPUT_INTERVAL, OUTPUT_TIMES, PERIMETER, PERIOD, POINTS, RADIUS, RECONSTRUCTION, RHO0,
     ROTATION, SAFETY, SCALE, SCHEME, SECRETION_LAW, SHAPE, SIDE, SIDES, SYMMETRY, TIME_TOLERANCE,
     TOLERANCE, VERTICES, WAVENUMBER, WIDTH,
@@ -109,7 +109,12 @@ fn substrate(p: &Params, src: Source) -> Result<Substrate, SceneError> {
         }
         ShapeName::Outline => Substrate::Pore(outline(p, src)?),
         ShapeName::StarPolygon => {
-            let vertices: Vec<[f64; 2]> = required(src, &VERTICES, p.value(src, &VERTICES)?, &why)?;
+            let mut vertices: Vec<[f64; 2]> =
+                required(src, &VERTICES, p.value(src, &VERTICES)?, &why)?;
+            // A traced outline closes by repeating its first point.
+            if vertices.len() > 3 && vertices.first() == vertices.last() {
+                vertices.pop();
+            }
             let centre: Option<[f64; 2]> = p.value(src, &CENTRE)?;
             if let Some(c) = centre.filter(|c| !c[0].is_finite() || !c[1].is_finite()) {
                 return Err(p.fail(src, CENTRE.key, format!("must be finite, got {c:?}")));
@@ -147,7 +152,7 @@ fn shape(p: &Params, src: Source) -> Result<ShapeName, SceneError> {
     let allowed = shape.keys();
     for key in super::registry::keys(super::registry::Section::Geometry)
         .iter()
-        .filter(|k| **k != "shape")
+        .filter(|k| **k != "shape" && **k != LABEL.name())
     {
         if p.has(&format!("geometry.{key}")) && !allowed.contains(key) {
             return Err(p.fail(

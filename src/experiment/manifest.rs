@@ -51,6 +51,8 @@ pub struct PlannedRun {
     /// parameter of the first layout, defaults included, the geometry as written, and
     /// the parameters added since when not at their defaults.
     pub params: Vec<(String, String)>,
+    /// Its `geometry.label`: a name that is not part of its id.
+    pub label: Option<String>,
 }
 
 /// A sweep axis: a key, how many values it takes, and the parameters it sets.
@@ -297,6 +299,7 @@ fn expand(
             id: run_id(&params),
             spec,
             params,
+            label: p.value(src, &registry::LABEL)?,
         });
         // Odometer: the last axis varies fastest.
         for a in (0..axes.len()).rev() {
@@ -576,7 +579,10 @@ fn describe(p: &Params, spec: &RunSpec, generic: Vec<(String, String)>) -> Vec<(
     let mut out: Vec<(String, String)> = p
         .entries
         .iter()
-        .filter(|(k, _)| k.starts_with("geometry."))
+        .filter(|(k, _)| {
+            k.starts_with("geometry.")
+                && !registry::find(k).is_some_and(|q| matches!(q.id, Id::Never))
+        })
         .map(|(k, e)| (k.clone(), show(&e.value)))
         .collect();
     let mut slots: Vec<(u8, &str, Option<String>)> = registry::params()

@@ -130,6 +130,8 @@ pub enum Fallback {
 pub struct Computed<'a> {
     pub spec: &'a RunSpec,
     pub numerics: &'a Numerics,
+    /// The run's `geometry.label`, if it has one.
+    pub label: Option<&'a str>,
 }
 
 /// A parameter's text in the run id, from the resolved spec (`None`: not in the id).
@@ -402,6 +404,19 @@ pub const CENTRE: Param = geometry(
     "star polygon: the centre it is star-shaped about",
     false,
 );
+/// `geometry.label`.
+pub const LABEL: Param = Param {
+    id: Id::Never,
+    stored: Stored::Attr("label", |c| c.label.map(|l| Attr::Text(l.into()))),
+    ..geometry(
+        "geometry.label",
+        Text,
+        Absent("the shape's name names it"),
+        "",
+        "any shape: a name for the run (a traced pore's id), which a fit's data rows use; not in the run id",
+        false,
+    )
+};
 /// `geometry.file`.
 pub const FILE: Param = geometry(
     "geometry.file",
@@ -772,6 +787,7 @@ pub const PARAMS: &[Param] = &[
     CENTRE,
     FILE,
     SCALE,
+    LABEL,
     DIFFUSIVITY,
     DEPLETION_RATE,
     KF0,

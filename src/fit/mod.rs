@@ -81,8 +81,16 @@ struct MeasuredRow<'a> {
 /// Runs by grid point (the bits of A and D) and shape.
 type RunsByPoint<'a> = BTreeMap<(u64, u64, String), &'a StoredRun>;
 
+/// What the data rows call a run: its label, or its shape when it has none (so that data
+/// keyed by shape type keep working).
 fn shape_of(r: &StoredRun) -> String {
-    r.name(&registry::SHAPE)
+    match r
+        .param(&registry::LABEL)
+        .and_then(|a| a.as_text().map(str::to_string))
+    {
+        Some(label) => label,
+        None => r.name(&registry::SHAPE),
+    }
 }
 
 /// Compute the error map of `runs` against `data`.

@@ -143,7 +143,11 @@ impl StoredRun {
         let nu = &rec.numerics;
         attrs.push(("id".into(), Attr::Text(planned.id.clone())));
         // Every other parameter as the registry stores it.
-        let computed = Computed { spec, numerics: nu };
+        let computed = Computed {
+            spec,
+            numerics: nu,
+            label: planned.label.as_deref(),
+        };
         attrs.extend(registry::attributes(&computed, &planned.params));
         attrs.extend(result_attrs(rec));
         if let Some(a) = &rec.auto {

@@ -271,3 +271,46 @@ def test_a_split_interface_is_refused(tool, tmp_path):
     assert proc.returncode == 2
     assert "resume here after other rows" in proc.stderr, proc.stderr
     assert not (tmp_path / "map.h5").exists()
+
+
+LABELLED = """\
+name: labelled
+geometry:
+  - {shape: outline, label: SMALL, scale: 0.001, points: [[0, 0], [700, 0], [700, 700], [0, 700]]}
+  - {shape: outline, label: LARGE, scale: 0.001, points: [[0, 0], [1000, 0], [1000, 1000], [0, 1000]]}
+physics:
+  depletion_rate: DEPLETION
+  diffusivity: 0.001
+numerics: {scheme: kt, front: hamilton-jacobi, integrator: imex-ssp2, cells: 64}
+time: {end: 14, output_times: [7, 14]}
+"""
+
+
+def test_data_rows_name_labelled_pores(binary, tool, tmp_path):
+    """Two pores of one shape type join one fit by their labels; a label no run has is
+    refused with its file and line."""
+    (tmp_path / "truth.yaml").write_text(LABELLED.replace("DEPLETION", "0.1"))
+    (tmp_path / "grid.yaml").write_text(LABELLED.replace("DEPLETION", "[0.05, 0.1, 0.15]"))
+    tool("run", "truth.yaml", "-o", "truth.h5")
+    areas, traced = ["shape,day,area_mm2"], ["shape,day,x_mm,y_mm"]
+    with h5py.File(tmp_path / "truth.h5", "r") as f:
+        for g in f["runs"].values():
+            label = g.attrs["label"]
+            for t, a in zip(g["time"][:], g["tissue_area"][:]):
+                if t > 0:
+                    areas.append(f"{label},{t:g},{float(a)!r}")
+            for x, y in zip(g["x"][-1], g["y"][-1]):
+                traced.append(f"{label},14,{float(x)!r},{float(y)!r}")
+    (tmp_path / "areas.csv").write_text("\n".join(areas) + "\n")
+    (tmp_path / "interface.csv").write_text("\n".join(traced) + "\n")
+    out = tool("fit", "grid.yaml", "--data", "areas.csv", "--interface", "interface.csv",
+               "-o", "fit.h5", "-q").stdout
+    with h5py.File(tmp_path / "fit.h5", "r") as f:
+        assert f["fit"].attrs["best_depletion_rate"] == pytest.approx(0.1)
+        labels = {g.attrs["label"] for g in f["runs"].values()}
+    assert labels == {"SMALL", "LARGE"}, out
+    (tmp_path / "areas.csv").write_text("shape,day,area_mm2\nMEDIUM,7,0.1\n")
+    proc = tool("fit", "grid.yaml", "--data", "areas.csv", "--interface", "interface.csv",
+                "-o", "fit.h5", "-q", check=False)
+    assert proc.returncode == 2
+    assert "areas.csv:2: shape `MEDIUM` has no run in the manifest (its shapes: LARGE, SMALL)" in proc.stderr, proc.stderr
