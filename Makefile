@@ -146,6 +146,7 @@ test: lint $(VENV)/.installed
 # The kernel benchmarks, and their table in docs/performance.md (results/bench.md).
 bench: deps $(VENV)/.installed
 	$(CARGO) bench --locked --bench step
+	$(CARGO) bench --locked --bench sweep
 	$(VENV)/bin/python scripts/bench_table.py
 	$(VENV)/bin/python scripts/splice_results.py results/bench.md
 

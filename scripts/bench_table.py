@@ -1,6 +1,7 @@
-"""The kernel benchmarks' table for docs/performance.md, from criterion's estimates of the
-last `cargo bench --bench step` (`make bench`): nanoseconds per cell per Runge–Kutta stage
-(criterion's throughput elements), the mean over its samples.
+"""The benchmarks' tables for docs/performance.md, from criterion's estimates of the last
+`cargo bench --bench step` and `--bench sweep` (`make bench`): nanoseconds per cell per
+Runge–Kutta stage (criterion's throughput elements), and the sweep's wall times and HDF5
+share; means over criterion's samples.
 
 Writes results/bench.md."""
 import json
@@ -17,23 +18,41 @@ SCENES = {"cosine-trench": "trench", "square-pore": "pore"}
 
 
 def estimates():
-    """{(group, function or None, size): ns per element} of every benchmark criterion kept,
-    and the day of the latest."""
-    out, latest = {}, 0.0
+    """{(group, function or None, size): ns per element} of every benchmark criterion kept
+    (size None where it has none), {group/function: mean seconds}, and the day of the
+    latest."""
+    out, seconds, latest = {}, {}, 0.0
     for bench in CRITERION.glob("**/new/benchmark.json"):
         latest = max(latest, (bench.parent / "estimates.json").stat().st_mtime)
         meta = json.loads(bench.read_text())
         mean = json.loads((bench.parent / "estimates.json").read_text())["mean"]["point_estimate"]
-        elements = meta["throughput"]["Elements"]
-        out[(meta["group_id"], meta["function_id"], int(meta["value_str"]))] = mean / elements
-    return out, datetime.fromtimestamp(latest, timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+        seconds[meta["full_id"]] = mean * 1e-9
+        if meta.get("throughput") and meta.get("value_str"):
+            elements = meta["throughput"]["Elements"]
+            out[(meta["group_id"], meta["function_id"], int(meta["value_str"]))] = mean / elements
+    return out, seconds, datetime.fromtimestamp(latest, timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+
+
+def sweep_rows(seconds):
+    """The sweep bench: eight equal runs at -j 1 and -j 2, and its HDF5 writing alone."""
+    need = ["sweep/jobs-1", "sweep/jobs-2", "sweep/write-parts", "sweep/write-file"]
+    if not all(k in seconds for k in need):
+        return ["| measure | result |", "|---|---|", "| sweep | not measured: run `cargo bench --bench sweep` |"]
+    one, two, parts, whole = (seconds[k] for k in need)
+    return ["| measure | result |", "|---|---|",
+            f"| sweep, `-j 1` | {one:.2f} s |",
+            f"| sweep, `-j 2` | {two:.2f} s: **{one / two:.2f}× faster** |",
+            f"| writing the 8 parts (concurrent with computing) | {parts * 1e3:.1f} ms |",
+            f"| writing the result file (after the last run) | {whole * 1e3:.1f} ms |",
+            f"| HDF5 writing as a share of the `-j 2` sweep | {100 * (parts + whole) / two:.1f} % "
+            f"({100 * whole / two:.1f} % on the critical path) |"]
 
 
 def main():
-    ns, measured = estimates()
+    ns, seconds, measured = estimates()
     if not ns:
         raise SystemExit(f"no criterion estimates under {CRITERION}: run `cargo bench --bench step` first")
-    sizes = sorted({size for (_, _, size) in ns})
+    sizes = sorted({size for (group, _, size) in ns if not group.startswith("run/")})
     columns = [(scene, size) for scene in SCENES for size in sizes]
     step = ["| ns per cell per stage | " + " | ".join(f"{SCENES[s]} {n}" for s, n in columns) + " |",
             "|---|" + "---|" * len(columns)]
@@ -46,7 +65,7 @@ def main():
         runs.append(f"| {label} ({scene}) | {'—' if v is None else f'{v:.2f}'} |")
     lines = ["# Kernel benchmarks", "",
              f"Computed by `scripts/bench_table.py` from criterion's estimates (`make bench`), measured {measured}.", "",
-             *block("step", step), "", *block("run", runs)]
+             *block("step", step), "", *block("run", runs), "", *block("sweep", sweep_rows(seconds))]
     out = Path(RESULTS) / "bench.md"
     out.parent.mkdir(exist_ok=True)
     out.write_text("\n".join(lines) + "\n")

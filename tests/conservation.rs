@@ -136,6 +136,26 @@ fn fd_cell_error_is_measured_and_large_where_cusps_form() {
         (0.8 * 0.371..=1.2 * 0.371).contains(&hi),
         "largest fd loss {hi:.3e}"
     );
+    // Every completed scene's loss, not only the ends (a dropped drift term that raises
+    // the cosine's 1.6 % to 11 % kept both ends in range): measured 2026-12-13, ± 20 %.
+    for (scene, measured) in [
+        ("cosine D=0.0075", 1.56e-2),
+        ("cosine D=0.015", 1.14e-1),
+        ("cosine D=1", 2.45e-1),
+        ("triangle D=0.005", 2.42e-1),
+        ("triangle D=1", 3.71e-1),
+        ("square D=0.005", 4.26e-2),
+        ("square D=1", 1.43e-1),
+        ("hexagon D=0.005", 2.24e-2),
+        ("hexagon D=1", 8.60e-2),
+    ] {
+        let (_, err, outcome) = at(scene);
+        assert_eq!(*outcome, Outcome::Completed, "{scene}");
+        assert!(
+            (0.8 * measured..=1.2 * measured).contains(err),
+            "{scene}: fd loss {err:.3e}, measured {measured:.2e}"
+        );
+    }
 }
 
 #[test]

@@ -79,7 +79,7 @@ fn imex_is_second_order_in_time() {
         .collect();
     let (o1, o2) = ((errs[0] / errs[1]).log2(), (errs[1] / errs[2]).log2());
     println!("imex errors {errs:?}, orders {o1:.2} {o2:.2}");
-    // Measured: 1.98 and 2.02 (errors 2.2e-5, 5.5e-6, 1.3e-6).
+    // Measured: 2.02 and 2.03.
     assert!(
         (o2 - 2.0).abs() < 0.1 && (o1 - 2.0).abs() < 0.1,
         "{o1} {o2}"

@@ -148,7 +148,7 @@ fn off_centre_polygon_is_centred_on_its_area_centroid_and_sampled_on_its_edges()
             .fold(f64::INFINITY, f64::min)
     });
     let worst = on_edges.fold(0.0, f64::max);
-    // Measured on the triangle above: 1.5e-15.
+    // Measured: 1.8e-15 (on the quadrilateral).
     assert!(worst < 1e-13, "a point {worst:.1e} off the edges");
 }
 
