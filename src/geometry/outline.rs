@@ -7,6 +7,7 @@
 //! fewer than three distinct points, a non-finite coordinate, no enclosed area, an
 //! outline that crosses or touches itself (named by its first two meeting edges).
 
+use super::pore::signed_area2;
 use std::fmt;
 
 /// The file a pore was traced from: its text, stored with each run, and a digest of its
@@ -134,17 +135,6 @@ impl Outline {
             })
             .sum()
     }
-}
-
-/// Twice the signed area (positive counter-clockwise).
-fn signed_area2(p: &[[f64; 2]]) -> f64 {
-    let n = p.len();
-    (0..n)
-        .map(|k| {
-            let (a, b) = (p[k], p[(k + 1) % n]);
-            a[0] * b[1] - a[1] * b[0]
-        })
-        .sum()
 }
 
 fn extent(p: &[[f64; 2]]) -> f64 {

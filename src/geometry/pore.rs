@@ -290,7 +290,8 @@ fn polar(r: f64, theta: f64) -> [f64; 2] {
     [r * theta.cos(), r * theta.sin()]
 }
 
-fn signed_area2(v: &[[f64; 2]]) -> f64 {
+/// Twice the signed area of a polygon (positive counter-clockwise).
+pub(super) fn signed_area2(v: &[[f64; 2]]) -> f64 {
     let n = v.len();
     (0..n)
         .map(|k| {
