@@ -209,3 +209,34 @@ fn kappa0_enters_the_id_of_smooth_law_runs() {
         assert_ne!(x.id, z.id);
     }
 }
+
+/// `physics.sensing_length` and `numerics.starting_cells` came after the first layout:
+/// each enters the id only away from its default (0, `metric`), so a manifest that
+/// writes the default keeps every earlier id.
+#[test]
+fn sensing_length_and_starting_cells_enter_the_id_only_away_from_their_defaults() {
+    let smooth = |extra: &str| {
+        ok(&SWEEP.replace(
+            "depletion_rate: [0, 0.1]",
+            &format!(
+                "depletion_rate: [0, 0.1]\n  secretion_law: concave-smooth\n  kappa0: 2{extra}"
+            ),
+        ))
+    };
+    let plain = smooth("");
+    let zero = smooth("\n  sensing_length: 0");
+    let sensed = smooth("\n  sensing_length: 0.2");
+    let metric = ok(&SWEEP.replace("cells: 64", "cells: 64, starting_cells: metric"));
+    let exact = ok(&SWEEP.replace("cells: 64", "cells: 64, starting_cells: exact"));
+    let paper = ok(SWEEP);
+    for i in 0..plain.runs.len() {
+        assert_eq!(plain.runs[i].id, zero.runs[i].id);
+        assert_ne!(plain.runs[i].id, sensed.runs[i].id);
+        assert_eq!(param(&sensed, i, "physics.sensing_length"), "0.2");
+        assert_eq!(paper.runs[i].id, metric.runs[i].id);
+        assert_ne!(paper.runs[i].id, exact.runs[i].id);
+        assert_eq!(param(&exact, i, "numerics.starting_cells"), "exact");
+    }
+    let swept = smooth("\n  sensing_length: [0, 0.1, 0.2]");
+    assert_eq!(swept.runs.len(), 3 * plain.runs.len());
+}

@@ -287,3 +287,71 @@ fn run_limits_and_output_caps_hold_for_every_scheme() {
         &["asks for 200000 outputs; at most 100000"],
     );
 }
+
+/// The sensing length and the starting cells: refused where they do not apply, at their
+/// own line; a bad value names itself.
+#[test]
+fn sensing_length_and_starting_cells_where_they_apply() {
+    let smooth = |extra: &str| {
+        with(
+            "depletion_rate: 0.1",
+            &format!("depletion_rate: 0.1\n  secretion_law: concave-smooth\n  kappa0: 2{extra}"),
+        )
+    };
+    assert!(parse_scene(&smooth("\n  sensing_length: 0.2"), "scene.yaml").is_ok());
+    check(
+        &smooth("\n  sensing_length: -0.1"),
+        "physics.sensing_length",
+        9,
+        &["-0.1", "≥ 0"],
+    );
+    check(
+        &smooth("\n  sensing_length: short"),
+        "physics.sensing_length",
+        9,
+        &["expected a number", "short"],
+    );
+    // The paper's law jumps at κ = 0, which a sensing length does not smooth; the
+    // constant law reads no curvature.
+    for law in [
+        "",
+        "\n  secretion_law: concave-only",
+        "\n  secretion_law: constant",
+    ] {
+        check(
+            &with(
+                "depletion_rate: 0.1",
+                &format!("depletion_rate: 0.1{law}\n  sensing_length: 0.2"),
+            ),
+            "physics.sensing_length",
+            if law.is_empty() { 7 } else { 8 },
+            &["applies to `secretion_law: concave-smooth` only"],
+        );
+    }
+    assert!(parse_scene(
+        &with("cells: 64", "cells: 64\n  starting_cells: exact"),
+        "s.yaml"
+    )
+    .is_ok());
+    check(
+        &with("cells: 64", "cells: 64\n  starting_cells: midpoint"),
+        "numerics.starting_cells",
+        10,
+        &["unknown starting cells \"midpoint\"", "metric or exact"],
+    );
+    check(
+        &with("scheme: kt", "scheme: fd\n  starting_cells: exact"),
+        "numerics.starting_cells",
+        9,
+        &["applies to `kt` only"],
+    );
+    let auto = with(
+        "  scheme: kt\n  cells: 64",
+        "  scheme: auto\n  tolerance: 1e-3\n  starting_cells: exact",
+    );
+    let s = parse_scene(&auto, "scene.yaml").expect("auto takes the starting cells");
+    assert_eq!(
+        s.spec.numerics.starting_cells,
+        tissuegrowth::numerics::StartingCells::Exact
+    );
+}

@@ -10,7 +10,10 @@ use tissuegrowth::simulation::{run, Outcome, RunRecord, RunSpec, Scheme};
 
 fn smooth(kappa0: f64) -> tissuegrowth::model::Physics {
     let mut p = physics(1e-4, 0.1);
-    p.secretion_law = SecretionLaw::ConcaveSmooth { kappa0 };
+    p.secretion_law = SecretionLaw::ConcaveSmooth {
+        kappa0,
+        sensing_length: 0.0,
+    };
     p
 }
 

@@ -6,14 +6,14 @@ use super::registry::{
     AMPLITUDE, ARM_LENGTH, CELLS, CELL_ERROR_LIMIT, CENTRE, CLOSURE_FRACTION, DEPLETION_RATE,
     DIFFUSIVITY, DT, END, FRONT, HEIGHT, INTEGRATOR, KAPPA0, KF0, MAX_STEPS, MEAN, OUTPUT_INTERVAL,
     OUTPUT_TIMES, PERIMETER, PERIOD, POINTS, RADIUS, RECONSTRUCTION, RHO0, ROTATION, SAFETY,
-    SCHEME, SECRETION_LAW, SHAPE, SIDE, SIDES, SYMMETRY, TIME_TOLERANCE, TOLERANCE, VERTICES,
-    WAVENUMBER, WIDTH,
+    SCHEME, SECRETION_LAW, SENSING_LENGTH, SHAPE, SIDE, SIDES, STARTING_CELLS, SYMMETRY,
+    TIME_TOLERANCE, TOLERANCE, VERTICES, WAVENUMBER, WIDTH,
 };
 use crate::geometry::{Kind, PoreShape, ShapeName, Substrate, TrenchProfile};
 use crate::model::secretion::LawName;
 use crate::model::{Physics, SecretionLaw};
 use crate::numerics::reconstruction::Limiter;
-use crate::numerics::{Front, Integrator, MIN_CELLS};
+use crate::numerics::{Front, Integrator, StartingCells, MIN_CELLS};
 use crate::simulation::{
     Numerics, RunSpec, Scheme, SchemeName, TimeSpec, DEFAULT_CELL_ERROR_LIMIT,
     DEFAULT_CLOSURE_FRACTION, DEFAULT_MAX_STEPS, DEFAULT_SAFETY, MAX_SAFETY,
@@ -240,11 +240,15 @@ fn substrate(p: &Params, src: Source) -> Result<Substrate, SceneError> {
 fn physics(p: &Params, src: Source) -> Result<Physics, SceneError> {
     let d = Physics::default();
     let kappa0 = p.positive(src, KAPPA0.key)?;
+    let sensing_length = p.non_negative(src, SENSING_LENGTH.key)?;
     let law = p
         .text(src, SECRETION_LAW.key)?
         .map(|name| name.parse::<LawName>());
     let secretion_law = match (law, kappa0) {
-        (Some(Ok(LawName::ConcaveSmooth)), Some(kappa0)) => SecretionLaw::ConcaveSmooth { kappa0 },
+        (Some(Ok(LawName::ConcaveSmooth)), Some(kappa0)) => SecretionLaw::ConcaveSmooth {
+            kappa0,
+            sensing_length: sensing_length.unwrap_or(0.0),
+        },
         (Some(Ok(LawName::ConcaveSmooth)), None) => {
             return Err(p.fail(
                 src,
@@ -263,6 +267,14 @@ fn physics(p: &Params, src: Source) -> Result<Physics, SceneError> {
         (Some(Ok(LawName::ConcaveOnly)), None) => SecretionLaw::ConcaveOnly,
         (Some(Err(e)), None) => return Err(p.fail(src, SECRETION_LAW.key, e.to_string())),
     };
+    if sensing_length.is_some() && !matches!(secretion_law, SecretionLaw::ConcaveSmooth { .. }) {
+        // The paper's law jumps at κ = 0, where a straight side's sensed curvature still is.
+        return Err(p.fail(
+            src,
+            SENSING_LENGTH.key,
+            "applies to `secretion_law: concave-smooth` only".into(),
+        ));
+    }
     Ok(Physics {
         diffusivity: required(
             src,
@@ -289,6 +301,19 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
         SchemeName::Fd => Scheme::Fd,
     };
     let tolerance = p.positive(src, TOLERANCE.key)?;
+    let starting_cells = match p.text(src, STARTING_CELLS.key)?.as_deref() {
+        None => StartingCells::Metric,
+        Some(_) if scheme == Scheme::Fd => {
+            return Err(p.fail(
+                src,
+                STARTING_CELLS.key,
+                "applies to `kt` only (`fd` starts from ρ0 at points, not from cells)".into(),
+            ))
+        }
+        Some(name) => name
+            .parse::<StartingCells>()
+            .map_err(|e| p.fail(src, STARTING_CELLS.key, e.to_string()))?,
+    };
     if named == SchemeName::Auto {
         // The tool picks the method, grid and step; asking for them as well is a mistake.
         for key in [
@@ -311,6 +336,7 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
         };
         let mut n = Numerics::auto(tolerance);
         (n.max_steps, n.closure_fraction, n.cell_error_limit) = limits(p, src)?;
+        n.starting_cells = starting_cells;
         return Ok(n);
     }
     if tolerance.is_some() {
@@ -387,6 +413,7 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
         cell_error_limit,
         symmetry: p.boolean(src, SYMMETRY.key)?.unwrap_or(false),
         limiter,
+        starting_cells,
     })
 }
 

@@ -436,13 +436,24 @@ pub const KAPPA0: Param = Param {
     unit: "1/mm",
     doc: "concave-smooth: kf rises from 0 at κ ≥ kappa0 to kf0 at κ ≤ −kappa0",
     id: Id::Slot(19, |s| match s.physics.secretion_law {
-        crate::model::SecretionLaw::ConcaveSmooth { kappa0 } => Some(num(kappa0)),
+        crate::model::SecretionLaw::ConcaveSmooth { kappa0, .. } => Some(num(kappa0)),
         _ => None,
     }),
     stored: Stored::Attr("kappa0", |c| match c.spec.physics.secretion_law {
-        crate::model::SecretionLaw::ConcaveSmooth { kappa0 } => Some(Attr::Num(kappa0)),
+        crate::model::SecretionLaw::ConcaveSmooth { kappa0, .. } => Some(Attr::Num(kappa0)),
         _ => None,
     }),
+    summary: false,
+};
+/// `physics.sensing_length`.
+pub const SENSING_LENGTH: Param = Param {
+    key: "physics.sensing_length",
+    kind: Number(NonNegative),
+    default: Value("0"),
+    unit: "mm",
+    doc: "concave-smooth: the length over which cells sense curvature (0: at a point, from the three neighbouring cells)",
+    id: Id::UnlessDefault,
+    stored: Stored::UnlessDefault("sensing_length"),
     summary: false,
 };
 /// `numerics.scheme`.
@@ -616,6 +627,17 @@ pub const TIME_TOLERANCE: Param = Param {
     }),
     summary: false,
 };
+/// `numerics.starting_cells`.
+pub const STARTING_CELLS: Param = Param {
+    key: "numerics.starting_cells",
+    kind: Name(crate::numerics::StartingCells::NAMES),
+    default: Value("metric"),
+    unit: "",
+    doc: "kt only: cells start as ρ0 times the scheme's metric of each sampled cell, or times its exact arc length",
+    id: Id::UnlessDefault,
+    stored: Stored::UnlessDefault("starting_cells"),
+    summary: false,
+};
 /// `time.end`.
 pub const END: Param = Param {
     key: "time.end",
@@ -675,6 +697,7 @@ pub const PARAMS: &[Param] = &[
     RHO0,
     SECRETION_LAW,
     KAPPA0,
+    SENSING_LENGTH,
     SCHEME,
     CELLS,
     INTEGRATOR,
@@ -688,6 +711,7 @@ pub const PARAMS: &[Param] = &[
     RECONSTRUCTION,
     FRONT,
     TIME_TOLERANCE,
+    STARTING_CELLS,
     END,
     OUTPUT_INTERVAL,
     OUTPUT_TIMES,

@@ -17,7 +17,15 @@ pub enum SecretionLaw {
     /// concave-only law with its jump spread over a curvature scale `kappa0` (1/mm), so
     /// that `kf` is Lipschitz in `kappa` and the front's response to curvature is a
     /// forward diffusion (well posed) of coefficient at most `(3/4) kf0 eta / (kappa0 g³)`.
-    ConcaveSmooth { kappa0: f64 },
+    ///
+    /// `sensing_length` ℓ (mm): 0 for the curvature at a point (the three neighbouring
+    /// cells, [`crate::model::menger`]), else the interface's turning averaged over a
+    /// length ℓ ([`crate::model::sensed_curvature`], a triangular weight of support ℓ).
+    /// At a point, a corner's curvature is its angle over Δs, so the cells beside it
+    /// secrete at kf0 over one cell's width whatever the grid: an O(Δs) error that no
+    /// grid removes fast. Sensed over ℓ, a corner is spread over ℓ and the law is a
+    /// functional of the interface alone, which a grid can converge to.
+    ConcaveSmooth { kappa0: f64, sensing_length: f64 },
 }
 
 crate::named! {
@@ -42,6 +50,14 @@ impl SecretionLaw {
         self.kind().name()
     }
 
+    /// The length over which the law senses curvature (0: at a point).
+    pub fn sensing_length(self) -> f64 {
+        match self {
+            SecretionLaw::ConcaveSmooth { sensing_length, .. } => sensing_length,
+            _ => 0.0,
+        }
+    }
+
     pub fn needs_curvature(self) -> bool {
         !matches!(self, SecretionLaw::Constant)
     }
@@ -57,7 +73,7 @@ impl SecretionLaw {
     pub fn kf_slope(self, kf0: f64, kappa: f64) -> f64 {
         match self {
             SecretionLaw::Constant | SecretionLaw::ConcaveOnly => 0.0,
-            SecretionLaw::ConcaveSmooth { kappa0 } => {
+            SecretionLaw::ConcaveSmooth { kappa0, .. } => {
                 let s = smooth_argument(kappa, kappa0);
                 // dS/ds = 6 s (1 − s), ds/dkappa = −1/(2 kappa0).
                 kf0 * 6.0 * s * (1.0 - s) / (2.0 * kappa0)
@@ -77,7 +93,7 @@ impl SecretionLaw {
                     0.0
                 }
             }
-            SecretionLaw::ConcaveSmooth { kappa0 } => {
+            SecretionLaw::ConcaveSmooth { kappa0, .. } => {
                 let s = smooth_argument(kappa, kappa0);
                 kf0 * s * s * (3.0 - 2.0 * s)
             }
@@ -97,7 +113,10 @@ mod tests {
 
     #[test]
     fn the_smooth_law_rises_from_zero_to_kf0_across_its_scale() {
-        let law = SecretionLaw::ConcaveSmooth { kappa0: 2.0 };
+        let law = SecretionLaw::ConcaveSmooth {
+            kappa0: 2.0,
+            sensing_length: 0.0,
+        };
         assert_eq!(law.kf(1.0, 2.0, 0.0), 0.0);
         assert_eq!(law.kf(1.0, 5.0, 0.0), 0.0);
         assert_eq!(law.kf(1.0, -2.0, 0.0), 1.0);

@@ -34,6 +34,23 @@ crate::named! {
     }
 }
 
+crate::named! {
+    /// What a finite-volume scheme starts its cells from: `eta = rho0 ×` each cell's
+    /// length over its width.
+    #[derive(Default)]
+    pub enum StartingCells as "starting cells" {
+        /// The scheme's own metric of the sampled cell (`g(r_i, sigma_i)`, or the Godunov
+        /// metric on the Hamilton–Jacobi front). A corner inside a cell is counted as the
+        /// steeper side over the whole cell: N0 and the cells' places are off by O(Δs)
+        /// at every corner, with a sign that follows the corner's place in its cell.
+        #[default]
+        Metric = "metric",
+        /// Each cell's exact arc length ([`crate::geometry::Sampled::with_arcs`]), the
+        /// exact cell average of `eta = rho0 g`: N0 is exact whatever the grid.
+        Exact = "exact",
+    }
+}
+
 impl Front {
     /// The scheme's short name on this front, as reports and charts label it.
     pub fn scheme_label(self) -> &'static str {

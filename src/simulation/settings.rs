@@ -5,7 +5,7 @@ use super::auto;
 use crate::geometry::Substrate;
 use crate::model::Physics;
 use crate::numerics::reconstruction::Limiter;
-use crate::numerics::{Front, Integrator};
+use crate::numerics::{Front, Integrator, StartingCells};
 
 /// Which discretisation a run uses.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,6 +80,8 @@ pub struct Numerics {
     /// run; see [`crate::numerics::time_control`]); `None`: the step is set by
     /// stability alone.
     pub time_tolerance: Option<f64>,
+    /// What `kt` starts its cells from (`fd` starts from `rho0` at points).
+    pub starting_cells: StartingCells,
 }
 
 impl Numerics {
@@ -125,6 +127,7 @@ impl Numerics {
             limiter: Limiter::Minmod,
             front: Front::Slope,
             time_tolerance: None,
+            starting_cells: StartingCells::Metric,
         }
     }
 
