@@ -116,6 +116,9 @@ pub trait Shape {
     fn period(&self) -> f64;
     /// The thickness function: `h(x)` or `R(θ)`.
     fn r(&self, s: f64) -> f64;
+    /// The length of the curve between the parameters `a` and `b ≥ a`, exact (to
+    /// round-off) through corners.
+    fn arc_length(&self, a: f64, b: f64) -> f64;
     /// Centre of the polar parameterisation (pores); the origin for trenches.
     fn centre(&self) -> [f64; 2] {
         [0.0, 0.0]
@@ -155,6 +158,24 @@ impl Grid {
 pub struct Sampled {
     pub r: Vec<f64>,
     pub sigma: Vec<f64>,
+    /// Where asked for ([`Sampled::with_arcs`]), each cell's exact arc length over its
+    /// width: the exact cell average of the metric `g`, from which a finite-volume
+    /// scheme can start its cells.
+    pub arc: Option<Vec<f64>>,
+}
+
+impl Sampled {
+    /// The same sample with each cell's exact arc length ([`Shape::arc_length`]) over
+    /// the grid shifted by `origin`, as [`sample_from`].
+    pub fn with_arcs(mut self, shape: &dyn Shape, grid: &Grid, origin: f64) -> Self {
+        let face = |i: usize| origin + i as f64 * grid.ds;
+        self.arc = Some(
+            (0..grid.cells)
+                .map(|i| shape.arc_length(face(i), face(i + 1)) / grid.ds)
+                .collect(),
+        );
+        self
+    }
 }
 
 pub fn sample(shape: &dyn Shape, grid: &Grid) -> Sampled {
@@ -172,7 +193,11 @@ pub fn sample_from(shape: &dyn Shape, grid: &Grid, origin: f64) -> Sampled {
     let sigma = (0..n)
         .map(|i| (faces[i + 1] - faces[i]) / grid.ds)
         .collect();
-    Sampled { r, sigma }
+    Sampled {
+        r,
+        sigma,
+        arc: None,
+    }
 }
 
 /// The substrate of one run: a trench profile or a pore shape.

@@ -255,6 +255,12 @@ impl PoreShape {
         }
     }
 
+    /// The piece the ray at `theta` meets.
+    fn piece_at(&self, theta: f64) -> usize {
+        let t = self.starts[0] + (theta - self.starts[0]).rem_euclid(TAU);
+        self.starts.partition_point(|&s| s <= t).saturating_sub(1)
+    }
+
     /// Area enclosed by the initial shape.
     pub fn area(&self) -> f64 {
         // ½∮R² dθ by composite Gauss–Legendre on each piece: exact enough for any piece.
@@ -326,6 +332,39 @@ impl Shape for PoreShape {
         let k = self.starts.partition_point(|&s| s <= t).saturating_sub(1);
         self.pieces[k].r(t)
     }
+    /// Length of the boundary between the rays at `a` and `b ≥ a` (radians, any turn),
+    /// split at the pieces' starts so that each part is a whole segment's chord or a
+    /// circle's arc: exact to round-off, corners included.
+    fn arc_length(&self, a: f64, b: f64) -> f64 {
+        let mut cuts = vec![a, b];
+        for &s in &self.starts {
+            let first = ((a - s) / TAU).ceil() as i64;
+            let mut t = s + first as f64 * TAU;
+            while t < b {
+                if t > a {
+                    cuts.push(t);
+                }
+                t += TAU;
+            }
+        }
+        cuts.sort_by(f64::total_cmp);
+        cuts.windows(2)
+            .map(|w| {
+                let piece = &self.pieces[self.piece_at(0.5 * (w[0] + w[1]))];
+                // The piece's own ray distance at both ends, so that a part that ends on
+                // a corner ends on the piece.
+                let (p0, p1) = (polar(piece.r(w[0]), w[0]), polar(piece.r(w[1]), w[1]));
+                match piece {
+                    Piece::Segment { .. } => (p1[0] - p0[0]).hypot(p1[1] - p0[1]),
+                    Piece::Arc { c, radius } => {
+                        let (u, v) = ([p0[0] - c[0], p0[1] - c[1]], [p1[0] - c[0], p1[1] - c[1]]);
+                        radius * (u[0] * v[1] - u[1] * v[0]).atan2(u[0] * v[0] + u[1] * v[1])
+                    }
+                }
+            })
+            .sum()
+    }
+
     fn centre(&self) -> [f64; 2] {
         self.centre
     }
@@ -343,6 +382,28 @@ mod tests {
         assert!((sq.r(-PI / 2.0) - 1.0).abs() < 1e-14);
         assert!((sq.perimeter() - 8.0).abs() < 1e-12);
         assert!((sq.area() - 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn arc_lengths_are_exact_through_corners_and_along_arcs() {
+        // Side 2 about the origin: the corner at π/4 is (1, 1), and a cell across it has
+        // the two legs from the sides' points to the corner.
+        let sq = PoreShape::regular_polygon(4, 2.0, 0.0);
+        let (a, b) = (PI / 4.0 - 0.1, PI / 4.0 + 0.05);
+        let legs = (1.0 - a.tan()) + (1.0 - (PI / 2.0 - b).tan());
+        assert!((sq.arc_length(a, b) - legs).abs() < 1e-14);
+        assert!((sq.arc_length(-7.0, -7.0 + TAU) - 8.0).abs() < 1e-13);
+        let s = PoreShape::semicircle(1.0);
+        let whole: f64 = (0..37)
+            .map(|i| {
+                s.arc_length(
+                    0.3 + i as f64 * TAU / 37.0,
+                    0.3 + (i + 1) as f64 * TAU / 37.0,
+                )
+            })
+            .sum();
+        assert!((whole - (PI + 2.0)).abs() < 1e-13, "{whole}");
+        assert!((PoreShape::circle(0.5).arc_length(1.0, 1.25) - 0.125).abs() < 1e-15);
     }
 
     #[test]

@@ -72,4 +72,77 @@ impl Shape for TrenchProfile {
             }
         }
     }
+    fn arc_length(&self, a: f64, b: f64) -> f64 {
+        match self {
+            TrenchProfile::Flat { .. } => b - a,
+            TrenchProfile::Cosine {
+                amplitude,
+                wavenumber,
+                period,
+                ..
+            } => {
+                // Smooth: composite Gauss–Legendre of the metric, to round-off over a cell.
+                let k = 2.0 * PI * f64::from(*wavenumber) / period;
+                let g = |x: f64| (1.0 + (amplitude * k * (k * x).sin()).powi(2)).sqrt();
+                let parts = 8;
+                let h = (b - a) / parts as f64;
+                (0..parts)
+                    .map(|j| {
+                        let x0 = a + j as f64 * h;
+                        super::quadrature::gauss_legendre(g, x0, x0 + h)
+                    })
+                    .sum()
+            }
+            TrenchProfile::PiecewiseLinear { points, period } => {
+                // Chords between the breaks inside [a, b]: exact on each straight piece.
+                let mut cuts = vec![a, b];
+                for p in points {
+                    let mut x = p[0] + ((a - p[0]) / period).ceil() * period;
+                    while x < b {
+                        if x > a {
+                            cuts.push(x);
+                        }
+                        x += period;
+                    }
+                }
+                cuts.sort_by(f64::total_cmp);
+                cuts.windows(2)
+                    .map(|w| (w[1] - w[0]).hypot(self.r(w[1]) - self.r(w[0])))
+                    .sum()
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arc_lengths_are_exact_on_straight_pieces_and_converged_on_the_cosine() {
+        let zigzag = TrenchProfile::PiecewiseLinear {
+            points: vec![[1.0, 0.0], [2.0, 1.0]],
+            period: 3.0,
+        };
+        // From x = 0.5 (h = 0.25, on the piece wrapping from x = 2 − 3) over both corners
+        // to x = 2.5 (h = 0.75).
+        let exact = 2.0 * 0.5f64.hypot(0.25) + 2f64.sqrt();
+        assert!((zigzag.arc_length(0.5, 2.5) - exact).abs() < 1e-14);
+        let cosine = TrenchProfile::Cosine {
+            mean: 2.0,
+            amplitude: 0.5,
+            wavenumber: 3,
+            period: 2.0 * PI,
+        };
+        // Against a fine polyline, whose error is (Δx)² / 24 of the curvature's order.
+        let m = 200_000;
+        let h = 0.7 / m as f64;
+        let poly: f64 = (0..m)
+            .map(|j| {
+                let (a, b) = (0.1 + j as f64 * h, 0.1 + (j + 1) as f64 * h);
+                h.hypot(cosine.r(b) - cosine.r(a))
+            })
+            .sum();
+        assert!((cosine.arc_length(0.1, 0.8) - poly).abs() < 1e-10);
+    }
 }

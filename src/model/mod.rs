@@ -16,7 +16,9 @@ mod pore;
 pub mod secretion;
 mod trench;
 
-pub use curvature::{menger, menger_curvature, menger_curvature_between};
+pub use curvature::{
+    menger, menger_curvature, menger_curvature_between, sensed_curvature, SensedScratch,
+};
 pub use parameterisation::Parameterisation;
 pub use pore::Polar;
 pub use secretion::{SecretionLaw, FLAT_CURVATURE};

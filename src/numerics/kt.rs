@@ -14,7 +14,9 @@ use super::integrators::Integrator;
 use super::reconstruction::{limited_slopes, Limiter};
 use super::{health_of, CellState, Health, InterfaceView};
 use crate::geometry::{Grid, Sampled};
-use crate::model::{menger_curvature_between, Parameterisation, Physics};
+use crate::model::{
+    menger_curvature_between, sensed_curvature, Parameterisation, Physics, SensedScratch,
+};
 
 /// The paper's conservative system on one grid; its state is `[r | sigma | zeta]`, each
 /// of `grid.cells`.
@@ -45,6 +47,8 @@ struct Workspace {
     flux_e: Vec<f64>,
     wave: Vec<f64>,
     diffusion: Vec<f64>,
+    /// Each cell's metric, for a law that senses curvature over a length.
+    metric: Vec<f64>,
 }
 
 /// The secretory rate per cell and what it is computed from: the interface points and
@@ -57,6 +61,14 @@ pub(super) struct Secretion {
     kappa: Vec<f64>,
     /// `kf` per cell, padded like the state (`kf[i + 2]` is cell i's; see `boundary`).
     pub(super) kf: Vec<f64>,
+    /// For a law with a sensing length: the cells' points and lengths continued `halo`
+    /// cells beyond each end (and one more), each cell's length, and scratch space.
+    ex: Vec<f64>,
+    ey: Vec<f64>,
+    eg: Vec<f64>,
+    halo: usize,
+    arc: Vec<f64>,
+    scratch: SensedScratch,
 }
 
 impl Secretion {
@@ -69,10 +81,96 @@ impl Secretion {
             y: vec![0.0; n],
             kappa: vec![0.0; n],
             kf: vec![kf0; n + 2 * GHOSTS],
+            ex: Vec::new(),
+            ey: Vec::new(),
+            eg: Vec::new(),
+            halo: 2,
+            arc: vec![0.0; n],
+            scratch: SensedScratch::default(),
         }
     }
 
-    /// `kf` from the Menger curvature of the cell centres' points of thickness `r`.
+    /// The curvature sensed over `half` on either side ([`sensed_curvature`]) from the
+    /// cells' points, continued beyond the ends as far as the window reaches: by the
+    /// period's wrap, or by reflection at a mirror end, as many times as needed (a
+    /// window longer than a closing pore).
+    fn sensed<P: Parameterisation>(
+        &mut self,
+        p: &P,
+        period: f64,
+        ends: Ends,
+        r: &[f64],
+        metric: &[f64],
+        half: f64,
+    ) {
+        let n = r.len();
+        let s = &self.s;
+        let mut half = half;
+        // Point `j` (any integer) and the cell it is.
+        let at = |j: isize| -> ([f64; 2], usize) {
+            match ends {
+                Ends::Periodic => {
+                    let nn = n as isize;
+                    let (m, k) = (j.rem_euclid(nn) as usize, j.div_euclid(nn));
+                    let q = p.point(s[m], r[m]);
+                    if k == 0 {
+                        (q, m)
+                    } else {
+                        (p.wrap(q, k as f64), m)
+                    }
+                }
+                Ends::Mirror => {
+                    let n2 = 2 * n as isize;
+                    let (m, k) = (j.rem_euclid(n2) as usize, j.div_euclid(n2));
+                    let shift = 2.0 * period * k as f64;
+                    if m < n {
+                        (p.point(s[m] + shift, r[m]), m)
+                    } else {
+                        let i = 2 * n - 1 - m;
+                        (p.point(2.0 * period - s[i] + shift, r[i]), i)
+                    }
+                }
+            }
+        };
+        let ds = if n > 1 { s[1] - s[0] } else { period };
+        loop {
+            let h = self.halo;
+            let m = n + 2 * h + 2;
+            self.ex.resize(m, 0.0);
+            self.ey.resize(m, 0.0);
+            self.eg.resize(m, 0.0);
+            for e in 0..m {
+                let ([x, y], cell) = at(e as isize - h as isize - 1);
+                (self.ex[e], self.ey[e]) = (x, y);
+                self.eg[e] = metric[cell] * ds;
+            }
+            if sensed_curvature(
+                &self.ex,
+                &self.ey,
+                Some(&self.eg),
+                h + 1,
+                half,
+                &mut self.kappa,
+                &mut self.arc,
+                &mut self.scratch,
+            ) {
+                return;
+            }
+            if h < 64 * n.max(8) {
+                self.halo = 2 * h;
+            } else {
+                // Only a pore about to close is 32 times shorter than the window: its
+                // curvature is then far beyond −kappa0, and the window's length moot.
+                half *= 0.5;
+            }
+        }
+    }
+
+    /// `kf` from the curvature of the cell centres' points of thickness `r`: Menger's
+    /// at each point, or sensed over the law's length with arc lengths from the cells'
+    /// `metric` (the polyline's chords cut a corner short by about a third of a cell,
+    /// which would shift every window reaching across it: first order).
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn update<P: Parameterisation>(
         &mut self,
         p: &P,
@@ -81,6 +179,7 @@ impl Secretion {
         flat: f64,
         ends: Ends,
         r: &[f64],
+        metric: &[f64],
     ) {
         let n = r.len();
         for (((x, y), &s), &r) in self.x.iter_mut().zip(self.y.iter_mut()).zip(&self.s).zip(r) {
@@ -97,7 +196,12 @@ impl Secretion {
                 p.point(2.0 * period - self.s[n - 1], r[n - 1]),
             ),
         };
-        menger_curvature_between(&self.x, &self.y, before, after, &mut self.kappa);
+        let half = 0.5 * phys.secretion_law.sensing_length();
+        if half > 0.0 {
+            self.sensed(p, period, ends, r, metric, half);
+        } else {
+            menger_curvature_between(&self.x, &self.y, before, after, &mut self.kappa);
+        }
         for (k, kappa) in self.kf[2..n + 2].iter_mut().zip(&self.kappa) {
             *k = phys.secretion_law.kf(phys.kf0, *kappa, flat);
         }
@@ -120,8 +224,19 @@ impl Secretion {
             return 0.0;
         }
         let law = phys.secretion_law;
+        let half = 0.5 * law.sensing_length();
+        // Sensed over a length, the curvature answers a wiggle of the grid's scale as a
+        // second difference over `half`, not over a cell: the rate falls by about
+        // (cell / half)² / 2 (the triangle's peak); twice that, for margin.
+        let reach = |i: usize| {
+            if half > 0.0 {
+                (2.0 * (self.arc[i] / half).powi(2)).min(1.0)
+            } else {
+                1.0
+            }
+        };
         (0..cells)
-            .map(|i| law.kf_slope(phys.kf0, self.kappa[i]) * weight(i))
+            .map(|i| law.kf_slope(phys.kf0, self.kappa[i]) * weight(i) * reach(i))
             .fold(0.0, f64::max)
     }
 }
@@ -164,7 +279,10 @@ impl<P: Parameterisation> Driver<KtSystem<P>> {
         let mut u = Vec::with_capacity(3 * n);
         u.extend_from_slice(&init.r);
         u.extend_from_slice(&init.sigma);
-        u.extend((0..n).map(|i| phys.rho0 * p.metric(init.r[i], init.sigma[i])));
+        match &init.arc {
+            Some(arc) => u.extend(arc.iter().map(|a| phys.rho0 * a)),
+            None => u.extend((0..n).map(|i| phys.rho0 * p.metric(init.r[i], init.sigma[i]))),
+        }
         let length: f64 = (0..n)
             .map(|i| p.metric(init.r[i], init.sigma[i]))
             .sum::<f64>()
@@ -183,6 +301,7 @@ impl<P: Parameterisation> Driver<KtSystem<P>> {
             flux_e: vec![0.0; n + 1],
             wave: vec![0.0; n + 1],
             diffusion: vec![0.0; n + 1],
+            metric: Vec::new(),
         };
         let system = KtSystem {
             p,
@@ -315,7 +434,14 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
     fill_ghosts(&mut ws.pad_e, ends, Parity::Even);
     let mut secretion = 0.0;
     if phys.secretion_law.needs_curvature() {
-        ws.sec.update(p, phys, grid.period, flat, ends, r);
+        if phys.secretion_law.sensing_length() > 0.0 {
+            ws.metric.resize(n, 0.0);
+            for ((g, &r), &s) in ws.metric.iter_mut().zip(r).zip(sigma) {
+                *g = p.metric(r, s);
+            }
+        }
+        ws.sec
+            .update(p, phys, grid.period, flat, ends, r, &ws.metric);
     }
     if SPEEDS && phys.secretion_law.needs_curvature() {
         let eta = &ws.pad_e[2..n + 2];

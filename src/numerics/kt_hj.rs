@@ -43,6 +43,9 @@ use crate::model::{Parameterisation, Physics};
 /// The system with the Hamilton–Jacobi front on one grid; its state is `[r | zeta]`,
 /// each of `grid.cells`.
 pub struct KtHjSystem<P: Parameterisation> {
+    /// The exact cell lengths it started from, if it did ([`Sampled::arc`]): they do not
+    /// depend on the ends, so [`Driver::with_ends`] keeps them.
+    arc: Option<Vec<f64>>,
     p: P,
     physics: PhysicsParts,
     grid: Grid,
@@ -156,6 +159,7 @@ impl<P: Parameterisation> Driver<KtHjSystem<P>> {
         let init = Sampled {
             r: self.u[..n].to_vec(),
             sigma: vec![0.0; n],
+            arc: self.d.arc.clone(),
         };
         let (integrator, limiter) = (self.integrator, self.d.ws.limiter);
         let d = self.d;
@@ -186,9 +190,13 @@ impl<P: Parameterisation> Driver<KtHjSystem<P>> {
         ws.geometry(&p, &init.r, 1.0 / grid.ds);
         let mut u = Vec::with_capacity(2 * n);
         u.extend_from_slice(&init.r);
-        u.extend(ws.cell_g.iter().map(|g| phys.rho0 * g));
+        match &init.arc {
+            Some(arc) => u.extend(arc.iter().map(|a| phys.rho0 * a)),
+            None => u.extend(ws.cell_g.iter().map(|g| phys.rho0 * g)),
+        }
         let length = ws.cell_g.iter().sum::<f64>() * grid.ds;
         let system = KtHjSystem {
+            arc: init.arc.clone(),
             p,
             flat: crate::model::secretion::FLAT_CURVATURE / length,
             physics: PhysicsParts::new(phys),
@@ -267,7 +275,8 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
     fill_ghosts(&mut ws.pad_rho, ends, Parity::Even);
     let mut secretion = 0.0;
     if phys.secretion_law.needs_curvature() {
-        ws.sec.update(p, phys, grid.period, flat, ends, r);
+        ws.sec
+            .update(p, phys, grid.period, flat, ends, r, &ws.cell_g);
     }
     if SPEEDS && phys.secretion_law.needs_curvature() {
         let g = &ws.cell_g;

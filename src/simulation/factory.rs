@@ -9,7 +9,7 @@ use crate::numerics::fd::Fd;
 use crate::numerics::kt::Kt;
 use crate::numerics::kt_hj::KtHj;
 use crate::numerics::time_control::TimeControlled;
-use crate::numerics::{Front, Solver};
+use crate::numerics::{Front, Solver, StartingCells};
 
 /// The parameterisation of a run, for the diagnostics (the schemes are generic over it).
 #[derive(Clone, Copy)]
@@ -65,7 +65,11 @@ pub(super) fn build(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
     let factor = reduction.factor();
     let full = Grid::new(spec.numerics.cells, shape.period());
     let grid = Grid::new(spec.numerics.cells / factor, shape.period() / factor as f64);
-    let init = sample_from(shape, &grid, reduction.offset as f64 * full.ds);
+    let origin = reduction.offset as f64 * full.ds;
+    let mut init = sample_from(shape, &grid, origin);
+    if spec.numerics.starting_cells == StartingCells::Exact {
+        init = init.with_arcs(shape, &grid, origin);
+    }
     let ends = if reduction.mirror {
         Ends::Mirror
     } else {
