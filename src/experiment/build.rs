@@ -7,8 +7,8 @@ use super::registry::{
     AMPLITUDE, ARM_LENGTH, CELLS, CELL_ERROR_LIMIT, CENTRE, CLOSURE_FRACTION, DEPLETION_RATE,
     DIFFUSIVITY, DT, END, FILE, FRONT, HEIGHT, INTEGRATOR, KAPPA0, KF0, LABEL, MAX_STEPS, MEAN,
     OUTPUT_INTERVAL, OUTPUT_TIMES, PERIMETER, PERIOD, POINTS, RADIUS, RECONSTRUCTION, RHO0,
-    ROTATION, SAFETY, SCALE, SCHEME, SECRETION_LAW, SHAPE, SIDE, SIDES, SYMMETRY, TIME_TOLERANCE,
-    TOLERANCE, VERTICES, WAVENUMBER, WIDTH,
+    ROTATION, SAFETY, SCALE, SCHEME, SECRETION_LAW, SENSING_LENGTH, SHAPE, SIDE, SIDES,
+    STARTING_CELLS, SYMMETRY, TIME_TOLERANCE, TOLERANCE, VERTICES, WAVENUMBER, WIDTH,
 };
 use crate::geometry::{
     outline, Kind, Outline, PoreShape, ShapeName, StarShapeError, Substrate, TracedFile,
@@ -17,7 +17,7 @@ use crate::geometry::{
 use crate::model::secretion::LawName;
 use crate::model::{Physics, SecretionLaw};
 use crate::numerics::reconstruction::Limiter;
-use crate::numerics::{Front, Integrator};
+use crate::numerics::{Front, Integrator, StartingCells};
 use crate::simulation::{
     Numerics, RunSpec, Scheme, SchemeName, TimeSpec, DEFAULT_CELL_ERROR_LIMIT,
     DEFAULT_CLOSURE_FRACTION, DEFAULT_MAX_STEPS, DEFAULT_SAFETY,
@@ -293,11 +293,15 @@ fn polygon(p: &Params, src: Source, shape: ShapeName, why: &str) -> Result<Subst
 fn physics(p: &Params, src: Source) -> Result<Physics, SceneError> {
     let d = Physics::default();
     let kappa0 = p.value(src, &KAPPA0)?;
+    let sensing_length: Option<f64> = p.value(src, &SENSING_LENGTH)?;
     let law = p
         .value::<String>(src, &SECRETION_LAW)?
         .map(|name| name.parse::<LawName>());
     let secretion_law = match (law, kappa0) {
-        (Some(Ok(LawName::ConcaveSmooth)), Some(kappa0)) => SecretionLaw::ConcaveSmooth { kappa0 },
+        (Some(Ok(LawName::ConcaveSmooth)), Some(kappa0)) => SecretionLaw::ConcaveSmooth {
+            kappa0,
+            sensing_length: sensing_length.unwrap_or(0.0),
+        },
         (Some(Ok(LawName::ConcaveSmooth)), None) => {
             return Err(p.fail(
                 src,
@@ -316,6 +320,14 @@ fn physics(p: &Params, src: Source) -> Result<Physics, SceneError> {
         (Some(Ok(LawName::ConcaveOnly)), None) => SecretionLaw::ConcaveOnly,
         (Some(Err(e)), None) => return Err(p.fail(src, SECRETION_LAW.key, e.to_string())),
     };
+    if sensing_length.is_some() && !matches!(secretion_law, SecretionLaw::ConcaveSmooth { .. }) {
+        // The paper's law jumps at κ = 0, where a straight side's sensed curvature still is.
+        return Err(p.fail(
+            src,
+            SENSING_LENGTH.key,
+            "applies to `secretion_law: concave-smooth` only".into(),
+        ));
+    }
     Ok(Physics {
         diffusivity: required(src, &DIFFUSIVITY, p.value(src, &DIFFUSIVITY)?, "")?,
         depletion_rate: p.value(src, &DEPLETION_RATE)?.unwrap_or(d.depletion_rate),
@@ -367,6 +379,10 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
         &FRONT,
         "applies to `kt` only (`fd` updates the front by upwind differences already)",
     )?;
+    kt_only(
+        &STARTING_CELLS,
+        "applies to `kt` only (`fd` starts from ρ0 at points, not from cells)",
+    )?;
     let integrator = p.named(src, &INTEGRATOR)?.unwrap_or(Integrator::SspRk3);
     let cells: u64 = required(src, &CELLS, p.value(src, &CELLS)?, "")?;
     let safety = p.value(src, &SAFETY)?.unwrap_or(DEFAULT_SAFETY);
@@ -385,6 +401,9 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
         cell_error_limit,
         symmetry: p.value(src, &SYMMETRY)?.unwrap_or(false),
         limiter: p.named(src, &RECONSTRUCTION)?.unwrap_or(Limiter::Minmod),
+        starting_cells: p
+            .named(src, &STARTING_CELLS)?
+            .unwrap_or(StartingCells::Metric),
     })
 }
 
@@ -392,13 +411,17 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
 /// mistake.
 fn auto(p: &Params, src: Source, tolerance: Option<f64>) -> Result<Numerics, SceneError> {
     if let Some(q) = CHOSEN_BY_AUTO.iter().find(|q| p.has(q.key)) {
-        return Err(p.fail(src, q.key, "is chosen by `scheme: auto`; give `tolerance` only (and `max_steps`, `closure_fraction`, `cell_error_limit` if needed)".into()));
+        return Err(p.fail(src, q.key, "is chosen by `scheme: auto`; give `tolerance` only (and `max_steps`, `closure_fraction`, `cell_error_limit`, `starting_cells` if needed)".into()));
     }
     let Some(tolerance) = tolerance else {
         return Err(p.fail(src, TOLERANCE.key, "`scheme: auto` needs `tolerance`: the interface-position error to meet, in mm (largest over the interface of |r − r_exact| at every output)".into()));
     };
     let mut n = Numerics::auto(tolerance);
     (n.max_steps, n.closure_fraction, n.cell_error_limit) = limits(p, src)?;
+    // How the first cells are counted is the model's discretisation, which auto's solves share.
+    n.starting_cells = p
+        .named(src, &STARTING_CELLS)?
+        .unwrap_or(StartingCells::Metric);
     Ok(n)
 }
 
