@@ -71,6 +71,24 @@ impl ShapeName {
     }
 }
 
+/// `a`, `b` and every copy (shifted by whole periods) of the `breaks` strictly between
+/// them, sorted: where a piecewise shape's arc length from `a` to `b` is cut so that each
+/// part lies on one piece.
+fn periodic_cuts(a: f64, b: f64, breaks: impl IntoIterator<Item = f64>, period: f64) -> Vec<f64> {
+    let mut cuts = vec![a, b];
+    for s in breaks {
+        let mut t = s + ((a - s) / period).ceil() * period;
+        while t < b {
+            if t > a {
+                cuts.push(t);
+            }
+            t += period;
+        }
+    }
+    cuts.sort_by(f64::total_cmp);
+    cuts
+}
+
 /// The parameterisation a stored shape name uses (a name this version does not know is
 /// taken for a pore's).
 pub fn kind_of_shape(name: &str) -> Kind {

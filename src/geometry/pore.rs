@@ -342,18 +342,7 @@ impl Shape for PoreShape {
     /// split at the pieces' starts so that each part is a whole segment's chord or a
     /// circle's arc: exact to round-off, corners included.
     fn arc_length(&self, a: f64, b: f64) -> f64 {
-        let mut cuts = vec![a, b];
-        for &s in &self.starts {
-            let first = ((a - s) / TAU).ceil() as i64;
-            let mut t = s + first as f64 * TAU;
-            while t < b {
-                if t > a {
-                    cuts.push(t);
-                }
-                t += TAU;
-            }
-        }
-        cuts.sort_by(f64::total_cmp);
+        let cuts = super::periodic_cuts(a, b, self.starts.iter().copied(), TAU);
         cuts.windows(2)
             .map(|w| {
                 let piece = &self.pieces[self.piece_at(0.5 * (w[0] + w[1]))];

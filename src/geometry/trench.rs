@@ -95,17 +95,7 @@ impl Shape for TrenchProfile {
             }
             TrenchProfile::PiecewiseLinear { points, period } => {
                 // Chords between the breaks inside [a, b]: exact on each straight piece.
-                let mut cuts = vec![a, b];
-                for p in points {
-                    let mut x = p[0] + ((a - p[0]) / period).ceil() * period;
-                    while x < b {
-                        if x > a {
-                            cuts.push(x);
-                        }
-                        x += period;
-                    }
-                }
-                cuts.sort_by(f64::total_cmp);
+                let cuts = super::periodic_cuts(a, b, points.iter().map(|p| p[0]), *period);
                 cuts.windows(2)
                     .map(|w| (w[1] - w[0]).hypot(self.r(w[1]) - self.r(w[0])))
                     .sum()
