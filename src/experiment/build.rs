@@ -109,12 +109,7 @@ fn substrate(p: &Params, src: Source) -> Result<Substrate, SceneError> {
         }
         ShapeName::Outline => Substrate::Pore(outline(p, src)?),
         ShapeName::StarPolygon => {
-            let mut vertices: Vec<[f64; 2]> =
-                required(src, &VERTICES, p.value(src, &VERTICES)?, &why)?;
-            // A traced outline closes by repeating its first point.
-            if vertices.len() > 3 && vertices.first() == vertices.last() {
-                vertices.pop();
-            }
+            let vertices: Vec<[f64; 2]> = required(src, &VERTICES, p.value(src, &VERTICES)?, &why)?;
             let centre: Option<[f64; 2]> = p.value(src, &CENTRE)?;
             if let Some(c) = centre.filter(|c| !c[0].is_finite() || !c[1].is_finite()) {
                 return Err(p.fail(src, CENTRE.key, format!("must be finite, got {c:?}")));

@@ -157,11 +157,18 @@ impl PoreShape {
     }
 
     /// Any polygon that is star-shaped about `centre` (default: its area centroid).
-    /// Vertices may be given clockwise or counter-clockwise.
+    /// Vertices may be given clockwise or counter-clockwise, and closed as traced outlines
+    /// are, by repeating the first as the last.
     pub fn star_polygon(
         vertices: &[[f64; 2]],
         centre: Option<[f64; 2]>,
     ) -> Result<Self, StarShapeError> {
+        let vertices = match vertices {
+            [first, inner @ .., last] if inner.len() >= 2 && first == last => {
+                &vertices[..vertices.len() - 1]
+            }
+            _ => vertices,
+        };
         if vertices.len() < 3 {
             return Err(StarShapeError::TooFewVertices(vertices.len()));
         }
