@@ -5,6 +5,7 @@
 mod common;
 use common::Scratch;
 use tissuegrowth::experiment::{parse_manifest, Manifest, SceneError};
+use tissuegrowth::geometry::Outline;
 use tissuegrowth::simulation::{run, Outcome};
 
 const DATA: &str = concat!(
@@ -241,4 +242,38 @@ fn a_label_names_a_run_without_changing_its_id() {
     let closed = "{shape: star-polygon, vertices: [[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]]}";
     let m = parse_in(&dir.0, &scene(closed)).expect("a closed star polygon");
     assert_eq!(tissue_area(&m), tissue_area(&plain));
+}
+
+#[test]
+fn resampling_keeps_every_point_and_spaces_the_rest_by_length() {
+    // A 2 × 1 rectangle: 12 points put 3 on each long side and 1 on each short one
+    // beyond the 4 corners.
+    let r = Outline::new(&[[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]).expect("a rectangle");
+    let p = r.resampled(12).expect("enough points");
+    assert_eq!(p.len(), 12);
+    let want = [
+        [0.0, 0.0],
+        [0.5, 0.0],
+        [1.0, 0.0],
+        [1.5, 0.0],
+        [2.0, 0.0],
+        [2.0, 0.5],
+        [2.0, 1.0],
+        [1.5, 1.0],
+        [1.0, 1.0],
+        [0.5, 1.0],
+        [0.0, 1.0],
+        [0.0, 0.5],
+    ];
+    assert_eq!(p, want);
+    // Every count from the outline's own points up: each corner kept, nothing repeated.
+    for n in 4..40 {
+        let p = r.resampled(n).expect("enough points");
+        assert_eq!(p.len(), n);
+        for corner in r.points() {
+            assert!(p.contains(corner), "{n}: {corner:?} kept");
+        }
+        assert_eq!(Outline::new(&p).expect("still simple").points().len(), n);
+    }
+    assert_eq!(r.resampled(3), None);
 }

@@ -135,6 +135,49 @@ impl Outline {
             })
             .sum()
     }
+
+    /// `n` points on the outline, counter-clockwise from its first point, keeping every
+    /// point of the outline (its corners stay corners) and spacing the others evenly on
+    /// each edge: edge `k` gets a share of the `n` points as near its share of the
+    /// perimeter as whole numbers allow (largest remainders), and at least its start.
+    /// `None` when `n` is below the outline's point count.
+    pub fn resampled(&self, n: usize) -> Option<Vec<[f64; 2]>> {
+        let k = self.points.len();
+        if n < k {
+            return None;
+        }
+        let p = &self.points;
+        let len: Vec<f64> = (0..k)
+            .map(|i| {
+                let (a, b) = (p[i], p[(i + 1) % k]);
+                (b[0] - a[0]).hypot(b[1] - a[1])
+            })
+            .collect();
+        let total: f64 = len.iter().sum();
+        // Each edge keeps its first point; the n − k others go by largest remainder.
+        let extra = (n - k) as f64;
+        let want: Vec<f64> = len.iter().map(|l| extra * l / total).collect();
+        let mut count: Vec<usize> = want.iter().map(|w| w.floor() as usize).collect();
+        let mut order: Vec<usize> = (0..k).collect();
+        order.sort_by(|&a, &b| {
+            let (ra, rb) = (want[a] - want[a].floor(), want[b] - want[b].floor());
+            rb.total_cmp(&ra).then(a.cmp(&b))
+        });
+        let missing = n - k - count.iter().sum::<usize>();
+        for &i in order.iter().take(missing) {
+            count[i] += 1;
+        }
+        let mut out = Vec::with_capacity(n);
+        for i in 0..k {
+            let (a, b) = (p[i], p[(i + 1) % k]);
+            let parts = count[i] + 1;
+            for j in 0..parts {
+                let f = j as f64 / parts as f64;
+                out.push([a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]);
+            }
+        }
+        Some(out)
+    }
 }
 
 fn extent(p: &[[f64; 2]]) -> f64 {

@@ -2,6 +2,7 @@
 //! the pieces they are built from. Nothing here reads files or knows about threads.
 
 pub mod boundary;
+pub mod curve;
 pub mod driver;
 pub mod fd;
 pub mod hamilton_jacobi;
