@@ -16,7 +16,7 @@ use tissuegrowth::simulation::{run, Scheme};
 fn advance(mut c: Curve, end: f64, safety: f64) -> (Curve, usize) {
     let (mut t, mut steps) = (0.0, 0);
     while t < end {
-        t += c.step(safety, end - t);
+        t += c.advance(safety, end - t);
         steps += 1;
     }
     (c, steps)
@@ -97,7 +97,7 @@ fn a_circular_pore_follows_the_closed_form() {
         println!(
             "circle A={a}, {n} points, {steps} steps: R error {er:.1e}, rho error {ep:.1e}, rho spread {spread:.1e}"
         );
-        // Measured: 1.4e-9 (A = 0) and 1.7e-9 (A = 0.1) for both; the polygon's ρ = N/L
+        // Measured: 1.4e-9 (A = 0) and 7.8e-10 (A = 0.1) for both; the polygon's ρ = N/L
         // is off the circle's by π²/(6n²) = 6e-9 at most, and N0 = ρ0 L by the same.
         assert!(er < 1e-8 && ep < 1e-8, "R {er:.2e}, rho {ep:.2e}");
         // Measured: 6.2e-14.
@@ -268,4 +268,48 @@ fn too_few_or_clockwise_points_are_refused() {
         Some(CurveError::NotCounterClockwise)
     );
     assert!(Curve::new(&square, p).is_ok());
+}
+
+/// `numerics: {scheme: curve}` from a manifest: the circle's tissue area against the
+/// closed form kf ∫N dt = kf N0 (1 − e^(−At))/A, the cells against N0 e^(−At), and the
+/// whole record (points on the circle of the void's area, one point per cell).
+#[test]
+fn a_manifest_runs_curve_on_a_pore() {
+    let text = "geometry: {shape: circle, radius: 1}\n\
+                physics: {diffusivity: 0.01, depletion_rate: 0.1}\n\
+                numerics: {scheme: curve, cells: 1024}\n\
+                time: {end: 20, output_interval: 5}\n";
+    let scene = tissuegrowth::experiment::parse_scene(text, "circle.yaml").expect("a scene");
+    assert_eq!(scene.spec.numerics.scheme, Scheme::Curve);
+    let rec = run(&scene.spec);
+    assert_eq!(rec.outcome, tissuegrowth::simulation::Outcome::Completed);
+    assert_eq!(rec.snapshots.len(), 5);
+    let a = 0.1;
+    let mut worst = 0.0f64;
+    for (k, &t) in rec.series.time.iter().enumerate() {
+        let produced = rec.n0 * (1.0 - (-a * t).exp()) / a;
+        if t > 0.0 {
+            worst = worst.max((rec.series.tissue_area[k] - produced).abs() / produced);
+        }
+        let snap = &rec.snapshots[k];
+        assert_eq!(snap.x.len(), 1024);
+        // The regular polygon stays regular: every point at one radius.
+        let r: Vec<f64> = snap
+            .x
+            .iter()
+            .zip(&snap.y)
+            .map(|(x, y)| x.hypot(*y))
+            .collect();
+        let spread = r.iter().fold(0.0f64, |m, v| m.max((v - r[0]).abs()));
+        // Measured: at most 2.2e-15.
+        assert!(spread < 2e-14, "t = {t}: radii spread {spread:.1e}");
+    }
+    println!(
+        "circle by manifest: A_T within {worst:.1e} of kf ∫N dt, N within {:.1e}",
+        rec.max_cell_error()
+    );
+    // Measured: 7.6e-11 and 3.6e-15 (depletion enters the motion exactly, through its
+    // own time σ; a half-step splitting of it left 1.1e-5).
+    assert!(worst < 5e-10, "{worst:.1e}");
+    assert!(rec.max_cell_error() < 1e-14);
 }

@@ -180,7 +180,7 @@ fn the_real_traced_pores_run_with_their_cells_conserved() {
     files.sort();
     assert_eq!(files.len(), 82, "{files:?}");
     let dir = std::path::Path::new(DATA);
-    let mut closed = 0;
+    let (mut closed, mut worst_closure) = (0, 0.0f64);
     for name in &files {
         let text = scene(&format!("{{shape: outline, file: {name}, scale: 0.001}}")).replace(
             "end: 2, output_interval: 1",
@@ -202,7 +202,29 @@ fn the_real_traced_pores_run_with_their_cells_conserved() {
             rec.max_cell_error()
         );
         assert!(rec.series.tissue_area.iter().all(|a| a.is_finite()));
+        // The same outline tracked as a polygon of as many points (`scheme: curve`).
+        let tracked = text.replace(
+            "scheme: kt, front: hamilton-jacobi, integrator: imex-ssp2",
+            "scheme: curve",
+        );
+        let m = parse_in(dir, &tracked).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let curve = run(&m.runs[0].spec);
+        assert_eq!(curve.outcome, rec.outcome, "{name}: {}", curve.detail);
+        // Measured: at most 1.3e-14 over the 82.
+        assert!(
+            curve.max_cell_error() < 1e-13,
+            "{name}: {}",
+            curve.max_cell_error()
+        );
+        assert!(curve.series.tissue_area.iter().all(|a| a.is_finite()));
+        worst_closure = worst_closure.max((curve.outcome_time - rec.outcome_time).abs());
     }
+    println!(
+        "closure times of curve and kt at 128 points/cells: at most {worst_closure:.3} days apart"
+    );
+    // Measured: 0.32 days at most (0.13 at 512 points and cells), on voids of a few
+    // points whose closure both schemes resolve coarsely at 128.
+    assert!(worst_closure < 0.5, "{worst_closure}");
     // Pores about 0.5 mm across and the voids left in them close before 21 days at
     // v0 = kf0 ρ0 = 0.016 mm/day (measured: the pores at 14.9–19.8 days, the voids at
     // 4.0–18.0).

@@ -112,7 +112,7 @@ fn unknown_shape_scheme_law_and_key() {
         &with("scheme: kt", "scheme: weno"),
         "numerics.scheme",
         8,
-        &["weno", "kt, fd or auto"],
+        &["weno", "kt, fd, curve or auto"],
     );
     check(
         &with(
@@ -395,4 +395,36 @@ fn sensing_length_and_starting_cells_where_they_apply() {
         s.spec.numerics.starting_cells,
         tissuegrowth::numerics::StartingCells::Exact
     );
+}
+
+#[test]
+fn curve_refuses_what_it_does_not_do() {
+    let curve = with("scheme: kt", "scheme: curve");
+    assert!(parse_scene(&curve, "scene.yaml").is_ok());
+    let trench = curve.replacen(
+        "  shape: square\n  perimeter: 9",
+        "  shape: cosine\n  mean: 2\n  amplitude: 0.5\n  wavenumber: 3",
+        1,
+    );
+    check(&trench, "numerics.scheme", 10, &["pores", "trench"]);
+    for (key, line) in [
+        ("integrator: imex-ssp2", "numerics.integrator"),
+        ("front: hamilton-jacobi", "numerics.front"),
+        ("reconstruction: mc", "numerics.reconstruction"),
+        ("symmetry: true", "numerics.symmetry"),
+        ("time_tolerance: 1e-6", "numerics.time_tolerance"),
+        ("starting_cells: exact", "numerics.starting_cells"),
+    ] {
+        let text = curve.replacen("  cells: 64", &format!("  cells: 64\n  {key}"), 1);
+        check(&text, line, 10, &["`curve`"]);
+    }
+    // A cross has twelve corners: eight points cannot hold them.
+    let cross = curve
+        .replacen(
+            "  shape: square\n  perimeter: 9",
+            "  shape: cross\n  arm_length: 0.75\n  width: 0.5",
+            1,
+        )
+        .replacen("cells: 64", "cells: 8", 1);
+    check(&cross, "numerics.cells", 10, &["corners", "12"]);
 }

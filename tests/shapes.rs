@@ -228,3 +228,81 @@ fn curvature_and_length_of_the_initial_shapes_match_geometry() {
         );
     }
 }
+
+/// The starting polygon of `scheme: curve`: every corner among the points, the others on
+/// the boundary (on the circle's arcs, on the polygons' sides), counter-clockwise, with the
+/// shape's perimeter and area as the polygon's to second order in the spacing.
+#[test]
+fn boundary_points_keep_the_corners_and_lie_on_the_shape() {
+    let shapes = [
+        ("circle", PoreShape::circle(0.5)),
+        ("semicircle", PoreShape::semicircle(0.75)),
+        ("square", PoreShape::regular_polygon(4, 1.0, 0.3)),
+        ("cross", PoreShape::cross(0.75, 0.5).expect("a cross")),
+        (
+            "off-centre quadrilateral",
+            PoreShape::star_polygon(
+                &[[10.0, 10.0], [14.0, 10.5], [13.0, 13.0], [10.5, 12.0]],
+                None,
+            )
+            .expect("star-shaped"),
+        ),
+    ];
+    for (name, shape) in shapes {
+        let n = 400;
+        let p = shape.boundary(n).expect("enough points");
+        assert_eq!(p.len(), n, "{name}");
+        for c in &shape.corners {
+            let nearest = p
+                .iter()
+                .map(|q| (q[0] - c[0]).hypot(q[1] - c[1]))
+                .fold(f64::INFINITY, f64::min);
+            // Measured: at most 5.6e-16 (a corner is a piece's end, from its ray).
+            assert!(nearest < 5e-15, "{name}: corner {c:?} off by {nearest:.1e}");
+        }
+        let centre = tissuegrowth::geometry::Shape::centre(&shape);
+        let mut worst = 0.0f64;
+        for q in &p {
+            let (dx, dy) = (q[0] - centre[0], q[1] - centre[1]);
+            let r = tissuegrowth::geometry::Shape::r(&shape, dy.atan2(dx));
+            worst = worst.max((dx.hypot(dy) - r).abs());
+        }
+        // Measured: at most 2.2e-15 (the off-centre quadrilateral, 14 mm from the origin).
+        assert!(
+            worst < 2e-14,
+            "{name}: a point off the boundary by {worst:.1e}"
+        );
+        let outline = tissuegrowth::geometry::Outline::new(&p).expect("a simple polygon");
+        assert_eq!(
+            outline.points(),
+            &p[..],
+            "{name}: counter-clockwise already"
+        );
+        let (da, dl) = (
+            (outline.area() - shape.area()).abs() / shape.area(),
+            (outline.perimeter() - shape.perimeter()).abs() / shape.perimeter(),
+        );
+        match name {
+            // The regular 400-gon in the circle: area n sin(2π/n)/(2π), perimeter
+            // n sin(π/n)/π of the circle's (both −4.1e-5 and −1.0e-5 measured).
+            "circle" => {
+                let k = n as f64;
+                let area = k * (TAU / k).sin() / TAU;
+                let perimeter = k * (TAU / 2.0 / k).sin() / (TAU / 2.0);
+                assert!(
+                    (outline.area() / shape.area() - area).abs() < 1e-13,
+                    "{name}"
+                );
+                assert!((outline.perimeter() / shape.perimeter() - perimeter).abs() < 1e-13);
+            }
+            // Measured: 2.8e-5 (area) and 4.2e-6 (perimeter): the chords of its arc.
+            "semicircle" => assert!(da < 1e-4 && dl < 2e-5, "{name}: {da:.1e} {dl:.1e}"),
+            // Polygons are their own boundary. Measured: at most 7.4e-15.
+            _ => assert!(da < 5e-14 && dl < 5e-14, "{name}: {da:.1e} {dl:.1e}"),
+        }
+    }
+    assert!(PoreShape::cross(0.75, 0.5)
+        .expect("a cross")
+        .boundary(11)
+        .is_none());
+}

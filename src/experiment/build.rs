@@ -34,6 +34,32 @@ pub fn run_spec(p: &Params, src: Source) -> Result<RunSpec, SceneError> {
         numerics: numerics(p, src)?,
         time: time(p, src)?,
     };
+    if spec.numerics.scheme == Scheme::Curve {
+        if let Substrate::Trench(_) = spec.substrate {
+            return Err(p.fail(
+                src,
+                SCHEME.key,
+                "scheme `curve` runs pores (closed outlines) only; a trench is a graph h(x): use `kt`".into(),
+            ));
+        }
+        if let Substrate::Pore(shape) = &spec.substrate {
+            if shape.boundary(spec.numerics.cells).is_none() {
+                return Err(p.fail(
+                    src,
+                    CELLS.key,
+                    format!("scheme `curve` needs a point at each of the outline's {} corners and arcs: give at least that many cells", shape.corners.len().max(3)),
+                ));
+            }
+        }
+        if spec.physics.secretion_law.sensing_length() > 0.0 {
+            return Err(p.fail(
+                src,
+                SENSING_LENGTH.key,
+                "scheme `curve` senses curvature at its vertices only, not over a length yet"
+                    .into(),
+            ));
+        }
+    }
     if spec.numerics.scheme == Scheme::Fd
         && matches!(
             spec.physics.secretion_law,
@@ -354,6 +380,7 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
         SchemeName::Auto => return auto(p, src, tolerance),
         SchemeName::Kt => Scheme::Kt,
         SchemeName::Fd => Scheme::Fd,
+        SchemeName::Curve => Scheme::Curve,
     };
     if tolerance.is_some() {
         return Err(p.fail(src, TOLERANCE.key, format!("applies to `scheme: auto` only; scheme `{name}` runs the grid and step it is given")));
@@ -377,6 +404,39 @@ fn numerics(p: &Params, src: Source) -> Result<Numerics, SceneError> {
     kt_only(
         &STARTING_CELLS,
         "applies to `kt` only (`fd` starts from ρ0 at points, not from cells)",
+    )?;
+    // curve tracks a polygon: no grid of cells in R(θ) to reconstruct, reduce or
+    // start from, and a time stepping of its own.
+    let curve_refuses = |q: &Param, why: &str| -> Result<(), SceneError> {
+        if scheme == Scheme::Curve && p.has(q.key) {
+            return Err(p.fail(
+                src,
+                q.key,
+                format!("{why} (scheme `curve` tracks the outline as a polygon)"),
+            ));
+        }
+        Ok(())
+    };
+    curve_refuses(
+        &INTEGRATOR,
+        "applies to `kt` only: `curve` splits implicit diffusion from its motion's SSP-RK3",
+    )?;
+    curve_refuses(&RECONSTRUCTION, "applies to `kt` only")?;
+    curve_refuses(
+        &FRONT,
+        "applies to `kt` only: `curve` moves its vertices by Huygens' rule",
+    )?;
+    curve_refuses(
+        &STARTING_CELLS,
+        "applies to `kt` only: `curve` starts each vertex from ρ0 × its dual length",
+    )?;
+    curve_refuses(
+        &SYMMETRY,
+        "applies to `kt` and `fd` only: `curve` solves the whole outline",
+    )?;
+    curve_refuses(
+        &TIME_TOLERANCE,
+        "applies to `kt` and `fd` only: `curve` has no time-error control yet",
     )?;
     let integrator = p.named(src, &INTEGRATOR)?.unwrap_or(Integrator::SspRk3);
     let cells: u64 = required(src, &CELLS, p.value(src, &CELLS)?, "")?;

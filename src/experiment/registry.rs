@@ -14,7 +14,7 @@
 //! it differs from the default and read back as the default when absent, so that files
 //! of earlier versions read as before.
 
-use crate::simulation::{Numerics, RunSpec};
+use crate::simulation::{Numerics, RunSpec, Scheme};
 
 /// An attribute value, as the result files store it.
 #[derive(Clone, Debug, PartialEq)]
@@ -537,7 +537,7 @@ pub const SCHEME: Param = Param {
     kind: Name(crate::simulation::SchemeName::NAMES),
     default: Required,
     unit: "",
-    doc: "finite volumes (kt), the paper's finite differences (fd), or the cheapest kt that meets `tolerance` (auto)",
+    doc: "finite volumes (kt), the paper's finite differences (fd), front tracking of a pore's outline as a polygon (curve), or the cheapest kt that meets `tolerance` (auto)",
     id: Id::Slot(6, |s| Some(s.numerics.scheme.name().into())),
     stored: Stored::Attr("scheme", |c| Some(Attr::Text(c.numerics.scheme.name().into()))),
     summary: true,
@@ -700,10 +700,10 @@ pub const RECONSTRUCTION: Param = Param {
     doc: "kt only: slope limiter (minmod is the paper's)",
     id: Id::Slot(16, |s| Some(s.numerics.limiter.name().into())),
     stored: Stored::Attr("reconstruction", |c| {
-        Some(Attr::Text(if c.numerics.scheme.finite_volume() {
-            c.numerics.limiter.name().into()
-        } else {
-            "finite-differences".into()
+        Some(Attr::Text(match c.numerics.scheme {
+            Scheme::Fd => "finite-differences".into(),
+            Scheme::Curve => "polygon".into(),
+            Scheme::Kt | Scheme::Auto { .. } => c.numerics.limiter.name().into(),
         }))
     }),
     summary: false,

@@ -267,6 +267,86 @@ impl PoreShape {
         }
     }
 
+    /// `n` points on the boundary (absolute coordinates, counter-clockwise), every corner
+    /// among them and the rest spaced evenly along each piece's length (a chord or an
+    /// arc), each piece getting a share of the points as near its share of the perimeter
+    /// as whole numbers allow: the starting polygon of `scheme: curve`. `None` when `n` is
+    /// below the piece count.
+    pub fn boundary(&self, n: usize) -> Option<Vec<[f64; 2]>> {
+        let k = self.pieces.len();
+        if n < k.max(3) {
+            return None;
+        }
+        let end = |j: usize| {
+            if j + 1 < k {
+                self.starts[j + 1]
+            } else {
+                self.starts[0] + TAU
+            }
+        };
+        // Each piece from its start point to its end point: chord or arc (about its own
+        // centre, counter-clockwise like the boundary).
+        let ends: Vec<([f64; 2], [f64; 2])> = (0..k)
+            .map(|j| {
+                let piece = &self.pieces[j];
+                (
+                    polar(piece.r(self.starts[j]), self.starts[j]),
+                    polar(piece.r(end(j)), end(j)),
+                )
+            })
+            .collect();
+        let sweep = |j: usize| -> (f64, f64) {
+            let Piece::Arc { c, .. } = &self.pieces[j] else {
+                return (0.0, 0.0);
+            };
+            let (p0, p1) = ends[j];
+            let a0 = (p0[1] - c[1]).atan2(p0[0] - c[0]);
+            let a1 = (p1[1] - c[1]).atan2(p1[0] - c[0]);
+            let turn = (a1 - a0).rem_euclid(TAU);
+            (a0, if k == 1 || turn == 0.0 { TAU } else { turn })
+        };
+        let length: Vec<f64> = (0..k)
+            .map(|j| match &self.pieces[j] {
+                Piece::Segment { a, b } => (b[0] - a[0]).hypot(b[1] - a[1]),
+                Piece::Arc { radius, .. } => radius * sweep(j).1,
+            })
+            .collect();
+        let total: f64 = length.iter().sum();
+        let extra = (n - k) as f64;
+        let want: Vec<f64> = length.iter().map(|l| extra * l / total).collect();
+        let mut count: Vec<usize> = want.iter().map(|w| w.floor() as usize).collect();
+        let mut order: Vec<usize> = (0..k).collect();
+        order.sort_by(|&a, &b| {
+            let (ra, rb) = (want[a] - want[a].floor(), want[b] - want[b].floor());
+            rb.total_cmp(&ra).then(a.cmp(&b))
+        });
+        let missing = n - k - count.iter().sum::<usize>();
+        for &j in order.iter().take(missing) {
+            count[j] += 1;
+        }
+        let [cx, cy] = self.centre;
+        let mut out = Vec::with_capacity(n);
+        for j in 0..k {
+            let parts = count[j] + 1;
+            for i in 0..parts {
+                let f = i as f64 / parts as f64;
+                let q = match &self.pieces[j] {
+                    Piece::Segment { .. } => {
+                        let (p0, p1) = ends[j];
+                        [p0[0] + f * (p1[0] - p0[0]), p0[1] + f * (p1[1] - p0[1])]
+                    }
+                    Piece::Arc { c, radius } => {
+                        let (a0, turn) = sweep(j);
+                        let a = a0 + f * turn;
+                        [c[0] + radius * a.cos(), c[1] + radius * a.sin()]
+                    }
+                };
+                out.push([q[0] + cx, q[1] + cy]);
+            }
+        }
+        Some(out)
+    }
+
     /// The piece the ray at `theta` meets.
     fn piece_at(&self, theta: f64) -> usize {
         let t = self.starts[0] + (theta - self.starts[0]).rem_euclid(TAU);

@@ -28,10 +28,18 @@
 //!
 //! Time: Strang splitting of diffusion (TR-BDF2, implicit, so D sets no step limit) and
 //! the front's motion (SSP-RK3, the cells riding on their vertices), the step limited so
-//! that no vertex moves more than half of an edge it bounds.
+//! that no vertex moves more than half of an edge it bounds; depletion exact, through
+//! the motion's own time (see `Curve::take_step`).
 
 use crate::model::{Physics, FLAT_CURVATURE};
+use crate::numerics::boundary::Ends;
 use crate::numerics::tridiagonal::CyclicFactor;
+use crate::numerics::{
+    health_of, CellState, Health, InterfaceView, Solver, StepInfo, StepPolicy, Tracked,
+};
+
+/// The time stepping as ids and files name it.
+pub const STEPPING: &str = "strang-trbdf2-ssprk3";
 
 /// An edge shorter than this fraction of the mean spacing `L/n` is merged away.
 pub const MERGE: f64 = 0.3;
@@ -226,21 +234,39 @@ impl Curve {
 
     /// Advance by one step no longer than `max_dt`, at `safety` × the stable step; returns
     /// the step taken.
-    pub fn step(&mut self, safety: f64, max_dt: f64) -> f64 {
+    pub fn advance(&mut self, safety: f64, max_dt: f64) -> f64 {
+        self.take_step(StepPolicy::Adaptive { safety }, max_dt).dt
+    }
+
+    /// One step by `policy`, no longer than `max_dt`.
+    fn take_step(&mut self, policy: StepPolicy, max_dt: f64) -> StepInfo {
         self.previous.clone_from(&self.state);
         let limit = rates(&self.state, &self.phys, self.flat, &mut self.rates);
-        let dt = (safety * limit).min(max_dt);
-        // Strang splitting: depletion (exact, uniform, so it commutes with diffusion)
-        // and diffusion over dt/2, motion over dt, diffusion and depletion over dt/2.
-        self.deplete(0.5 * dt);
-        self.diffusion
-            .advance(&mut self.state, self.phys.diffusivity, 0.5 * dt);
-        self.motion(dt);
-        self.diffusion
-            .advance(&mut self.state, self.phys.diffusivity, 0.5 * dt);
-        self.deplete(0.5 * dt);
+        let dt = match policy {
+            StepPolicy::Adaptive { safety } => safety * limit,
+            StepPolicy::Fixed { dt } => dt,
+        }
+        .min(max_dt);
+        // Strang splitting: diffusion over dt/2, motion over dt, diffusion over dt/2.
+        // Depletion scales every M by e^(−At) and the velocities with them (they are
+        // linear in M), so it commutes with diffusion, and the motion under it is the
+        // motion with the cells fixed over σ = (1 − e^(−A dt))/A: exact, whatever dt.
+        let d = self.phys.diffusivity;
+        self.diffusion.advance(&mut self.state, d, 0.5 * dt);
+        let a = self.phys.depletion_rate;
+        let sigma = if a == 0.0 {
+            dt
+        } else {
+            -(-a * dt).exp_m1() / a
+        };
+        self.motion(sigma);
+        self.diffusion.advance(&mut self.state, d, 0.5 * dt);
+        self.deplete(dt);
         self.remeshes += remesh(&mut self.state, &mut self.rates.len);
-        dt
+        StepInfo {
+            dt,
+            dt_limit: limit,
+        }
     }
 
     fn deplete(&mut self, dt: f64) {
@@ -546,4 +572,124 @@ fn split(s: &mut CurveState, j: usize, len: &[f64]) {
     s.x.insert(at, mid[0]);
     s.y.insert(at, mid[1]);
     s.m.insert(at, take_a + take_b);
+}
+
+/// [`Curve`] as a run's [`Solver`]: its cells and lengths in the units of a grid of
+/// `n` cells over one turn (`Δs = 2π/n`, so that `N = Σ eta Δs` and `L = Σ g Δs` as
+/// for `kt`), `r` each point's distance from the pore's centre, and the area it
+/// started with (for `A_T`).
+pub struct CurveSolver {
+    curve: Curve,
+    ds: f64,
+    centre: [f64; 2],
+    area0: f64,
+    r: Vec<f64>,
+}
+
+impl CurveSolver {
+    pub fn new(curve: Curve, centre: [f64; 2]) -> Self {
+        let n = curve.state().len();
+        let area0 = curve.state().area();
+        let mut solver = CurveSolver {
+            curve,
+            ds: std::f64::consts::TAU / n as f64,
+            centre,
+            area0,
+            r: Vec::new(),
+        };
+        solver.update_r();
+        solver
+    }
+
+    fn update_r(&mut self) {
+        let s = self.curve.state();
+        let [cx, cy] = self.centre;
+        self.r.clear();
+        self.r
+            .extend(s.x.iter().zip(&s.y).map(|(x, y)| (x - cx).hypot(y - cy)));
+    }
+
+    /// The radius of the circle with the void's area: what closes.
+    fn area_radius(&self) -> f64 {
+        (self.curve.state().area().max(0.0) / std::f64::consts::PI).sqrt()
+    }
+}
+
+impl Solver for CurveSolver {
+    fn step(&mut self, _t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo {
+        let info = self.curve.take_step(policy, max_dt);
+        self.update_r();
+        info
+    }
+
+    fn rollback(&mut self) {
+        self.curve.rollback();
+        self.update_r();
+    }
+
+    fn view(&self, _t: f64) -> InterfaceView {
+        let s = self.curve.state();
+        let h = s.dual_lengths();
+        InterfaceView {
+            r: self.r.clone(),
+            eta: s.m.iter().map(|m| m / self.ds).collect(),
+            rho: s.m.iter().zip(&h).map(|(m, h)| m / h).collect(),
+            g: h.iter().map(|h| h / self.ds).collect(),
+        }
+    }
+
+    fn health(&self, _t: f64) -> Health {
+        let s = self.curve.state();
+        let n = s.len();
+        let h = s.dual_lengths();
+        let radius = self.area_radius();
+        let mut health = health_of(
+            n,
+            |i| CellState {
+                r: radius,
+                r_s: 0.0,
+                eta: s.m[i] / self.ds,
+                rho: s.m[i] / h[i],
+                g: h[i] / self.ds,
+            },
+            true,
+            Ends::Periodic,
+        );
+        health.finite &= s.x.iter().chain(&s.y).all(|v| v.is_finite());
+        health
+    }
+
+    fn save(&self, into: &mut Vec<f64>) {
+        let s = self.curve.state();
+        into.clear();
+        into.extend_from_slice(&s.x);
+        into.extend_from_slice(&s.y);
+        into.extend_from_slice(&s.m);
+    }
+
+    fn load(&mut self, from: &[f64]) {
+        let n = from.len() / 3;
+        let s = &mut self.curve.state;
+        s.x.clear();
+        s.x.extend_from_slice(&from[..n]);
+        s.y.clear();
+        s.y.extend_from_slice(&from[n..2 * n]);
+        s.m.clear();
+        s.m.extend_from_slice(&from[2 * n..]);
+        self.update_r();
+    }
+
+    fn thickness(&self) -> &[f64] {
+        &self.r
+    }
+
+    fn tracked(&self) -> Option<Tracked> {
+        let s = self.curve.state();
+        Some(Tracked {
+            x: s.x.clone(),
+            y: s.y.clone(),
+            kappa: s.curvature(),
+            tissue_area: self.area0 - s.area(),
+        })
+    }
 }

@@ -125,6 +125,22 @@ pub trait Solver: Send {
     fn load(&mut self, from: &[f64]);
     /// The thickness `r` of the solved cells (what a time-error estimate compares).
     fn thickness(&self) -> &[f64];
+    /// The interface's points, where the scheme tracks them itself (`curve`) rather than
+    /// placing them at `r` along a grid in `s`.
+    fn tracked(&self) -> Option<Tracked> {
+        None
+    }
+}
+
+/// An interface tracked as points ([`Solver::tracked`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Tracked {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    /// Curvature at each point (1/mm), negative where concave.
+    pub kappa: Vec<f64>,
+    /// `A_T`, the tissue area produced since the start.
+    pub tissue_area: f64,
 }
 
 /// One cell as the health check sees it: thickness, slope, projected density, density

@@ -118,6 +118,9 @@ impl Solver for TimeControlled {
         self.inner.load(from);
     }
 
+    fn tracked(&self) -> Option<super::Tracked> {
+        self.inner.tracked()
+    }
     fn thickness(&self) -> &[f64] {
         self.inner.thickness()
     }

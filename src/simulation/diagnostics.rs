@@ -2,7 +2,7 @@
 
 use super::factory::Layout;
 use crate::model::menger_curvature;
-use crate::numerics::InterfaceView;
+use crate::numerics::{InterfaceView, Tracked};
 
 /// The interface at one output time.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -98,4 +98,27 @@ pub(super) fn measure(v: &InterfaceView, t: f64, layout: &Layout) -> (Snapshot, 
         r: v.r.clone(),
     };
     (snapshot, n, l, a)
+}
+
+/// [`measure`] of a scheme that tracks its points itself (`curve`): the points,
+/// curvature and tissue area as it tracks them.
+pub(super) fn measure_tracked(
+    v: &InterfaceView,
+    points: Tracked,
+    t: f64,
+    layout: &Layout,
+) -> (Snapshot, f64, f64, f64) {
+    let ds = layout.grid.ds;
+    let n: f64 = v.eta.iter().sum::<f64>() * ds;
+    let l: f64 = v.g.iter().sum::<f64>() * ds;
+    let snapshot = Snapshot {
+        t,
+        x: points.x,
+        y: points.y,
+        rho: v.rho.clone(),
+        eta: v.eta.clone(),
+        kappa: points.kappa,
+        r: v.r.clone(),
+    };
+    (snapshot, n, l, points.tissue_area)
 }

@@ -5,6 +5,7 @@ use super::{symmetry_reduction, Reduction, RunSpec, Scheme};
 use crate::geometry::{sample, sample_from, Grid, Substrate};
 use crate::model::{Cartesian, Parameterisation, Polar};
 use crate::numerics::boundary::Ends;
+use crate::numerics::curve::{Curve, CurveSolver};
 use crate::numerics::fd::Fd;
 use crate::numerics::kt::Kt;
 use crate::numerics::kt_hj::KtHj;
@@ -60,6 +61,9 @@ impl Layout {
 /// [`symmetry_reduction`] when the scene is reduced, while the layout (for the recorded
 /// outputs) always describes the whole interface.
 pub(super) fn build(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
+    if spec.numerics.scheme == Scheme::Curve {
+        return build_curve(spec);
+    }
     let shape = spec.substrate.shape();
     let reduction = symmetry_reduction(spec);
     let factor = reduction.factor();
@@ -118,6 +122,32 @@ pub(super) fn build(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
     (solver, layout)
 }
 
+/// `curve` on the pore's boundary: `cells` points, every corner among them. Its layout
+/// is a grid of as many cells over one turn, which is how its sums are scaled
+/// ([`CurveSolver`]); its points come from the solver ([`Solver::tracked`]).
+fn build_curve(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
+    let Substrate::Pore(shape) = &spec.substrate else {
+        panic!("scheme `curve` runs pores only (refused when the manifest is read)");
+    };
+    let n = spec.numerics.cells;
+    let points = shape
+        .boundary(n)
+        .expect("enough points for every corner (checked when the manifest is read)");
+    let curve = Curve::new(&points, spec.physics.clone())
+        .expect("a pore boundary runs counter-clockwise about its void");
+    let radius = (curve.state().area() / std::f64::consts::PI).sqrt();
+    let grid = Grid::new(n, std::f64::consts::TAU);
+    let layout = Layout {
+        s: grid.centres(),
+        grid,
+        r0: vec![radius; n],
+        param: Param::Polar(Polar::WHOLE),
+        centre: crate::geometry::Shape::centre(shape),
+        reduction: super::Reduction::NONE,
+    };
+    (Box::new(CurveSolver::new(curve, layout.centre)), layout)
+}
+
 fn make<P: Parameterisation>(
     p: P,
     spec: &RunSpec,
@@ -152,5 +182,6 @@ fn make<P: Parameterisation>(
             .with_ends(ends),
         ),
         Scheme::Fd => Box::new(Fd::new(p, spec.physics.clone(), grid.clone(), init)),
+        Scheme::Curve => unreachable!("curve is built by build_curve"),
     }
 }

@@ -77,6 +77,9 @@ pub fn solve(spec: &RunSpec, cancel: &std::sync::atomic::AtomicBool) -> Option<R
 /// many sectors the solver steps.
 fn record(solver: &dyn Solver, layout: &Layout, t: f64) -> (Snapshot, f64, f64, f64) {
     let v = solver.view(t);
+    if let Some(points) = solver.tracked() {
+        return diagnostics::measure_tracked(&v, points, t, layout);
+    }
     let red = layout.reduction;
     if red.factor() == 1 {
         diagnostics::measure(&v, t, layout)

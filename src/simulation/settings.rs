@@ -14,6 +14,9 @@ pub enum Scheme {
     Kt,
     /// Semi-implicit finite differences on the non-conservative system.
     Fd,
+    /// Front tracking on a polygon ([`crate::numerics::curve`]): any closed outline of a
+    /// pore, star-shaped or not.
+    Curve,
     /// The cheapest `kt` method and grid that meet `tolerance`, the interface-position
     /// error (mm, largest over the interface and the outputs): [`auto::run_auto`], which
     /// starts from the rest of [`Numerics`] (set by [`Numerics::auto`]) and solves with
@@ -26,6 +29,7 @@ impl Scheme {
         match self {
             Scheme::Kt => SchemeName::Kt,
             Scheme::Fd => SchemeName::Fd,
+            Scheme::Curve => SchemeName::Curve,
             Scheme::Auto { .. } => SchemeName::Auto,
         }
     }
@@ -44,13 +48,13 @@ impl Scheme {
     /// `kt` or `auto` (whose solves are `kt`'s): the finite-volume family, with its
     /// integrators, limiters, fronts and mirror reductions.
     pub fn finite_volume(self) -> bool {
-        self != Scheme::Fd
+        matches!(self, Scheme::Kt | Scheme::Auto { .. })
     }
 }
 
 crate::named! {
     /// What `numerics.scheme` may say: a scheme, or `auto`, which picks one.
-    pub enum SchemeName as "scheme" { Kt = "kt", Fd = "fd", Auto = "auto" }
+    pub enum SchemeName as "scheme" { Kt = "kt", Fd = "fd", Curve = "curve", Auto = "auto" }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -86,30 +90,30 @@ pub struct Numerics {
 
 impl Numerics {
     /// The time stepping as ids and files name it: the integrator of `kt` (and `auto`),
-    /// `fd`'s own otherwise.
+    /// `fd`'s and `curve`'s own otherwise.
     pub fn stepping(&self) -> &'static str {
-        if self.scheme.finite_volume() {
-            self.integrator.name()
-        } else {
-            crate::numerics::fd::STEPPING
+        match self.scheme {
+            Scheme::Fd => crate::numerics::fd::STEPPING,
+            Scheme::Curve => crate::numerics::curve::STEPPING,
+            Scheme::Kt | Scheme::Auto { .. } => self.integrator.name(),
         }
     }
 
-    /// Right-hand-side evaluations per step (`fd`: one).
+    /// Right-hand-side evaluations per step (`fd`: one; `curve`: its motion's three).
     pub fn stages(&self) -> usize {
-        if self.scheme.finite_volume() {
-            self.integrator.stages()
-        } else {
-            1
+        match self.scheme {
+            Scheme::Fd => 1,
+            Scheme::Curve => 3,
+            Scheme::Kt | Scheme::Auto { .. } => self.integrator.stages(),
         }
     }
 
-    /// Order of the time stepping (`fd`: first).
+    /// Order of the time stepping (`fd`: first; `curve`: second, by its splitting).
     pub fn order(&self) -> usize {
-        if self.scheme.finite_volume() {
-            self.integrator.order()
-        } else {
-            1
+        match self.scheme {
+            Scheme::Fd => 1,
+            Scheme::Curve => 2,
+            Scheme::Kt | Scheme::Auto { .. } => self.integrator.order(),
         }
     }
 
