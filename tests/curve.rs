@@ -313,3 +313,47 @@ fn a_manifest_runs_curve_on_a_pore() {
     assert!(worst < 5e-10, "{worst:.1e}");
     assert!(rec.max_cell_error() < 1e-14);
 }
+
+/// An hourglass: two 1 mm squares joined by a neck 0.2 mm wide. The fronts from the
+/// neck's two sides meet long before either square closes: the run stops there as
+/// `pinched`, naming where, with the state before it kept (splitting the void into two
+/// is not done yet).
+#[test]
+fn an_hourglass_pinches_and_says_where() {
+    let text = "geometry: {shape: outline, points: [[0, 0], [1, 0], [1, 0.4], [1.4, 0.4], [1.4, 0], [2.4, 0], [2.4, 1], [1.4, 1], [1.4, 0.6], [1, 0.6], [1, 1], [0, 1]]}\n\
+                physics: {diffusivity: 0.001, depletion_rate: 0}\n\
+                numerics: {scheme: curve, cells: 480}\n\
+                time: {end: 30, output_interval: 1}\n";
+    let scene = tissuegrowth::experiment::parse_scene(text, "hourglass.yaml").expect("a scene");
+    let rec = run(&scene.spec);
+    println!(
+        "hourglass: {:?} at {:.4} d: {} ({} steps)",
+        rec.outcome, rec.outcome_time, rec.detail, rec.status.steps
+    );
+    assert_eq!(rec.outcome, tissuegrowth::simulation::Outcome::Pinched);
+    assert!(rec.detail.contains("pinches"), "{}", rec.detail);
+    // The neck is 0.2 mm across and its flat sides move at v0 = 0.016 mm/day at most
+    // (their ends are the neck's convex mouths, where the cells thin out and diffuse
+    // in), so they meet after 0.1/v0 = 6.25 days. Measured: 6.40 days.
+    assert!(
+        rec.outcome_time > 6.25 && rec.outcome_time < 7.0,
+        "{}",
+        rec.outcome_time
+    );
+    // Where: on the neck's axis, between the squares.
+    let (x, y) = {
+        let d = &rec.detail;
+        let open = d.find('(').expect("a place");
+        let close = d.find(')').expect("a place");
+        let mut it = d[open + 1..close]
+            .split(", ")
+            .map(|v| v.parse::<f64>().expect("a number"));
+        (it.next().expect("x"), it.next().expect("y"))
+    };
+    assert!(
+        (1.0..=1.4).contains(&x) && (y - 0.5).abs() < 0.1,
+        "({x}, {y})"
+    );
+    assert!(rec.max_cell_error() < 1e-14);
+    assert!(rec.outcome.is_failure(), "not a completed run");
+}

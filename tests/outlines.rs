@@ -144,12 +144,15 @@ fn bad_outlines_are_refused_with_file_line_and_key() {
         p,
         &["point 1 is not a finite number"],
     );
-    // A C-shaped pore is a simple outline, but not one R(θ) can describe.
+    // A C-shaped pore is a simple outline, but not one R(θ) can describe: `kt`, `fd`
+    // and `auto` refuse it and say which scheme runs it.
+    let c_shape =
+        "{shape: outline, points: [[0, 0], [3, 0], [3, 1], [1, 1], [1, 2], [3, 2], [3, 3], [0, 3]]}";
     refused(
         &dir.0,
-        "{shape: outline, points: [[0, 0], [3, 0], [3, 1], [1, 1], [1, 2], [3, 2], [3, 3], [0, 3]]}",
+        c_shape,
         p,
-        &["not star-shaped about its centroid", "no scheme for general curves"],
+        &["not star-shaped about its centroid", "scheme: curve"],
     );
     refused(
         &dir.0,
@@ -298,4 +301,43 @@ fn resampling_keeps_every_point_and_spaces_the_rest_by_length() {
         assert_eq!(Outline::new(&p).expect("still simple").points().len(), n);
     }
     assert_eq!(r.resampled(3), None);
+}
+
+/// An outline that is not star-shaped runs with `scheme: curve` from a manifest (the
+/// C-shaped pore above): its cells kept, its tissue area law, and its stored points.
+#[test]
+fn a_pore_that_is_not_star_shaped_runs_with_curve() {
+    let dir = Scratch::new("outline-curve");
+    let c_shape =
+        "{shape: outline, points: [[0, 0], [3, 0], [3, 1], [1, 1], [1, 2], [3, 2], [3, 3], [0, 3]], scale: 0.5}";
+    let text = scene(c_shape)
+        .replace(
+            "scheme: kt, front: hamilton-jacobi, integrator: imex-ssp2, cells: 128",
+            "scheme: curve, cells: 256",
+        )
+        .replace("depletion_rate: 0.1", "depletion_rate: 0")
+        .replace("end: 2, output_interval: 1", "end: 10, output_interval: 5");
+    let m = parse_in(&dir.0, &text).expect("curve runs any simple outline");
+    let rec = run(&m.runs[0].spec);
+    assert_eq!(rec.outcome, Outcome::Completed, "{}", rec.detail);
+    let k = rec.series.time.len() - 1;
+    let law = (rec.series.tissue_area[k] - rec.n0 * 10.0).abs() / (rec.n0 * 10.0);
+    println!(
+        "C outline by manifest: N error {:.1e}, area law {law:.1e}, {} steps",
+        rec.max_cell_error(),
+        rec.status.steps
+    );
+    // Measured: 1.5e-15, and the area law 1.7e-7 (the time integration where the cells
+    // crowd into the C's inner corners).
+    assert!(rec.max_cell_error() < 1e-14);
+    assert!(law < 1e-6, "{law:.1e}");
+    assert_eq!(rec.snapshots[k].x.len(), 256);
+    // Fewer cells than the outline has points cannot keep them all.
+    let few = text
+        .replace("[3, 0], [3, 1]", "[1.5, 0], [3, 0], [3, 1]")
+        .replace("[3, 3], [0, 3]", "[3, 3], [1.5, 3], [0, 3]")
+        .replace("cells: 256", "cells: 9");
+    let e = parse_in(&dir.0, &few).expect_err("too few points");
+    assert!(e.to_string().contains("at least its 10 points"), "{e}");
+    assert_eq!(e.key, "numerics.cells");
 }

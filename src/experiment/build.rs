@@ -11,8 +11,8 @@ use super::registry::{
     STARTING_CELLS, SYMMETRY, TIME_TOLERANCE, TOLERANCE, VERTICES, WAVENUMBER, WIDTH,
 };
 use crate::geometry::{
-    outline, Kind, Outline, PoreShape, ShapeName, StarShapeError, Substrate, TracedFile,
-    TrenchProfile,
+    outline, Kind, Outline, OutlinePore, PoreShape, ShapeName, StarShapeError, Substrate,
+    TracedFile, TrenchProfile,
 };
 use crate::model::secretion::LawName;
 use crate::model::{Physics, SecretionLaw};
@@ -34,6 +34,20 @@ pub fn run_spec(p: &Params, src: Source) -> Result<RunSpec, SceneError> {
         numerics: numerics(p, src)?,
         time: time(p, src)?,
     };
+    if let Substrate::Outline(o) = &spec.substrate {
+        if spec.numerics.scheme != Scheme::Curve {
+            let [x, y] = o.outline.centroid();
+            let key = if p.has(FILE.key) {
+                FILE.key
+            } else {
+                POINTS.key
+            };
+            return Err(p.fail(src, key, format!("the outline is not star-shaped about its centroid ({x:.6}, {y:.6}): `kt`, `fd` and `auto` describe a pore by its radius R(θ) about one centre; run it with `numerics: {{scheme: curve}}`")));
+        }
+        if o.outline.resampled(spec.numerics.cells).is_none() {
+            return Err(p.fail(src, CELLS.key, format!("scheme `curve` keeps every point of the outline: give at least its {} points as cells", o.outline.points().len())));
+        }
+    }
     if spec.numerics.scheme == Scheme::Curve {
         if let Substrate::Trench(_) = spec.substrate {
             return Err(p.fail(
@@ -133,7 +147,7 @@ fn substrate(p: &Params, src: Source) -> Result<Substrate, SceneError> {
                 )
             })?)
         }
-        ShapeName::Outline => Substrate::Pore(outline(p, src)?),
+        ShapeName::Outline => outline(p, src)?,
         ShapeName::StarPolygon => {
             let vertices: Vec<[f64; 2]> = required(src, &VERTICES, p.value(src, &VERTICES)?, &why)?;
             let centre: Option<[f64; 2]> = p.value(src, &CENTRE)?;
@@ -218,7 +232,10 @@ fn check_profile(points: &[[f64; 2]], period: f64) -> Result<(), String> {
 
 /// A pore traced as an outline, from `points` or a `file` (relative to the manifest),
 /// scaled by `scale`.
-fn outline(p: &Params, src: Source) -> Result<PoreShape, SceneError> {
+/// A traced outline: a pore shape where it is star-shaped about its centroid (every
+/// scheme runs it), else an outline only `curve` runs (refused for the others in
+/// [`run_spec`]).
+fn outline(p: &Params, src: Source) -> Result<Substrate, SceneError> {
     let scale: f64 = p.value(src, &SCALE)?.unwrap_or(1.0);
     let points: Option<Vec<[f64; 2]>> = p.value(src, &POINTS)?;
     let file: Option<String> = p.value(src, &FILE)?;
@@ -247,15 +264,17 @@ fn outline(p: &Params, src: Source) -> Result<PoreShape, SceneError> {
             (outline, Some(traced), FILE.key)
         }
     };
-    let mut shape = PoreShape::star_polygon(outline.points(), None).map_err(|e| {
-        let message = match e {
-            StarShapeError::NotStarShaped(_, x, y) => format!("the outline is not star-shaped about its centroid ({x:.6}, {y:.6}): `kt` and `fd` describe a pore by its radius R(θ) about one centre, and no scheme for general curves exists yet"),
-            other => other.to_string(),
-        };
-        p.fail(src, key, message)
-    })?;
-    shape.traced = traced.map(std::sync::Arc::new);
-    Ok(shape)
+    let traced = traced.map(std::sync::Arc::new);
+    match PoreShape::star_polygon(outline.points(), None) {
+        Ok(mut shape) => {
+            shape.traced = traced;
+            Ok(Substrate::Pore(shape))
+        }
+        Err(StarShapeError::NotStarShaped(..)) => {
+            Ok(Substrate::Outline(OutlinePore { outline, traced }))
+        }
+        Err(other) => Err(p.fail(src, key, other.to_string())),
+    }
 }
 
 /// An outline file's outline and its provenance, or what is wrong with it (naming the

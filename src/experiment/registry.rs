@@ -865,10 +865,7 @@ pub const DERIVED: &[(u8, &str, IdText)] = &[
 
 /// The outline file a run's pore was traced from, if any.
 fn traced(s: &RunSpec) -> Option<&crate::geometry::TracedFile> {
-    match &s.substrate {
-        crate::geometry::Substrate::Pore(p) => p.traced.as_deref(),
-        crate::geometry::Substrate::Trench(_) => None,
-    }
+    s.substrate.traced()
 }
 
 /// An attribute's value from what a run was computed with (`None`: not written).

@@ -222,18 +222,51 @@ pub fn sample_from(shape: &dyn Shape, grid: &Grid, origin: f64) -> Sampled {
     }
 }
 
-/// The substrate of one run: a trench profile or a pore shape.
+/// The substrate of one run: a trench profile, a pore shape, or a pore known only by an
+/// outline that is not star-shaped.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Substrate {
     Trench(TrenchProfile),
     Pore(PoreShape),
+    /// Only `scheme: curve` runs it: no centre sees all of it, so it has no `R(θ)`.
+    Outline(OutlinePore),
+}
+
+/// A pore given by an outline that is not star-shaped about its centroid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutlinePore {
+    pub outline: Outline,
+    /// The outline file it was traced from, if any.
+    pub traced: Option<std::sync::Arc<TracedFile>>,
 }
 
 impl Substrate {
-    pub fn shape(&self) -> &dyn Shape {
+    /// The interface as a graph over a parameter (`h(x)`, `R(θ)`), which `kt` and `fd`
+    /// solve on; `None` for an outline that is not one.
+    pub fn shape(&self) -> Option<&dyn Shape> {
         match self {
-            Substrate::Trench(t) => t,
-            Substrate::Pore(p) => p,
+            Substrate::Trench(t) => Some(t),
+            Substrate::Pore(p) => Some(p),
+            Substrate::Outline(_) => None,
+        }
+    }
+
+    /// The period of the interface's parameter (one turn for every pore).
+    pub fn period(&self) -> f64 {
+        self.shape().map_or(std::f64::consts::TAU, |s| s.period())
+    }
+
+    /// The symmetry a reduction may use (none known for a general outline).
+    pub fn symmetry(&self) -> Symmetry {
+        self.shape().map_or(Symmetry::Order(1), |s| s.symmetry())
+    }
+
+    /// The outline file the pore was traced from, if any.
+    pub fn traced(&self) -> Option<&TracedFile> {
+        match self {
+            Substrate::Pore(p) => p.traced.as_deref(),
+            Substrate::Outline(o) => o.traced.as_deref(),
+            Substrate::Trench(_) => None,
         }
     }
 }

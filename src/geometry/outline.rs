@@ -126,6 +126,21 @@ impl Outline {
         0.5 * signed_area2(&self.points)
     }
 
+    /// The centroid of the enclosed area.
+    pub fn centroid(&self) -> [f64; 2] {
+        let p = &self.points;
+        let n = p.len();
+        let (mut cx, mut cy, mut a2) = (0.0, 0.0, 0.0);
+        for i in 0..n {
+            let (a, b) = (p[i], p[(i + 1) % n]);
+            let cross = a[0] * b[1] - b[0] * a[1];
+            cx += (a[0] + b[0]) * cross;
+            cy += (a[1] + b[1]) * cross;
+            a2 += cross;
+        }
+        [cx / (3.0 * a2), cy / (3.0 * a2)]
+    }
+
     pub fn perimeter(&self) -> f64 {
         let n = self.points.len();
         (0..n)
@@ -235,7 +250,7 @@ fn dot(x: [f64; 2], o: [f64; 2], y: [f64; 2]) -> f64 {
 }
 
 /// Whether closed segments a0a1 and b0b1 share a point.
-fn segments_meet(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]) -> bool {
+pub(crate) fn segments_meet(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]) -> bool {
     let (d1, d2) = (orient(b0, b1, a0), orient(b0, b1, a1));
     let (d3, d4) = (orient(a0, a1, b0), orient(a0, a1, b1));
     if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))

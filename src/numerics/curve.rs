@@ -656,6 +656,9 @@ impl Solver for CurveSolver {
             Ends::Periodic,
         );
         health.finite &= s.x.iter().chain(&s.y).all(|v| v.is_finite());
+        if health.finite {
+            health.crossing = first_crossing(s);
+        }
         health
     }
 
@@ -692,4 +695,59 @@ impl Solver for CurveSolver {
             tissue_area: self.area0 - s.area(),
         })
     }
+}
+
+/// Where two edges of the polygon that are not neighbours meet (the midpoint of the first
+/// of them), if any: the front meeting itself. Edges are binned on a grid of the longest
+/// edge's size, so only edges in the same or touching bins are compared: O(n).
+pub fn first_crossing(s: &CurveState) -> Option<[f64; 2]> {
+    let n = s.len();
+    let mut len = Vec::new();
+    edge_lengths_into(s, &mut len);
+    let size = len.iter().copied().fold(0.0f64, f64::max);
+    if size.is_nan() || size <= 0.0 {
+        return None;
+    }
+    let (x0, y0) = (
+        s.x.iter().copied().fold(f64::INFINITY, f64::min),
+        s.y.iter().copied().fold(f64::INFINITY, f64::min),
+    );
+    let bin = |x: f64, y: f64| (((x - x0) / size) as i64, ((y - y0) / size) as i64);
+    let mut bins: std::collections::HashMap<(i64, i64), Vec<usize>> =
+        std::collections::HashMap::with_capacity(2 * n);
+    for i in 0..n {
+        let j = if i + 1 == n { 0 } else { i + 1 };
+        let (a, b) = (bin(s.x[i], s.y[i]), bin(s.x[j], s.y[j]));
+        for bx in a.0.min(b.0)..=a.0.max(b.0) {
+            for by in a.1.min(b.1)..=a.1.max(b.1) {
+                bins.entry((bx, by)).or_default().push(i);
+            }
+        }
+    }
+    let point = |i: usize| [s.x[i], s.y[i]];
+    let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+    let mut first: Option<usize> = None;
+    for edges in bins.values() {
+        for (k, &a) in edges.iter().enumerate() {
+            for &b in &edges[k + 1..] {
+                let neighbours = next(a) == b || next(b) == a;
+                if a == b || neighbours {
+                    continue;
+                }
+                if crate::geometry::outline::segments_meet(
+                    point(a),
+                    point(next(a)),
+                    point(b),
+                    point(next(b)),
+                ) {
+                    let e = a.min(b);
+                    first = Some(first.map_or(e, |f| f.min(e)));
+                }
+            }
+        }
+    }
+    first.map(|i| {
+        let j = next(i);
+        [0.5 * (s.x[i] + s.x[j]), 0.5 * (s.y[i] + s.y[j])]
+    })
 }

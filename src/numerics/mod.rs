@@ -110,6 +110,8 @@ pub struct Health {
     /// Fraction of the cells where ρ has a strict local extremum of more than round-off
     /// on both sides: near 1/2 for a grid-scale zigzag, a few cells in a resolved state.
     pub zigzag_fraction: f64,
+    /// Where a tracked front meets itself (`curve`: the void pinching into two), if it does.
+    pub crossing: Option<[f64; 2]>,
 }
 
 /// A time-stepping scheme bound to one run's state.
@@ -179,6 +181,7 @@ pub(crate) fn health_of(
         eta_sum: 0.0,
         g_sum: 0.0,
         zigzag_fraction: 0.0,
+        crossing: None,
     };
     let (mut eta_lanes, mut g_lanes) = ([0.0f64; 4], [0.0f64; 4]);
     // `rho[0..2]` carry the two cells before the block, to find extrema across blocks.
@@ -303,6 +306,7 @@ mod tests {
             eta_sum: rho.iter().zip(r).map(|(p, g)| p * g).sum(),
             g_sum: r.iter().sum(),
             zigzag_fraction: zigzags as f64 / n as f64,
+            crossing: None,
         }
     }
 

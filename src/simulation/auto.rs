@@ -353,7 +353,7 @@ fn start(spec: &RunSpec) -> Start {
     // A circle or a flat trench stays uniform along the interface: no spatial error, so
     // the integrator's order decides (the charts' circle: SSP-RK3 at 1e-7 mm where
     // IMEX-SSP2 is at 1e-4).
-    let uniform = spec.substrate.shape().symmetry() == crate::geometry::Symmetry::Any;
+    let uniform = spec.substrate.symmetry() == crate::geometry::Symmetry::Any;
     let first_choice = if uniform {
         Integrator::SspRk3
     } else {

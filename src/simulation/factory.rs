@@ -64,7 +64,9 @@ pub(super) fn build(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
     if spec.numerics.scheme == Scheme::Curve {
         return build_curve(spec);
     }
-    let shape = spec.substrate.shape();
+    let shape = spec.substrate.shape().expect(
+        "kt and fd run a graph h(x) or R(θ) (an outline that is none is refused when read)",
+    );
     let reduction = symmetry_reduction(spec);
     let factor = reduction.factor();
     let full = Grid::new(spec.numerics.cells, shape.period());
@@ -89,7 +91,7 @@ pub(super) fn build(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
             };
             (make(p, spec, &grid, &init, ends), Param::Cartesian(whole))
         }
-        Substrate::Pore(_) => {
+        Substrate::Pore(_) | Substrate::Outline(_) => {
             let p = Polar {
                 period: grid.period,
             };
@@ -126,13 +128,16 @@ pub(super) fn build(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
 /// is a grid of as many cells over one turn, which is how its sums are scaled
 /// ([`CurveSolver`]); its points come from the solver ([`Solver::tracked`]).
 fn build_curve(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
-    let Substrate::Pore(shape) = &spec.substrate else {
-        panic!("scheme `curve` runs pores only (refused when the manifest is read)");
-    };
     let n = spec.numerics.cells;
-    let points = shape
-        .boundary(n)
-        .expect("enough points for every corner (checked when the manifest is read)");
+    let (points, centre) = match &spec.substrate {
+        Substrate::Pore(shape) => (shape.boundary(n), crate::geometry::Shape::centre(shape)),
+        Substrate::Outline(o) => (o.outline.resampled(n), o.outline.centroid()),
+        Substrate::Trench(_) => {
+            panic!("scheme `curve` runs pores only (refused when the manifest is read)")
+        }
+    };
+    let points =
+        points.expect("enough points for every corner (checked when the manifest is read)");
     let curve = Curve::new(&points, spec.physics.clone())
         .expect("a pore boundary runs counter-clockwise about its void");
     let radius = (curve.state().area() / std::f64::consts::PI).sqrt();
@@ -142,7 +147,7 @@ fn build_curve(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
         grid,
         r0: vec![radius; n],
         param: Param::Polar(Polar::WHOLE),
-        centre: crate::geometry::Shape::centre(shape),
+        centre,
         reduction: super::Reduction::NONE,
     };
     (Box::new(CurveSolver::new(curve, layout.centre)), layout)

@@ -55,7 +55,9 @@ pub fn symmetry_reduction(spec: &RunSpec) -> Reduction {
     if !spec.numerics.symmetry {
         return Reduction::NONE;
     }
-    let shape = spec.substrate.shape();
+    let Some(shape) = spec.substrate.shape() else {
+        return Reduction::NONE;
+    };
     let cells = spec.numerics.cells;
     let symmetry = shape.symmetry();
     let order = match symmetry {

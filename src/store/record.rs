@@ -153,7 +153,7 @@ impl StoredRun {
         if let Some(a) = &rec.auto {
             attrs.extend(auto_attrs(a));
         }
-        let grid = crate::geometry::Grid::new(nu.cells, spec.substrate.shape().period());
+        let grid = crate::geometry::Grid::new(nu.cells, spec.substrate.period());
         let flat = |f: &dyn Fn(&crate::simulation::Snapshot) -> &Vec<f64>| {
             rec.snapshots
                 .iter()
