@@ -59,9 +59,9 @@ fn auto_meets_its_tolerance_in_three_scenes() {
     }
     // The cosine trench and the square pore against references at least 4 times finer
     // than what auto picks at this tolerance (on the Hamilton–Jacobi front, as auto).
-    // Measured (largest over cells and outputs): cosine 528 cells, estimate 2.3e-4, true
-    // 1.6e-4 mm; square 512 cells, 1.3e-4 and 8.6e-5; cosine D = 1, 528 cells, 3.1e-4
-    // and 3.1e-4 mm.
+    // Measured (largest over cells and outputs): cosine 528 cells, estimate 2.8e-4, true
+    // 1.6e-4 mm; square 512 cells, 2.6e-4 and 8.6e-5; cosine D = 1, 528 cells, 3.6e-4 and
+    // 3.1e-4 mm (auto revision 4; revision 3's estimates were 2.3e-4, 1.3e-4, 3.1e-4).
     let tolerance = 1e-3;
     for (name, substrate, d, end, reference_cells) in [
         ("cosine", cosine(), 0.0075, 25.0, 4224),
@@ -109,9 +109,13 @@ fn auto_meets_its_tolerance_in_three_scenes() {
 /// interface depends on the step at the 1e-4 mm level (MC limiter, Hamilton–Jacobi
 /// front), which the grid ladder alone under-estimated (measured before the time check:
 /// estimate 2.14e-4 mm against a true error of 2.29e-4 at 2112 cells, safety 0.8). With
-/// it: the same grid at safety 0.4, estimate 3.67e-4 (space 2.15e-4, time 1.52e-4) against
-/// a true error of 2.13e-4, the reference 4 × finer at an eighth of the step (its own time
-/// error, against half that step again, 2e-5 mm).
+/// the time check on the same grid (auto revision 3): the same grid at safety 0.4,
+/// estimate 3.67e-4 (space 2.15e-4, time 1.52e-4) against a true error of 2.13e-4. With
+/// the time check from the grid below (revision 4): the 2112-cell solve at safety 0.8 is
+/// returned, its time error taken as 1056 cells' from safety 0.8 to 0.4 (whose step is
+/// 2112's): estimate 5.70e-4 (space 2.14e-4, time 3.56e-4) against a true error of
+/// 2.27e-4. The reference is 4 × finer at an eighth of the step (its own time error,
+/// against half that step again, 2e-5 mm).
 #[test]
 fn auto_estimate_covers_the_time_error_of_its_step() {
     let (d, end, reference_cells) = (1e-5, 10.0, 8448);
@@ -143,8 +147,11 @@ fn auto_estimate_covers_the_time_error_of_its_step() {
     );
     assert!(rec.numerics.cells * 4 <= reference_cells);
     assert!(info.met && info.reason.contains("time: max |r(dt) - r(dt/2)|"));
-    // The returned solve is the one at half the ladder's step.
-    assert_eq!(rec.numerics.safety, 0.4);
+    // The returned solve is the one at the ladder's step, its time error measured on the
+    // grid below at half the step (that is, at this grid's step).
+    assert_eq!(rec.numerics.safety, 0.8);
+    let below = format!("on {} cells at safety 0.4", rec.numerics.cells / 2);
+    assert!(info.reason.contains(&below), "{}", info.reason);
     assert!(
         err <= info.error_estimate,
         "true error {err:.2e} above the estimate {:.2e}",

@@ -840,7 +840,7 @@ pub const PARAMS: &[Param] = &[
 
 /// What `scheme: auto` does, as it enters the id of its runs.
 pub const AUTO_REVISION: &str =
-    "3: hamilton-jacobi front unless concave-only, maximum-norm estimate, time check";
+    "4: hamilton-jacobi front unless concave-only, maximum-norm estimate, time check from the grid below";
 
 /// Id entries that are no manifest key: the resolved output times, and revisions of a
 /// method whose numbers changed.

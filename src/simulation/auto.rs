@@ -36,14 +36,20 @@
 //! * the estimate is within the tolerance and the ladder is in its asymptotic range: the
 //!   last two observed orders agree within [`ORDER_AGREEMENT`], so the estimate's own
 //!   model holds (`make auto-cost` checks the estimate against 4× finer solves of the
-//!   length sweep: 1.4e-4 and 1.5e-4 mm against true errors of at most 6.5e-5 and
-//!   7.1e-5 mm at D = 0.1 and 1).
+//!   length sweep: 1.6e-4 and 1.6e-4 mm against true errors of at most 7.9e-5 and
+//!   7.7e-5 mm at D = 0.1 and 1).
 //!
-//! An accepted grid is then solved again at half the step ([`time_check`]); the largest
-//! difference of the two is the time error of the second, which is returned, with the
-//! space and time estimates added. Where they exceed the tolerance together the step is
-//! halved once more, or, if time takes at most half the tolerance, the grid ladder goes
-//! on (the cosine at D = 1e-5: 2112 cells, space 9.1e-4 and time 2.5e-4 mm; then 4224).
+//! The time error of an accepted grid `N` is then measured on the grid below
+//! ([`time_check`]): the ladder's solve on `N/2` cells again at half the step, which is
+//! `N`'s step; their largest difference, `e_t(2 dt) − e_t(dt)`, bounds `N`'s time error
+//! for any time order of 1 or more, for half a solve of `N` (the same grid at half the
+//! step, which revision 3 of `auto` solved, costs two, more than the whole ladder). The
+//! accepted solve is returned with the space and time estimates added. Where they exceed
+//! the tolerance together, the accepted grid itself is solved at half the step
+//! ([`same_grid_check`]): if that meets the tolerance it is returned, else the step is
+//! halved once more where time takes more than half the tolerance, or the grid ladder
+//! goes on, whose next check from below that half-step solve then is (the cosine at
+//! D = 1e-5, 100 days: 2112 cells, space 9.1e-4 and time 4.0e-4 mm; then 4224).
 
 use super::{solve, RunRecord, RunSpec, Scheme};
 use crate::model::SecretionLaw;
@@ -68,6 +74,12 @@ pub const ORDER_AGREEMENT: f64 = 0.1;
 const MIN_ORDER: f64 = 0.5;
 const MAX_ORDER: f64 = 3.0;
 const CONCAVE_ONLY_SAFETY: f64 = 0.4;
+/// The time check from the grid below counts its step as halved when it takes at least
+/// this many times the steps.
+pub const STEP_HALVED: f64 = 1.8;
+/// ... and as the accepted grid's when the accepted solve takes at least this fraction
+/// of its steps.
+pub const STEP_MATCH: f64 = 0.9;
 /// Halvings of the step the time check tries before it declares the tolerance not met.
 pub const TIME_HALVINGS: usize = 2;
 
@@ -139,6 +151,8 @@ struct Ladder {
     total: f64,
     /// The last solve that did not fail, which the next grid's is compared with.
     prev: Option<RunRecord>,
+    /// `prev` at half its step, if a time check solved it ([`time_check`]).
+    coarse_half: Option<RunRecord>,
     /// The difference and observed order of the comparison before.
     prev_diff: Option<f64>,
     prev_order: Option<f64>,
@@ -156,6 +170,7 @@ impl Ladder {
             entries: Vec::new(),
             total: 0.0,
             prev: None,
+            coarse_half: None,
             prev_diff: None,
             prev_order: None,
         }
@@ -191,6 +206,7 @@ impl Ladder {
             );
             self.s.numerics.integrator = Integrator::SspRk3;
             self.prev = None;
+            self.coarse_half = None;
             self.prev_diff = None;
             self.prev_order = None;
             return Some(ControlFlow::Continue(()));
@@ -267,12 +283,25 @@ impl Ladder {
                 "{}; grid doubled from {first} cells until {rule}, p = {order:.2}",
                 self.reason
             );
-            let checked = time_check(&self.s, &rec, estimate, tolerance, cancel)?;
+            let coarse_half = self.coarse_half.take();
+            let refinable = 2 * cells <= MAX_CELLS;
+            let checked = time_check(
+                &self.s,
+                Budget {
+                    space: estimate,
+                    tolerance,
+                    refinable,
+                },
+                coarse,
+                coarse_half,
+                &rec,
+                cancel,
+            )?;
             self.total += checked.seconds;
             let time = checked.estimate;
             // Space took most of the budget and time the rest: a finer grid (whose step is
             // smaller too) may meet both.
-            let refine = !checked.met && time <= ACCEPT * tolerance && 2 * cells <= MAX_CELLS;
+            let refine = !checked.met && time <= ACCEPT * tolerance && refinable;
             if !refine {
                 let why = format!("{why}; {}", checked.reason);
                 let rec = checked.rec.unwrap_or(rec);
@@ -283,6 +312,8 @@ impl Ladder {
                 "; at {cells} cells space ({estimate:.2e}) and time ({time:.2e}) together exceed \
                  the tolerance, so the grid goes on"
             );
+            // This grid at half the step: the next grid's time check from below.
+            self.coarse_half = checked.half;
         } else if 2 * cells > MAX_CELLS || rec.outcome.is_failure() {
             let why = format!(
                 "{}; grid doubled from {first} cells: not met by the last grid of the \
@@ -423,52 +454,176 @@ fn start(spec: &RunSpec) -> Start {
 
 /// What the check of the time error found.
 struct TimeChecked {
-    /// The solve at the smallest step tried (`None` if it failed).
+    /// The solve returned: `None` for the accepted one at the ladder's step (also when
+    /// the check failed on it), else the accepted grid at the smallest step tried.
     rec: Option<RunRecord>,
-    /// Its estimated time error (mm, largest over the cells and outputs; NaN if unknown).
+    /// The accepted grid at half the ladder's step, if the check solved it: the next
+    /// grid's check from the grid below is then free.
+    half: Option<RunRecord>,
+    /// The time error of the solve returned (mm, largest over the cells and outputs; NaN
+    /// if unknown).
     estimate: f64,
     met: bool,
     seconds: f64,
     reason: String,
 }
 
-/// The time error of the accepted grid: the same grid again at half the safety, and the
-/// largest difference of `r` over the cells and outputs between the two. The ladder
-/// refines the step with the grid, so its estimate already holds part of the time error;
-/// this measures what the accepted step itself leaves, which matters where the step does
-/// not follow the grid (a closing pore's accuracy limit) or where the scheme is
-/// sensitive to the step (the MC limiter with the Hamilton–Jacobi front at D = 1e-5: the
-/// difference from safety 0.8 to 0.4 at 1056 cells is 3.5e-4 mm, and from 0.4 to 0.2
-/// still 3.7e-4). The smaller step's error is taken as that whole difference (order 1,
-/// the most cautious of the observed ones), and the step is halved again while space
-/// (`space`) and time together exceed the tolerance, at most [`TIME_HALVINGS`] times.
+/// What the time check may spend: the tolerance less the space estimate.
+#[derive(Clone, Copy)]
+struct Budget {
+    /// The accepted grid's spatial error estimate (mm).
+    space: f64,
+    tolerance: f64,
+    /// Whether the ladder may go on to the next grid.
+    refinable: bool,
+}
+
+/// The time error of the accepted grid `N` at its step `dt`, first from the grid below:
+/// `coarse` (`N/2` cells, the ladder's previous solve, at its step `2 dt`) again at half
+/// the safety (`coarse_half`, if the previous check solved it already), whose step is
+/// then `dt` again (the hyperbolic limit of IMEX-SSP2 ∝ Δs; under a parabolic limit
+/// ∝ Δs², `2 dt`). The largest difference of the two over the cells and outputs is
+/// `e_t(2 dt) − e_t(dt)`, at least `e_t(dt)` for any time order of 1 or more (the most
+/// cautious of the observed ones), as long as the time error depends on the step more
+/// than on the grid: on the length sweep the difference from safety 0.8 to 0.4 is
+/// smaller on the finer grid (cosine D = 0.1: 4.4e-5, 1.7e-5, 6.4e-6, 2.2e-6 mm at 528
+/// to 4224 cells, largest over the cells and daily outputs; D = 4e-5: 5.4e-4, 3.4e-4,
+/// 1.3e-4, 2.7e-5), except at D = 1e-5, where it stays near 4e-4 mm from 1056 to 4224
+/// cells (3.5e-4, 4.0e-4, 4.1e-4): a jitter at the forming kinks, which the ladder's
+/// differences hold too (4224 cells: estimate 9.3e-4 against a true error of 4.8e-4).
+/// It costs half a solve of the accepted grid (`N/2` cells, as many steps as `N`), and
+/// the accepted solve is returned as it is. Where space and time so estimated exceed the
+/// tolerance, the accepted grid itself is solved at half the step ([`same_grid_check`]),
+/// as the ladder would need for the next grid's check anyway.
+fn time_check(
+    spec: &RunSpec,
+    budget: Budget,
+    coarse: &RunRecord,
+    coarse_half: Option<RunRecord>,
+    accepted: &RunRecord,
+    cancel: &AtomicBool,
+) -> Option<TimeChecked> {
+    let Budget {
+        space, tolerance, ..
+    } = budget;
+    let mut c = spec.clone();
+    c.numerics.cells = coarse.numerics.cells;
+    c.numerics.safety *= 0.5;
+    let mut seconds = 0.0;
+    let reused = coarse_half.filter(|h| {
+        (h.numerics.cells, h.numerics.integrator, h.numerics.safety)
+            == (c.numerics.cells, c.numerics.integrator, c.numerics.safety)
+    });
+    let half = match reused {
+        Some(h) => h,
+        None => {
+            let h = solve(&c, cancel)?;
+            seconds += h.wall_seconds;
+            h
+        }
+    };
+    let below = if half.outcome.is_failure() {
+        format!(
+            "time: {} cells at safety {} ended `{}`",
+            c.numerics.cells,
+            c.numerics.safety,
+            half.outcome.name()
+        )
+    } else if !steps_follow_the_grid(coarse, &half, accepted) {
+        format!(
+            "time: the steps do not follow the grid ({} steps on {} cells, {} at half the \
+             step, {} on this grid)",
+            coarse.status.steps, c.numerics.cells, half.status.steps, accepted.status.steps
+        )
+    } else {
+        // A check step up to 1/STEP_MATCH longer than the accepted one's: its error
+        // scaled by the ratio, which covers every time order of 1 or more.
+        let longer = (half.status.steps as f64 / accepted.status.steps as f64).max(1.0);
+        let diff = same_grid_difference(coarse, &half) * longer;
+        let found = format!(
+            "time: max |r(dt) - r(dt/2)| = {diff:.2e} on {} cells at safety {} (whose dt/2 \
+             is this grid's dt)",
+            c.numerics.cells, c.numerics.safety
+        );
+        if space + diff <= tolerance {
+            return Some(TimeChecked {
+                rec: None,
+                half: None,
+                estimate: diff,
+                met: true,
+                seconds,
+                reason: format!("{found}, within the tolerance with the space estimate"),
+            });
+        }
+        format!("{found}: with space above the tolerance")
+    };
+    let mut checked = same_grid_check(spec, budget, accepted, cancel)?;
+    checked.seconds += seconds;
+    checked.reason = format!("{below}, so on this grid: {}", checked.reason);
+    Some(checked)
+}
+
+/// The check from below holds where halving the safety halves the step (a step bound by
+/// the stability limit, not by an output time or a closing pore's accuracy limit) and
+/// the check's step is about the accepted grid's: at least [`STEP_HALVED`] times the
+/// coarse solve's steps, and the accepted solve at least [`STEP_MATCH`] times the
+/// check's (on the length sweep 6590 steps for 2112 cells at safety 0.4 against 6547 for
+/// 4224 at 0.8).
+fn steps_follow_the_grid(coarse: &RunRecord, half: &RunRecord, accepted: &RunRecord) -> bool {
+    let (c, h, a) = (
+        coarse.status.steps as f64,
+        half.status.steps as f64,
+        accepted.status.steps as f64,
+    );
+    h >= STEP_HALVED * c && a >= STEP_MATCH * h
+}
+
+/// The time error of the accepted grid measured on itself: the same grid again at half
+/// the safety, and the largest difference of `r` over the cells and outputs between the
+/// two. The ladder refines the step with the grid, so its estimate already holds part of
+/// the time error; this measures what the accepted step itself leaves, which matters
+/// where the step does not follow the grid (a closing pore's accuracy limit) or where the
+/// scheme is sensitive to the step (the MC limiter with the Hamilton–Jacobi front at
+/// D = 1e-5: the difference from safety 0.8 to 0.4 at 1056 cells is 3.5e-4 mm, and from
+/// 0.4 to 0.2 still 3.7e-4). The smaller step's error is taken as that whole difference
+/// (order 1, the most cautious of the observed ones), and the step is halved again while
+/// space (`space`) and time together exceed the tolerance and time takes more than half
+/// of it (else the ladder goes on, for the same cost), at most [`TIME_HALVINGS`] times.
+/// It costs two solves of the accepted grid or more, so [`time_check`] asks the grid
+/// below first.
 ///
 /// A global estimate rather than `numerics.time_tolerance`'s controller: that one bounds
 /// each step's local error by its share of the tolerance, which on the cosine at D = 1
 /// (256 cells) takes 21× the steps for a global error the uncontrolled run already has.
-fn time_check(
+fn same_grid_check(
     spec: &RunSpec,
+    budget: Budget,
     accepted: &RunRecord,
-    space: f64,
-    tolerance: f64,
     cancel: &AtomicBool,
 ) -> Option<TimeChecked> {
+    let Budget {
+        space,
+        tolerance,
+        refinable,
+    } = budget;
     let mut s = spec.clone();
     let mut seconds = 0.0;
     let mut found = Vec::new();
     let (mut last, mut diff): (Option<RunRecord>, f64) = (None, f64::NAN);
+    let mut half = None;
     for _ in 0..TIME_HALVINGS {
         s.numerics.safety *= 0.5;
         let rec = solve(&s, cancel)?;
         seconds += rec.wall_seconds;
         if rec.outcome.is_failure() {
             let reason = format!(
-                "time: the same grid at safety {} ended `{}`, so the time error is unknown",
+                "the same grid at safety {} ended `{}`, so the time error is unknown",
                 s.numerics.safety,
                 rec.outcome.name()
             );
             return Some(TimeChecked {
                 rec: last,
+                half,
                 estimate: f64::NAN,
                 met: false,
                 seconds,
@@ -477,14 +632,20 @@ fn time_check(
         }
         diff = same_grid_difference(last.as_ref().unwrap_or(accepted), &rec);
         found.push(format!("{diff:.2e} at safety {}", s.numerics.safety));
+        if half.is_none() {
+            half = Some(rec.clone());
+        }
         last = Some(rec);
-        if space + diff <= tolerance {
+        // Met; or time within half the tolerance, so the ladder goes on to the next grid,
+        // which costs what a second halving would (twice the cells at the ladder's step
+        // against the same cells at a quarter of it) and refines space and step together.
+        if space + diff <= tolerance || (refinable && diff <= ACCEPT * tolerance) {
             break;
         }
     }
     let met = space + diff <= tolerance;
     let reason = format!(
-        "time: max |r(dt) - r(dt/2)| = {}{}",
+        "max |r(dt) - r(dt/2)| = {}{}",
         found.join(", then "),
         if met {
             ", within the tolerance with the space estimate"
@@ -494,6 +655,7 @@ fn time_check(
     );
     Some(TimeChecked {
         rec: last,
+        half,
         estimate: diff,
         met,
         seconds,
