@@ -514,6 +514,7 @@ fn time_check(
         (h.numerics.cells, h.numerics.integrator, h.numerics.safety)
             == (c.numerics.cells, c.numerics.integrator, c.numerics.safety)
     });
+    let was_reused = reused.is_some();
     let half = match reused {
         Some(h) => h,
         None => {
@@ -542,8 +543,14 @@ fn time_check(
         let diff = same_grid_difference(coarse, &half) * longer;
         let found = format!(
             "time: max |r(dt) - r(dt/2)| = {diff:.2e} on {} cells at safety {} (whose dt/2 \
-             is this grid's dt)",
-            c.numerics.cells, c.numerics.safety
+             is this grid's dt{})",
+            c.numerics.cells,
+            c.numerics.safety,
+            if was_reused {
+                "; solved by the check there"
+            } else {
+                ""
+            }
         );
         if space + diff <= tolerance {
             return Some(TimeChecked {
