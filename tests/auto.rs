@@ -59,9 +59,9 @@ fn auto_meets_its_tolerance_in_three_scenes() {
     }
     // The cosine trench and the square pore against references at least 4 times finer
     // than what auto picks at this tolerance (on the Hamilton–Jacobi front, as auto).
-    // Measured (largest over cells and outputs): cosine 528 cells, estimate 2.3e-4, true
-    // 1.6e-4 mm; square 512 cells, 1.3e-4 and 8.6e-5; cosine D = 1, 528 cells, 3.1e-4
-    // and 3.1e-4 mm.
+    // Measured (largest over cells and outputs): cosine 528 cells, estimate 2.8e-4, true
+    // 1.6e-4 mm; square 512 cells, 2.6e-4 and 8.6e-5; cosine D = 1, 528 cells, 3.6e-4 and
+    // 3.1e-4 mm (auto revision 4; revision 3's estimates were 2.3e-4, 1.3e-4, 3.1e-4).
     let tolerance = 1e-3;
     for (name, substrate, d, end, reference_cells) in [
         ("cosine", cosine(), 0.0075, 25.0, 4224),
@@ -109,9 +109,13 @@ fn auto_meets_its_tolerance_in_three_scenes() {
 /// interface depends on the step at the 1e-4 mm level (MC limiter, Hamilton–Jacobi
 /// front), which the grid ladder alone under-estimated (measured before the time check:
 /// estimate 2.14e-4 mm against a true error of 2.29e-4 at 2112 cells, safety 0.8). With
-/// it: the same grid at safety 0.4, estimate 3.67e-4 (space 2.15e-4, time 1.52e-4) against
-/// a true error of 2.13e-4, the reference 4 × finer at an eighth of the step (its own time
-/// error, against half that step again, 2e-5 mm).
+/// the time check on the same grid (auto revision 3): the same grid at safety 0.4,
+/// estimate 3.67e-4 (space 2.15e-4, time 1.52e-4) against a true error of 2.13e-4. With
+/// the time check from the grid below (revision 4): the 2112-cell solve at safety 0.8 is
+/// returned, its time error taken as 1056 cells' from safety 0.8 to 0.4 (whose step is
+/// 2112's): estimate 5.70e-4 (space 2.14e-4, time 3.56e-4) against a true error of
+/// 2.27e-4. The reference is 4 × finer at an eighth of the step (its own time error,
+/// against half that step again, 2e-5 mm).
 #[test]
 fn auto_estimate_covers_the_time_error_of_its_step() {
     let (d, end, reference_cells) = (1e-5, 10.0, 8448);
@@ -143,13 +147,45 @@ fn auto_estimate_covers_the_time_error_of_its_step() {
     );
     assert!(rec.numerics.cells * 4 <= reference_cells);
     assert!(info.met && info.reason.contains("time: max |r(dt) - r(dt/2)|"));
-    // The returned solve is the one at half the ladder's step.
-    assert_eq!(rec.numerics.safety, 0.4);
+    // The returned solve is the one at the ladder's step, its time error measured on the
+    // grid below at half the step (that is, at this grid's step).
+    assert_eq!(rec.numerics.safety, 0.8);
+    let below = format!("on {} cells at safety 0.4", rec.numerics.cells / 2);
+    assert!(info.reason.contains(&below), "{}", info.reason);
     assert!(
         err <= info.error_estimate,
         "true error {err:.2e} above the estimate {:.2e}",
         info.error_estimate
     );
+}
+
+/// Where space and time from the grid below exceed the tolerance, the accepted grid is
+/// solved at half the step once, and where that leaves time within half the tolerance the
+/// ladder goes on, the half-step solve then being the next grid's check from below (no
+/// solve of its own): the length sweep's cosine at D = 1e-5 over 100 days accepts 2112
+/// cells with space 9.1e-4 mm, takes time 4.0e-4 from 2112 cells at safety 0.4, and
+/// meets the tolerance on 4224 cells at the ladder's step (against the 16896-cell
+/// reference at safety 0.1, daily outputs: true error 4.8e-4 mm, estimate 9.3e-4).
+#[test]
+fn auto_goes_on_from_a_same_grid_check_and_reuses_it() {
+    let rec = run(&auto(
+        spec(cosine(), physics(1e-5, 0.0), Scheme::Kt, 8, 100.0, 1.0),
+        1e-3,
+    ));
+    let info = rec.auto.clone().expect("auto info");
+    println!("{} | {}\n{}", info.choice, info.ladder, info.reason);
+    assert!(info.met, "{}", info.reason);
+    assert_eq!((rec.numerics.cells, rec.numerics.safety), (4224, 0.8));
+    assert!(
+        info.reason.contains("at 2112 cells space")
+            && info.reason.contains("so the grid goes on")
+            && info.reason.contains("on 2112 cells at safety 0.4")
+            && info.reason.contains("solved by the check there"),
+        "{}",
+        info.reason
+    );
+    // The ladder lists the grid solves only; the time checks are in the reason.
+    assert_eq!(info.ladder.split(' ').count(), 6, "{}", info.ladder);
 }
 
 /// Where both integrators fail on a coarse grid, auto refines: started from 32 cells,
