@@ -16,8 +16,14 @@ pub trait Parameterisation: Send + Sync + Copy + 'static {
     /// `+1` where growth increases `r` (trench floor rises), `−1` where it decreases it
     /// (pore radius shrinks). Upwinding is written once for the increasing case.
     fn growth_sign(&self) -> f64;
-    /// Metric `g = |γ_s|`.
-    fn metric(&self, r: f64, sigma: f64) -> f64;
+    /// Metric `g = |γ_s|`: the square root of [`Parameterisation::metric_squared`], so
+    /// that a check may bound `g` from `g²` without the root.
+    #[inline]
+    fn metric(&self, r: f64, sigma: f64) -> f64 {
+        self.metric_squared(r, sigma).sqrt()
+    }
+    /// `g² = |γ_s|²`.
+    fn metric_squared(&self, r: f64, sigma: f64) -> f64;
     /// Interface point `γ(s)`, relative to the parameterisation's origin.
     fn point(&self, s: f64, r: f64) -> [f64; 2];
     /// The point `γ(s ± period)` from `γ(s) = p`, `turns` = ±1: a trench repeats shifted

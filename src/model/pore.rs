@@ -28,8 +28,8 @@ impl Parameterisation for Polar {
         -1.0
     }
     #[inline]
-    fn metric(&self, r: f64, sigma: f64) -> f64 {
-        (r * r + sigma * sigma).sqrt()
+    fn metric_squared(&self, r: f64, sigma: f64) -> f64 {
+        r * r + sigma * sigma
     }
     fn point(&self, s: f64, r: f64) -> [f64; 2] {
         [r * s.cos(), r * s.sin()]

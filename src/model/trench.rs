@@ -15,8 +15,8 @@ impl Parameterisation for Cartesian {
         1.0
     }
     #[inline]
-    fn metric(&self, _r: f64, sigma: f64) -> f64 {
-        (1.0 + sigma * sigma).sqrt()
+    fn metric_squared(&self, _r: f64, sigma: f64) -> f64 {
+        1.0 + sigma * sigma
     }
     fn point(&self, s: f64, r: f64) -> [f64; 2] {
         [s, r]

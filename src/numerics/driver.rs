@@ -6,7 +6,7 @@
 use super::boundary::Ends;
 use super::imex::{self, Matrix};
 use super::integrators::{advance, Integrator, Stages};
-use super::{Health, InterfaceView, Solver, StepInfo, StepPolicy};
+use super::{Health, HealthBounds, InterfaceView, Solver, StepInfo, StepPolicy};
 use crate::model::Physics;
 
 /// Largest step, as a fraction of `r / |r_t|`, so a closing pore is resolved in time
@@ -93,6 +93,10 @@ pub trait Discretisation: Send {
     fn parabolic_matrix(&mut self, u: &[f64], m: &mut Matrix);
     fn view(&self, u: &[f64], t: f64) -> InterfaceView;
     fn health(&self, u: &[f64], t: f64) -> Health;
+    /// Cheaper bounds on [`Discretisation::health`] (see [`HealthBounds`]), if any.
+    fn health_bounds(&self, _u: &[f64], _t: f64) -> Option<HealthBounds> {
+        None
+    }
 }
 
 /// A discretisation with its state, stepped by one integrator.
@@ -171,6 +175,10 @@ impl<D: Discretisation> Solver for Driver<D> {
 
     fn health(&self, t: f64) -> Health {
         self.d.health(&self.u, t)
+    }
+
+    fn health_bounds(&self, t: f64) -> Option<HealthBounds> {
+        self.d.health_bounds(&self.u, t)
     }
 
     fn save(&self, into: &mut Vec<f64>) {

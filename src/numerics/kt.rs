@@ -12,7 +12,9 @@ use super::driver::{Discretisation, Driver, Part, PhysicsParts, Speeds};
 use super::imex::Matrix;
 use super::integrators::Integrator;
 use super::reconstruction::{limited_slopes, Limiter};
-use super::{health_of, CellState, Health, InterfaceView};
+use super::{
+    health_bounds_of, health_of, CellBlock, CellState, Health, HealthBounds, InterfaceView,
+};
 use crate::geometry::{Grid, Sampled};
 use crate::model::{
     menger_curvature_between, sensed_curvature, Parameterisation, Physics, SensedScratch,
@@ -401,6 +403,31 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
         };
         health_of(n, cell, self.p.growth_sign() < 0.0, self.ws.ends)
     }
+
+    fn health_bounds(&self, u: &[f64], t: f64) -> Option<HealthBounds> {
+        let n = self.grid.cells;
+        let decay = (-self.physics.whole.depletion_rate * t).exp();
+        let (r, sigma, zeta) = (&u[..n], &u[n..2 * n], &u[2 * n..]);
+        let fill = |start: usize, len: usize, b: &mut CellBlock| {
+            let cells = start..start + len;
+            let (r, sigma, zeta) = (&r[cells.clone()], &sigma[cells.clone()], &zeta[cells]);
+            b.r[..len].copy_from_slice(r);
+            b.r_s[..len].copy_from_slice(sigma);
+            for ((e, q), ((&r, &s), &z)) in b.eta[..len]
+                .iter_mut()
+                .zip(&mut b.g2[..len])
+                .zip(r.iter().zip(sigma).zip(zeta))
+            {
+                (*e, *q) = (decay * z, self.p.metric_squared(r, s));
+            }
+        };
+        Some(health_bounds_of(
+            n,
+            fill,
+            self.p.growth_sign() < 0.0,
+            self.ws.ends,
+        ))
+    }
 }
 
 /// Right-hand side of the semi-discrete system at time `t`, and with `SPEEDS` the speeds
@@ -525,8 +552,15 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
     let grow = 1.0 / decay;
     let kf = &ws.sec.kf[2..n + 2];
     let eta = &ws.pad_e[2..n + 2];
+    let (fs_l, fs_r) = (&ws.flux_s[0..n], &ws.flux_s[1..n + 1]);
+    let (fe_l, fe_r) = (&ws.flux_e[0..n], &ws.flux_e[1..n + 1]);
+    let (r, eta, kf) = (&r[..n], &eta[..n], &kf[..n]);
+    let (dr, dsig, dzeta) = (&mut dr[..n], &mut dsig[..n], &mut dzeta[..n]);
+    // One pass over the cells for all three blocks (equal-length views: no bounds checks).
     for i in 0..n {
         dr[i] = p.source(r[i], eta[i], kf[i]);
+        dsig[i] = -(fs_r[i] - fs_l[i]) * inv_ds;
+        dzeta[i] = -(fe_r[i] - fe_l[i]) * (inv_ds * grow);
     }
     if SPEEDS && P::CAN_CLOSE {
         let rate = &mut ws.wave[0..n];
@@ -534,12 +568,6 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
             rate[i] = (dr[i] / r[i]).abs();
         }
         sp.source = max_of(rate);
-    }
-    let (fs_l, fs_r) = (&ws.flux_s[0..n], &ws.flux_s[1..n + 1]);
-    let (fe_l, fe_r) = (&ws.flux_e[0..n], &ws.flux_e[1..n + 1]);
-    for i in 0..n {
-        dsig[i] = -(fs_r[i] - fs_l[i]) * inv_ds;
-        dzeta[i] = -(fe_r[i] - fe_l[i]) * (inv_ds * grow);
     }
     sp
 }

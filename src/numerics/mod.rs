@@ -111,6 +111,32 @@ pub struct Health {
     pub zigzag_fraction: f64,
 }
 
+/// Bounds on a state's [`Health`] from a cheaper pass than the health check's: the
+/// density and the metric in single precision (no double-precision square root or
+/// division per cell), the sums, extrema of `r` and slopes exact. Enough to tell that a
+/// state surely passes every check; when it may not, the caller checks the exact
+/// [`Health`], so that every outcome is the one the exact check gives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HealthBounds {
+    /// Every cell finite, and its `eta` and `g²` within the range where the single
+    /// precision values keep their relative accuracy (the bounds below hold only then).
+    pub in_range: bool,
+    /// At most [`Health::min_rho`], and at least [`Health::max_rho`].
+    pub min_rho_lo: f64,
+    pub max_rho_hi: f64,
+    /// `Health::g_sum` lies within these.
+    pub g_sum_lo: f64,
+    pub g_sum_hi: f64,
+    /// At least [`Health::zigzag_fraction`]: cells that may be extrema are counted.
+    pub zigzag_hi: f64,
+    /// At least [`Health::max_slope_ratio`].
+    pub slope_ratio_hi: f64,
+    /// Exactly [`Health`]'s.
+    pub eta_sum: f64,
+    pub max_abs_slope: f64,
+    pub min_r: f64,
+}
+
 /// A time-stepping scheme bound to one run's state.
 pub trait Solver: Send {
     /// Advance from `t` by one step no longer than `max_dt`.
@@ -119,6 +145,10 @@ pub trait Solver: Send {
     fn rollback(&mut self);
     fn view(&self, t: f64) -> InterfaceView;
     fn health(&self, t: f64) -> Health;
+    /// Cheaper bounds on [`Solver::health`], where the scheme has them.
+    fn health_bounds(&self, _t: f64) -> Option<HealthBounds> {
+        None
+    }
     /// The whole state, for a step controller that tries a step and goes back.
     fn save(&self, into: &mut Vec<f64>);
     fn load(&mut self, from: &[f64]);
@@ -208,6 +238,197 @@ pub(crate) fn health_of(
         h.zigzag_fraction = zigzags as f64 / n as f64;
     }
     h
+}
+
+/// Cells `start .. start + len` as [`health_bounds_of`] sees them: thickness, slope,
+/// projected density and the metric squared (`g = sqrt(g2)`), each in `[..len]`.
+pub(crate) struct CellBlock {
+    pub r: [f64; BOUNDS_BLOCK],
+    pub r_s: [f64; BOUNDS_BLOCK],
+    pub eta: [f64; BOUNDS_BLOCK],
+    pub g2: [f64; BOUNDS_BLOCK],
+}
+
+/// Cells per block of [`health_bounds_of`]: its arrays fit in the first-level cache
+/// beside the state, and its reductions to scalars are rare.
+pub(crate) const BOUNDS_BLOCK: usize = 256;
+
+/// Largest `|eta|` (and smallest nonzero one) and the range of `g²` within which the
+/// single-precision `g = sqrt(g²)` and `rho = eta / g` of [`health_bounds_of`] are normal
+/// numbers, so within 4 single-precision roundings (2.4e-7) of the exact ones.
+const BOUNDS_ETA: (f64, f64) = (1e-25, 1e20);
+const BOUNDS_G2: (f64, f64) = (1e-20, 1e20);
+/// Relative margin of the bounds on `rho` and `Σ g`: far above their 2.4e-7 error.
+const BOUNDS_SLACK: f64 = 1e-5;
+/// A cell may be a strict extremum of ρ if it is one by this tolerance on the single
+/// precision values, 1 % below [`ZIGZAG_TOLERANCE`]: that margin is far above their
+/// error, so every cell the exact check counts is counted.
+const ZIGZAG_TOLERANCE_LOW: f32 = (0.99 * ZIGZAG_TOLERANCE) as f32;
+/// `|r_s| ≤ this × |r|` bounds the ratio below [`HealthBounds::slope_ratio_hi`].
+const SLOPE_RATIO_SURE: f64 = 999.0;
+
+/// [`HealthBounds`] over the `n` cells that `cell` describes: the passes of
+/// [`health_of`], with the density and the metric in single precision (8 lanes to a
+/// vector, and square roots and divisions several times faster than in double).
+///
+/// `fill(start, len, block)` writes cells `start .. start + len` into `block` (by slices,
+/// so that it vectorises).
+pub(crate) fn health_bounds_of(
+    n: usize,
+    mut fill: impl FnMut(usize, usize, &mut CellBlock),
+    polar: bool,
+    ends: boundary::Ends,
+) -> HealthBounds {
+    const BLOCK: usize = BOUNDS_BLOCK;
+    let mut in_range = true;
+    let (mut min_rho, mut max_rho) = (f32::INFINITY, f32::NEG_INFINITY);
+    let (mut min_r, mut max_abs_slope) = (f64::INFINITY, 0.0f64);
+    let mut slopes_sure = true;
+    let (mut eta_lanes, mut g_lanes) = ([0.0f64; 4], [0.0f64; 4]);
+    // `rho[0..2]` carry the two cells before the block, as in `health_of`.
+    let mut rho = [0.0f32; BLOCK + 2];
+    let mut block = CellBlock {
+        r: [0.0; BLOCK],
+        r_s: [0.0; BLOCK],
+        eta: [0.0; BLOCK],
+        g2: [0.0; BLOCK],
+    };
+    let mut g = [0.0f32; BLOCK];
+    let (mut first, mut second) = (0.0f32, 0.0f32);
+    let mut zigzags = 0usize;
+    for start in (0..n).step_by(BLOCK) {
+        let len = BLOCK.min(n - start);
+        fill(start, len, &mut block);
+        let b = &block;
+        let (r, r_s, eta, g2) = (&b.r[..len], &b.r_s[..len], &b.eta[..len], &b.g2[..len]);
+        in_range &= r
+            .iter()
+            .zip(r_s)
+            .zip(eta)
+            .zip(g2)
+            .fold(true, |ok, (((r, s), e), q)| {
+                let a = e.abs();
+                ok & r.is_finite()
+                    & s.is_finite()
+                    & ((a == 0.0) | ((a >= BOUNDS_ETA.0) & (a <= BOUNDS_ETA.1)))
+                    & (*q >= BOUNDS_G2.0)
+                    & (*q <= BOUNDS_G2.1)
+            });
+        for ((g, p), (e, q)) in g[..len]
+            .iter_mut()
+            .zip(&mut rho[2..len + 2])
+            .zip(eta.iter().zip(g2))
+        {
+            *g = (*q as f32).sqrt();
+            *p = *e as f32 / *g;
+        }
+        // Every reduction in independent lanes (see `lanes`), so that each vectorises.
+        min_rho = lanes(&rho[2..len + 2], min_rho, |m, x| if x < m { x } else { m });
+        max_rho = lanes(&rho[2..len + 2], max_rho, |m, x| if x > m { x } else { m });
+        min_r = lanes(r, min_r, |m, x| if x < m { x } else { m });
+        max_abs_slope = lanes(
+            r_s,
+            max_abs_slope,
+            |m, x| {
+                if x.abs() > m {
+                    x.abs()
+                } else {
+                    m
+                }
+            },
+        );
+        if polar {
+            slopes_sure &= r_s.iter().zip(r).fold(true, |ok, (s, r)| {
+                ok & (s.abs() <= SLOPE_RATIO_SURE * r.abs())
+            });
+        }
+        // Cell `start + j` into lane `j % 4`, as `health_of` sums (the block is a multiple
+        // of 4 cells), so that `eta_sum` is `Health`'s to the bit.
+        let (eta4, g4) = (eta.chunks_exact(4), g[..len].chunks_exact(4));
+        let (eta_rest, g_rest) = (eta4.remainder(), g4.remainder());
+        for (e, g) in eta4.zip(g4) {
+            for k in 0..4 {
+                eta_lanes[k] += e[k];
+                g_lanes[k] += f64::from(g[k]);
+            }
+        }
+        for (k, (e, g)) in eta_rest.iter().zip(g_rest).enumerate() {
+            eta_lanes[k] += e;
+            g_lanes[k] += f64::from(*g);
+        }
+        if start == 0 {
+            (first, second) = (rho[2], rho[3.min(len + 1)]);
+        }
+        let from = 2usize.saturating_sub(start);
+        let (a, b, c) = (
+            &rho[from..len],
+            &rho[from + 1..len + 1],
+            &rho[from + 2..len + 2],
+        );
+        zigzags += a
+            .iter()
+            .zip(b)
+            .zip(c)
+            .map(|((a, b), c)| u32::from(maybe_extremum(*a, *b, *c)))
+            .sum::<u32>() as usize;
+        (rho[0], rho[1]) = (rho[len], rho[len + 1]);
+    }
+    let g_sum = (g_lanes[0] + g_lanes[1]) + (g_lanes[2] + g_lanes[3]);
+    let mut zigzag_hi = 0.0;
+    if n >= 3 {
+        let (before, prev) = (rho[0], rho[1]);
+        if ends == boundary::Ends::Periodic {
+            zigzags += usize::from(maybe_extremum(before, prev, first));
+            zigzags += usize::from(maybe_extremum(prev, first, second));
+        }
+        zigzag_hi = zigzags as f64 / n as f64;
+    }
+    let (lo, hi) = (f64::from(min_rho), f64::from(max_rho));
+    HealthBounds {
+        in_range,
+        min_rho_lo: lo - BOUNDS_SLACK * lo.abs(),
+        max_rho_hi: hi + BOUNDS_SLACK * hi.abs(),
+        g_sum_lo: g_sum * (1.0 - BOUNDS_SLACK),
+        g_sum_hi: g_sum * (1.0 + BOUNDS_SLACK),
+        zigzag_hi,
+        slope_ratio_hi: if !polar {
+            0.0
+        } else if slopes_sure {
+            // |r_s| / |r| ≤ 999 (1 + 2⁻⁵²) once rounded twice.
+            SLOPE_RATIO_SURE * (1.0 + 1e-12)
+        } else {
+            f64::INFINITY
+        },
+        eta_sum: (eta_lanes[0] + eta_lanes[1]) + (eta_lanes[2] + eta_lanes[3]),
+        max_abs_slope,
+        min_r,
+    }
+}
+
+/// `v` folded by `f` from `init` in 8 independent lanes, then across them: for a fold
+/// whose order does not matter (a minimum or maximum of numbers without NaN), and
+/// which a single running value would keep from vectorising.
+#[inline(always)]
+fn lanes<T: Copy>(v: &[T], init: T, f: impl Fn(T, T) -> T) -> T {
+    let mut acc = [init; 8];
+    let chunks = v.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (m, &x) in acc.iter_mut().zip(c) {
+            *m = f(*m, x);
+        }
+    }
+    acc.iter().chain(rest).fold(init, |m, &x| f(m, x))
+}
+
+/// Whether `b` may be a strict extremum between `a` and `c` as [`extremum`] counts it,
+/// from values within [`BOUNDS_SLACK`] of the exact ones.
+#[inline(always)]
+fn maybe_extremum(a: f32, b: f32, c: f32) -> bool {
+    let max = |x: f32, y: f32| if x > y { x } else { y };
+    let tol = ZIGZAG_TOLERANCE_LOW * max(max(a.abs(), b.abs()), c.abs());
+    let (l, r) = (b - a, c - b);
+    ((l > tol) & (r < -tol)) | ((l < -tol) & (r > tol))
 }
 
 impl Health {
@@ -358,5 +579,112 @@ mod tests {
             g: 1.0,
         };
         assert!(!health_of(130, cell, false, Ends::Periodic).finite);
+    }
+
+    /// The bounds of `health_bounds_of` contain the exact health of the same cells, and
+    /// its sums and extrema of `r` and the slope are the exact ones to the bit: on grids
+    /// around its block, with density steps on either side of the zigzag tolerance (the
+    /// cells the exact check may or may not count), negative densities and steep slopes.
+    #[test]
+    fn health_bounds_contain_the_exact_health() {
+        let metric2 = |r: f64, s: f64, polar: bool| if polar { r * r + s * s } else { 1.0 + s * s };
+        let mut checked = 0;
+        for n in [3, 4, 9, 255, 256, 257, 700] {
+            for (polar, ends) in [
+                (false, Ends::Periodic),
+                (true, Ends::Mirror),
+                (true, Ends::Periodic),
+            ] {
+                for step in [0.0, 0.0099, 0.01, 0.0101, 0.0100001, 0.3] {
+                    for negative in [false, true] {
+                        // A smooth state with zigzags of relative size `step` in ρ.
+                        let r: Vec<f64> = (0..n)
+                            .map(|i| 1.5 + 0.4 * (i as f64 * 0.37).sin())
+                            .collect();
+                        let r_s: Vec<f64> = (0..n)
+                            .map(|i| {
+                                3.0 * (i as f64 * 0.11).cos() * if i == n / 2 { 400.0 } else { 1.0 }
+                            })
+                            .collect();
+                        let g2: Vec<f64> = (0..n).map(|i| metric2(r[i], r_s[i], polar)).collect();
+                        let rho: Vec<f64> = (0..n)
+                            .map(|i| {
+                                let zig = if i % 2 == 0 { 1.0 + step } else { 1.0 };
+                                let base = 0.016 * (1.0 + 0.05 * (i as f64 * 0.05).sin()) * zig;
+                                if negative && i == n / 3 {
+                                    -1e-14
+                                } else {
+                                    base
+                                }
+                            })
+                            .collect();
+                        let eta: Vec<f64> = (0..n).map(|i| rho[i] * g2[i].sqrt()).collect();
+                        let cell = |i: usize| {
+                            let g = g2[i].sqrt();
+                            CellState {
+                                r: r[i],
+                                r_s: r_s[i],
+                                eta: eta[i],
+                                rho: eta[i] / g,
+                                g,
+                            }
+                        };
+                        let exact = health_of(n, cell, polar, ends);
+                        let fill = |start: usize, len: usize, b: &mut CellBlock| {
+                            let c = start..start + len;
+                            b.r[..len].copy_from_slice(&r[c.clone()]);
+                            b.r_s[..len].copy_from_slice(&r_s[c.clone()]);
+                            b.eta[..len].copy_from_slice(&eta[c.clone()]);
+                            b.g2[..len].copy_from_slice(&g2[c]);
+                        };
+                        let b = health_bounds_of(n, fill, polar, ends);
+                        let case = format!(
+                            "n = {n}, polar {polar}, {ends:?}, step {step}, negative {negative}"
+                        );
+                        assert!(b.in_range && exact.finite, "{case}");
+                        assert!(
+                            b.min_rho_lo <= exact.min_rho && exact.max_rho <= b.max_rho_hi,
+                            "{case}"
+                        );
+                        assert!(
+                            b.g_sum_lo <= exact.g_sum && exact.g_sum <= b.g_sum_hi,
+                            "{case}"
+                        );
+                        assert!(exact.zigzag_fraction <= b.zigzag_hi, "{case}");
+                        assert!(exact.max_slope_ratio <= b.slope_ratio_hi, "{case}");
+                        assert_eq!(
+                            [b.eta_sum, b.max_abs_slope, b.min_r].map(f64::to_bits),
+                            [exact.eta_sum, exact.max_abs_slope, exact.min_r].map(f64::to_bits),
+                            "{case}"
+                        );
+                        // Tight enough to be of use: within 1e-4 of the exact values, and
+                        // counting cells the exact check does not only near its tolerance.
+                        assert!(
+                            b.max_rho_hi - exact.max_rho <= 1e-4 * exact.max_rho,
+                            "{case}"
+                        );
+                        if step == 0.0 || step == 0.3 {
+                            assert_eq!(b.zigzag_hi, exact.zigzag_fraction, "{case}");
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 7 * 3 * 6 * 2);
+        // Out of range (a NaN, a zero metric, a vanishing density): no bounds claimed.
+        for (eta, g2) in [(f64::NAN, 1.0), (0.1, 0.0), (1e-30, 1.0), (1e25, 1.0)] {
+            let fill = |_: usize, len: usize, b: &mut CellBlock| {
+                b.r[..len].fill(1.0);
+                b.r_s[..len].fill(0.0);
+                b.eta[..len].fill(0.1);
+                b.g2[..len].fill(1.0);
+                (b.eta[len / 2], b.g2[len / 2]) = (eta, g2);
+            };
+            assert!(
+                !health_bounds_of(20, fill, true, Ends::Periodic).in_range,
+                "{eta} {g2}"
+            );
+        }
     }
 }

@@ -12,7 +12,7 @@
 //! none at all, and `fd` is first order), costs 1.5 × the half steps, and each half step
 //! conserves cells as the scheme does.
 
-use super::{Health, InterfaceView, Solver, StepInfo, StepPolicy};
+use super::{Health, HealthBounds, InterfaceView, Solver, StepInfo, StepPolicy};
 
 /// Smallest step the controller tries, as a fraction of the run: a tolerance below
 /// round-off would otherwise shrink the step for ever.
@@ -108,6 +108,10 @@ impl Solver for TimeControlled {
 
     fn health(&self, t: f64) -> Health {
         self.inner.health(t)
+    }
+
+    fn health_bounds(&self, t: f64) -> Option<HealthBounds> {
+        self.inner.health_bounds(t)
     }
 
     fn save(&self, into: &mut Vec<f64>) {

@@ -1,6 +1,6 @@
 //! How a run ended.
 
-use crate::numerics::Health;
+use crate::numerics::{Health, HealthBounds};
 
 crate::named! {
     /// How a run ended, as result files store it.
@@ -142,4 +142,32 @@ pub(super) fn judge(h: &Health, x: &Expect) -> Option<(Outcome, String)> {
         ));
     }
     None
+}
+
+/// Whether a state with these bounds on its health surely passes every check of
+/// [`judge`] (`judge` of its exact [`Health`] would give `None`). `false` says nothing:
+/// the caller then judges the exact health, so that every outcome, its time and its
+/// words are the exact check's.
+pub(super) fn surely_passes(b: &HealthBounds, x: &Expect) -> bool {
+    let usable = b.in_range && b.eta_sum.is_finite() && x.eta_sum > 0.0 && x.eta_sum.is_finite();
+    if !usable || b.g_sum_lo <= 0.0 {
+        return false;
+    }
+    // At most the mean density `judge` computes (0 < g_sum ≤ g_sum_hi), with a margin far
+    // above the rounding of its threshold products.
+    let mean_lo = x.eta_sum / b.g_sum_hi * (1.0 - 1e-9);
+    let drift = (b.eta_sum - x.eta_sum) / x.eta_sum;
+    // Each of `judge`'s checks in its order, as it may fail given the bounds (the exact
+    // values' checks written as `judge` writes them).
+    let may_fail = [
+        b.min_rho_lo < -NEGATIVE_TOLERANCE * mean_lo,
+        b.max_rho_hi > BLOWUP_RATIO * mean_lo,
+        b.eta_sum > CELL_GROWTH_LIMIT * x.eta_sum,
+        b.max_abs_slope > BLOWUP_RATIO * (1.0 + x.slope0),
+        b.zigzag_hi > OSCILLATION_FRACTION,
+        drift.abs() > x.cell_error_limit,
+        x.polar && b.min_r <= x.closure_radius,
+        x.polar && b.slope_ratio_hi > RADIAL_TANGENT,
+    ];
+    !may_fail.contains(&true)
 }

@@ -174,8 +174,23 @@ impl<'a> TimeLoop<'a> {
                 t + info.dt
             };
             count_step(&mut self.status, &info);
-            let h = self.solver.health(t_new);
-            if let Some((o, why)) = outcome::judge(&h, &self.expect(t_new)) {
+            let expect = self.expect(t_new);
+            // The cheap bounds clear almost every state; any other is judged exactly.
+            let sure = self
+                .solver
+                .health_bounds(t_new)
+                .is_some_and(|b| outcome::surely_passes(&b, &expect));
+            let verdict = if sure {
+                debug_assert_eq!(
+                    outcome::judge(&self.solver.health(t_new), &expect),
+                    None,
+                    "a state the bounds cleared fails the exact check"
+                );
+                None
+            } else {
+                outcome::judge(&self.solver.health(t_new), &expect)
+            };
+            if let Some((o, why)) = verdict {
                 self.solver.rollback();
                 return Some(ControlFlow::Break(Stop {
                     outcome: o,
