@@ -11,7 +11,7 @@ use super::boundary::{fill_ghosts, pad, Ends, Parity, GHOSTS};
 use super::driver::{Discretisation, Driver, Part, PhysicsParts, Speeds};
 use super::imex::Matrix;
 use super::integrators::Integrator;
-use super::reconstruction::{limited_slopes, Limiter};
+use super::reconstruction::{minmod, Limiter};
 use super::{
     health_bounds_of, health_of, CellBlock, CellState, Health, HealthBounds, InterfaceView,
 };
@@ -49,6 +49,8 @@ struct Workspace {
     flux_e: Vec<f64>,
     wave: Vec<f64>,
     diffusion: Vec<f64>,
+    /// `|r_t / r|` per cell, for the step of a closing pore.
+    rate: Vec<f64>,
     /// Each cell's metric, for a law that senses curvature over a length.
     metric: Vec<f64>,
 }
@@ -303,6 +305,7 @@ impl<P: Parameterisation> Driver<KtSystem<P>> {
             flux_e: vec![0.0; n + 1],
             wave: vec![0.0; n + 1],
             diffusion: vec![0.0; n + 1],
+            rate: vec![0.0; n],
             metric: Vec::new(),
         };
         let system = KtSystem {
@@ -459,7 +462,8 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
         *e = decay * z;
     }
     fill_ghosts(&mut ws.pad_e, ends, Parity::Even);
-    let mut secretion = 0.0;
+    // The speeds of the secretion law and of the source, found before the face loop.
+    let mut secretion_and_source = (0.0, 0.0);
     if phys.secretion_law.needs_curvature() {
         if phys.secretion_law.sensing_length() > 0.0 {
             ws.metric.resize(n, 0.0);
@@ -472,7 +476,7 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
     }
     if SPEEDS && phys.secretion_law.needs_curvature() {
         let eta = &ws.pad_e[2..n + 2];
-        secretion = ws
+        secretion_and_source.0 = ws
             .sec
             .stiffness(phys, n, |i| eta[i].abs() / p.metric(r[i], sigma[i]).powi(3));
     }
@@ -480,14 +484,25 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
     // A parameterisation whose fluxes ignore `r` gets it at the faces as zeros.
     if P::FLUX_USES_R {
         pad(r, &mut ws.pad_r, ends, Parity::Even);
-        limited_slopes(&ws.pad_r, &mut ws.slope_r, limiter);
     }
-    limited_slopes(&ws.pad_s, &mut ws.slope_s, limiter);
-    limited_slopes(&ws.pad_e, &mut ws.slope_e, limiter);
+    let (dr, rest) = du.split_at_mut(n);
+    let (dsig, dzeta) = rest.split_at_mut(n);
+    // The slopes and the cells' `r_t` (a division per cell, and one more for the rate
+    // of a closing pore) in one pass, so that the divisions overlap the limiters' work.
+    match limiter {
+        Limiter::Minmod => cell_pass::<P, SPEEDS>(p, r, ws, dr, minmod),
+        Limiter::Mc => cell_pass::<P, SPEEDS>(p, r, ws, dr, |a, b| {
+            minmod(minmod(2.0 * a, 2.0 * b), 0.5 * (a + b))
+        }),
+    }
+    if SPEEDS && P::CAN_CLOSE {
+        secretion_and_source.1 = max_of(&ws.rate);
+    }
 
     let d = phys.diffusivity;
     let mut sp = Speeds {
-        secretion,
+        secretion: secretion_and_source.0,
+        source: secretion_and_source.1,
         ..Speeds::default()
     };
     // Face k lies between cells k − 1 (left, padded index k + 1) and k (right, k + 2),
@@ -547,27 +562,65 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
         ws.flux_e[n] = 0.0;
     }
 
-    let (dr, rest) = du.split_at_mut(n);
-    let (dsig, dzeta) = rest.split_at_mut(n);
     let grow = 1.0 / decay;
-    let kf = &ws.sec.kf[2..n + 2];
-    let eta = &ws.pad_e[2..n + 2];
     let (fs_l, fs_r) = (&ws.flux_s[0..n], &ws.flux_s[1..n + 1]);
     let (fe_l, fe_r) = (&ws.flux_e[0..n], &ws.flux_e[1..n + 1]);
-    let (r, eta, kf) = (&r[..n], &eta[..n], &kf[..n]);
-    let (dr, dsig, dzeta) = (&mut dr[..n], &mut dsig[..n], &mut dzeta[..n]);
-    // One pass over the cells for all three blocks (equal-length views: no bounds checks).
+    let (dsig, dzeta) = (&mut dsig[..n], &mut dzeta[..n]);
+    // Equal-length views: no bounds checks.
     for i in 0..n {
-        dr[i] = p.source(r[i], eta[i], kf[i]);
         dsig[i] = -(fs_r[i] - fs_l[i]) * inv_ds;
         dzeta[i] = -(fe_r[i] - fe_l[i]) * (inv_ds * grow);
     }
-    if SPEEDS && P::CAN_CLOSE {
-        let rate = &mut ws.wave[0..n];
-        for i in 0..n {
+    sp
+}
+
+/// The limited slopes of the padded `r`, `sigma` and `eta` (as
+/// [`super::reconstruction::limited_slopes`] writes them, `slope` the limiter) and each
+/// cell's `r_t` into `dr`, with `SPEEDS` of a closing pore also `|r_t / r|` into
+/// `ws.rate`: one pass over the cells, then the two ghosts' slopes.
+#[inline(always)]
+fn cell_pass<P: Parameterisation, const SPEEDS: bool>(
+    p: &P,
+    r: &[f64],
+    ws: &mut Workspace,
+    dr: &mut [f64],
+    slope: impl Fn(f64, f64) -> f64,
+) {
+    let n = r.len();
+    let with_r = P::FLUX_USES_R;
+    // Cell i sits at padded[i + 2]; its slope is slope[i + 1], from padded[i + 1..=i + 3].
+    fn window(v: &[f64], n: usize) -> [&[f64]; 3] {
+        [&v[1..n + 1], &v[2..n + 2], &v[3..n + 3]]
+    }
+    let [r0, r1, r2] = window(&ws.pad_r, n);
+    let [s0, s1, s2] = window(&ws.pad_s, n);
+    let [e0, e1, e2] = window(&ws.pad_e, n);
+    let kf = &ws.sec.kf[2..n + 2];
+    let (slope_r, slope_s, slope_e) = (
+        &mut ws.slope_r[1..n + 1],
+        &mut ws.slope_s[1..n + 1],
+        &mut ws.slope_e[1..n + 1],
+    );
+    let (rate, dr) = (&mut ws.rate[..n], &mut dr[..n]);
+    for i in 0..n {
+        if with_r {
+            slope_r[i] = slope(r1[i] - r0[i], r2[i] - r1[i]);
+        }
+        slope_s[i] = slope(s1[i] - s0[i], s2[i] - s1[i]);
+        slope_e[i] = slope(e1[i] - e0[i], e2[i] - e1[i]);
+        dr[i] = p.source(r[i], e1[i], kf[i]);
+        if SPEEDS && P::CAN_CLOSE {
             rate[i] = (dr[i] / r[i]).abs();
         }
-        sp.source = max_of(rate);
     }
-    sp
+    // The ghosts' slopes: slope[0] from padded[0..=2], slope[n + 1] from padded[n + 1..=n + 3].
+    let ghosts = |v: &[f64], out: &mut [f64]| {
+        out[0] = slope(v[1] - v[0], v[2] - v[1]);
+        out[n + 1] = slope(v[n + 2] - v[n + 1], v[n + 3] - v[n + 2]);
+    };
+    if with_r {
+        ghosts(&ws.pad_r, &mut ws.slope_r);
+    }
+    ghosts(&ws.pad_s, &mut ws.slope_s);
+    ghosts(&ws.pad_e, &mut ws.slope_e);
 }

@@ -258,7 +258,8 @@ pub(crate) const BOUNDS_BLOCK: usize = 256;
 /// numbers, so within 4 single-precision roundings (2.4e-7) of the exact ones.
 const BOUNDS_ETA: (f64, f64) = (1e-25, 1e20);
 const BOUNDS_G2: (f64, f64) = (1e-20, 1e20);
-/// Relative margin of the bounds on `rho` and `Σ g`: far above their 2.4e-7 error.
+/// Relative margin of the bounds on `rho` and `Σ g`: far above their errors (2.4e-7 and
+/// 2.2e-6).
 const BOUNDS_SLACK: f64 = 1e-5;
 /// A cell may be a strict extremum of ρ if it is one by this tolerance on the single
 /// precision values, 1 % below [`ZIGZAG_TOLERANCE`]: that margin is far above their
@@ -284,7 +285,7 @@ pub(crate) fn health_bounds_of(
     let (mut min_rho, mut max_rho) = (f32::INFINITY, f32::NEG_INFINITY);
     let (mut min_r, mut max_abs_slope) = (f64::INFINITY, 0.0f64);
     let mut slopes_sure = true;
-    let (mut eta_lanes, mut g_lanes) = ([0.0f64; 4], [0.0f64; 4]);
+    let (mut eta_lanes, mut g_sum) = ([0.0f64; 4], 0.0f64);
     // `rho[0..2]` carry the two cells before the block, as in `health_of`.
     let mut rho = [0.0f32; BLOCK + 2];
     let mut block = CellBlock {
@@ -344,18 +345,19 @@ pub(crate) fn health_bounds_of(
         }
         // Cell `start + j` into lane `j % 4`, as `health_of` sums (the block is a multiple
         // of 4 cells), so that `eta_sum` is `Health`'s to the bit.
-        let (eta4, g4) = (eta.chunks_exact(4), g[..len].chunks_exact(4));
-        let (eta_rest, g_rest) = (eta4.remainder(), g4.remainder());
-        for (e, g) in eta4.zip(g4) {
-            for k in 0..4 {
-                eta_lanes[k] += e[k];
-                g_lanes[k] += f64::from(g[k]);
+        let eta4 = eta.chunks_exact(4);
+        let rest = eta4.remainder();
+        for e in eta4 {
+            for (l, e) in eta_lanes.iter_mut().zip(e) {
+                *l += e;
             }
         }
-        for (k, (e, g)) in eta_rest.iter().zip(g_rest).enumerate() {
-            eta_lanes[k] += e;
-            g_lanes[k] += f64::from(*g);
+        for (l, e) in eta_lanes.iter_mut().zip(rest) {
+            *l += e;
         }
+        // The block's `Σ g` in single precision, 8 lanes of at most 32 cells: within
+        // 31 roundings (1.9e-6) of the exact sum, all terms being positive.
+        g_sum += f64::from(lanes(&g[..len], 0.0f32, |m, x| m + x));
         if start == 0 {
             (first, second) = (rho[2], rho[3.min(len + 1)]);
         }
@@ -373,7 +375,6 @@ pub(crate) fn health_bounds_of(
             .sum::<u32>() as usize;
         (rho[0], rho[1]) = (rho[len], rho[len + 1]);
     }
-    let g_sum = (g_lanes[0] + g_lanes[1]) + (g_lanes[2] + g_lanes[3]);
     let mut zigzag_hi = 0.0;
     if n >= 3 {
         let (before, prev) = (rho[0], rho[1]);
