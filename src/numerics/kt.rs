@@ -42,6 +42,7 @@ struct Workspace {
     pad_r: Vec<f64>,
     pad_s: Vec<f64>,
     pad_e: Vec<f64>,
+    /// Half each cell's limited slope (padded by one cell each side).
     slope_r: Vec<f64>,
     slope_s: Vec<f64>,
     slope_e: Vec<f64>,
@@ -334,11 +335,21 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
     }
     fn rhs_and_speeds(&mut self, t: f64, u: &[f64], du: &mut [f64], part: Part) -> Speeds {
         let phys = self.physics.of(part);
-        rhs::<P, true>(&self.p, phys, &self.grid, self.flat, t, u, du, &mut self.ws)
+        let (p, g, f, ws) = (&self.p, &self.grid, self.flat, &mut self.ws);
+        if unit_kf(phys) {
+            rhs::<P, true, true>(p, phys, g, f, t, u, du, ws)
+        } else {
+            rhs::<P, true, false>(p, phys, g, f, t, u, du, ws)
+        }
     }
     fn rhs(&mut self, t: f64, u: &[f64], du: &mut [f64], part: Part) {
         let phys = self.physics.of(part);
-        rhs::<P, false>(&self.p, phys, &self.grid, self.flat, t, u, du, &mut self.ws);
+        let (p, g, f, ws) = (&self.p, &self.grid, self.flat, &mut self.ws);
+        if unit_kf(phys) {
+            rhs::<P, false, true>(p, phys, g, f, t, u, du, ws);
+        } else {
+            rhs::<P, false, false>(p, phys, g, f, t, u, du, ws);
+        }
     }
 
     /// The central parabolic flux of `rhs` written as a matrix, from the thickness and
@@ -433,14 +444,22 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
     }
 }
 
+/// Whether every cell's `kf` is 1 (the constant law with `kf0 = 1`, the paper's units):
+/// the kernel then multiplies by the literal 1, which the compiler drops, and loads no
+/// `kf` (`kf · x` is `x` to the bit).
+fn unit_kf(phys: &Physics) -> bool {
+    !phys.secretion_law.needs_curvature() && phys.kf0 == 1.0
+}
+
 /// Right-hand side of the semi-discrete system at time `t`, and with `SPEEDS` the speeds
-/// that bound the step (zero without: the same `du`, without the stores and reductions).
+/// that bound the step (zero without: the same `du`, without the stores and reductions);
+/// with `UNIT_KF` ([`unit_kf`]) `kf = 1` as a literal.
 ///
 /// Longer than the other functions on purpose: it is the kernel, three passes over one
 /// workspace's buffers (the cells' reconstruction, the faces' fluxes and speeds, the
 /// cells' updates) that read as one piece beside the scheme's equations.
 #[allow(clippy::too_many_arguments)]
-fn rhs<P: Parameterisation, const SPEEDS: bool>(
+fn rhs<P: Parameterisation, const SPEEDS: bool, const UNIT_KF: bool>(
     p: &P,
     phys: &Physics,
     grid: &Grid,
@@ -490,8 +509,8 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
     // The slopes and the cells' `r_t` (a division per cell, and one more for the rate
     // of a closing pore) in one pass, so that the divisions overlap the limiters' work.
     match limiter {
-        Limiter::Minmod => cell_pass::<P, SPEEDS>(p, r, ws, dr, minmod),
-        Limiter::Mc => cell_pass::<P, SPEEDS>(p, r, ws, dr, |a, b| {
+        Limiter::Minmod => cell_pass::<P, SPEEDS, UNIT_KF>(p, r, ws, dr, minmod),
+        Limiter::Mc => cell_pass::<P, SPEEDS, UNIT_KF>(p, r, ws, dr, |a, b| {
             minmod(minmod(2.0 * a, 2.0 * b), 0.5 * (a + b))
         }),
     }
@@ -521,16 +540,22 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
     let (wave, diffusion) = (&mut ws.wave[0..m], &mut ws.diffusion[0..m]);
     for k in 0..m {
         let (rl, rr) = if P::FLUX_USES_R {
-            (r_l[k] + 0.5 * dr_l[k], r_r[k] - 0.5 * dr_r[k])
+            (r_l[k] + dr_l[k], r_r[k] - dr_r[k])
         } else {
             (r_l[k], r_r[k])
         };
-        let sl = s_l[k] + 0.5 * ds_l[k];
-        let sr = s_r[k] - 0.5 * ds_r[k];
-        let el = e_l[k] + 0.5 * de_l[k];
-        let er = e_r[k] - 0.5 * de_r[k];
-        let (fsl, fel, al) = p.flux_and_speed(rl, sl, el, k_l[k]);
-        let (fsr, fer, ar) = p.flux_and_speed(rr, sr, er, k_r[k]);
+        // The half slopes: `u ± slope/2` at the cell's two faces.
+        let sl = s_l[k] + ds_l[k];
+        let sr = s_r[k] - ds_r[k];
+        let el = e_l[k] + de_l[k];
+        let er = e_r[k] - de_r[k];
+        let (kl, kr) = if UNIT_KF {
+            (1.0, 1.0)
+        } else {
+            (k_l[k], k_r[k])
+        };
+        let (fsl, fel, al) = p.flux_and_speed(rl, sl, el, kl);
+        let (fsr, fer, ar) = p.flux_and_speed(rr, sr, er, kr);
         let a = al.max(ar);
         // Rusanov (local Lax–Friedrichs) flux: the KT flux with the one local speed.
         let h_s = 0.5 * (fsl + fsr) - 0.5 * a * (sr - sl);
@@ -574,12 +599,13 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
     sp
 }
 
-/// The limited slopes of the padded `r`, `sigma` and `eta` (as
-/// [`super::reconstruction::limited_slopes`] writes them, `slope` the limiter) and each
+/// Half the limited slopes of the padded `r`, `sigma` and `eta` (as
+/// [`super::reconstruction::limited_slopes`] writes the slopes, `slope` the limiter;
+/// halved once per cell rather than at each of its two faces) and each
 /// cell's `r_t` into `dr`, with `SPEEDS` of a closing pore also `|r_t / r|` into
 /// `ws.rate`: one pass over the cells, then the two ghosts' slopes.
 #[inline(always)]
-fn cell_pass<P: Parameterisation, const SPEEDS: bool>(
+fn cell_pass<P: Parameterisation, const SPEEDS: bool, const UNIT_KF: bool>(
     p: &P,
     r: &[f64],
     ws: &mut Workspace,
@@ -604,19 +630,19 @@ fn cell_pass<P: Parameterisation, const SPEEDS: bool>(
     let (rate, dr) = (&mut ws.rate[..n], &mut dr[..n]);
     for i in 0..n {
         if with_r {
-            slope_r[i] = slope(r1[i] - r0[i], r2[i] - r1[i]);
+            slope_r[i] = 0.5 * slope(r1[i] - r0[i], r2[i] - r1[i]);
         }
-        slope_s[i] = slope(s1[i] - s0[i], s2[i] - s1[i]);
-        slope_e[i] = slope(e1[i] - e0[i], e2[i] - e1[i]);
-        dr[i] = p.source(r[i], e1[i], kf[i]);
+        slope_s[i] = 0.5 * slope(s1[i] - s0[i], s2[i] - s1[i]);
+        slope_e[i] = 0.5 * slope(e1[i] - e0[i], e2[i] - e1[i]);
+        dr[i] = p.source(r[i], e1[i], if UNIT_KF { 1.0 } else { kf[i] });
         if SPEEDS && P::CAN_CLOSE {
             rate[i] = (dr[i] / r[i]).abs();
         }
     }
     // The ghosts' slopes: slope[0] from padded[0..=2], slope[n + 1] from padded[n + 1..=n + 3].
     let ghosts = |v: &[f64], out: &mut [f64]| {
-        out[0] = slope(v[1] - v[0], v[2] - v[1]);
-        out[n + 1] = slope(v[n + 2] - v[n + 1], v[n + 3] - v[n + 2]);
+        out[0] = 0.5 * slope(v[1] - v[0], v[2] - v[1]);
+        out[n + 1] = 0.5 * slope(v[n + 2] - v[n + 1], v[n + 3] - v[n + 2]);
     };
     if with_r {
         ghosts(&ws.pad_r, &mut ws.slope_r);
