@@ -425,8 +425,6 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
         let fill = |start: usize, len: usize, b: &mut CellBlock| {
             let cells = start..start + len;
             let (r, sigma, zeta) = (&r[cells.clone()], &sigma[cells.clone()], &zeta[cells]);
-            b.r[..len].copy_from_slice(r);
-            b.r_s[..len].copy_from_slice(sigma);
             for ((e, q), ((&r, &s), &z)) in b.eta[..len]
                 .iter_mut()
                 .zip(&mut b.g2[..len])
@@ -436,7 +434,8 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
             }
         };
         Some(health_bounds_of(
-            n,
+            r,
+            sigma,
             fill,
             self.p.growth_sign() < 0.0,
             self.ws.ends,

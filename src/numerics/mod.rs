@@ -240,11 +240,10 @@ pub(crate) fn health_of(
     h
 }
 
-/// Cells `start .. start + len` as [`health_bounds_of`] sees them: thickness, slope,
-/// projected density and the metric squared (`g = sqrt(g2)`), each in `[..len]`.
+/// Cells `start .. start + len` as [`health_bounds_of`] sees them besides their
+/// thickness and slope: projected density and the metric squared (`g = sqrt(g2)`), each
+/// in `[..len]`.
 pub(crate) struct CellBlock {
-    pub r: [f64; BOUNDS_BLOCK],
-    pub r_s: [f64; BOUNDS_BLOCK],
     pub eta: [f64; BOUNDS_BLOCK],
     pub g2: [f64; BOUNDS_BLOCK],
 }
@@ -272,10 +271,12 @@ const SLOPE_RATIO_SURE: f64 = 999.0;
 /// [`health_of`], with the density and the metric in single precision (8 lanes to a
 /// vector, and square roots and divisions several times faster than in double).
 ///
-/// `fill(start, len, block)` writes cells `start .. start + len` into `block` (by slices,
-/// so that it vectorises).
+/// `r` and `r_s` are the cells' thickness and slope; `fill(start, len, block)` writes
+/// the rest of cells `start .. start + len` into `block` (by slices, so that it
+/// vectorises).
 pub(crate) fn health_bounds_of(
-    n: usize,
+    r: &[f64],
+    r_s: &[f64],
     mut fill: impl FnMut(usize, usize, &mut CellBlock),
     polar: bool,
     ends: boundary::Ends,
@@ -288,9 +289,9 @@ pub(crate) fn health_bounds_of(
     let (mut eta_lanes, mut g_sum) = ([0.0f64; 4], 0.0f64);
     // `rho[0..2]` carry the two cells before the block, as in `health_of`.
     let mut rho = [0.0f32; BLOCK + 2];
+    let n = r.len();
+    let (all_r, all_r_s) = (r, &r_s[..n]);
     let mut block = CellBlock {
-        r: [0.0; BLOCK],
-        r_s: [0.0; BLOCK],
         eta: [0.0; BLOCK],
         g2: [0.0; BLOCK],
     };
@@ -301,7 +302,9 @@ pub(crate) fn health_bounds_of(
         let len = BLOCK.min(n - start);
         fill(start, len, &mut block);
         let b = &block;
-        let (r, r_s, eta, g2) = (&b.r[..len], &b.r_s[..len], &b.eta[..len], &b.g2[..len]);
+        let cells = start..start + len;
+        let (r, r_s) = (&all_r[cells.clone()], &all_r_s[cells]);
+        let (eta, g2) = (&b.eta[..len], &b.g2[..len]);
         in_range &= r
             .iter()
             .zip(r_s)
@@ -633,12 +636,10 @@ mod tests {
                         let exact = health_of(n, cell, polar, ends);
                         let fill = |start: usize, len: usize, b: &mut CellBlock| {
                             let c = start..start + len;
-                            b.r[..len].copy_from_slice(&r[c.clone()]);
-                            b.r_s[..len].copy_from_slice(&r_s[c.clone()]);
                             b.eta[..len].copy_from_slice(&eta[c.clone()]);
                             b.g2[..len].copy_from_slice(&g2[c]);
                         };
-                        let b = health_bounds_of(n, fill, polar, ends);
+                        let b = health_bounds_of(&r, &r_s, fill, polar, ends);
                         let case = format!(
                             "n = {n}, polar {polar}, {ends:?}, step {step}, negative {negative}"
                         );
@@ -676,14 +677,12 @@ mod tests {
         // Out of range (a NaN, a zero metric, a vanishing density): no bounds claimed.
         for (eta, g2) in [(f64::NAN, 1.0), (0.1, 0.0), (1e-30, 1.0), (1e25, 1.0)] {
             let fill = |_: usize, len: usize, b: &mut CellBlock| {
-                b.r[..len].fill(1.0);
-                b.r_s[..len].fill(0.0);
                 b.eta[..len].fill(0.1);
                 b.g2[..len].fill(1.0);
                 (b.eta[len / 2], b.g2[len / 2]) = (eta, g2);
             };
             assert!(
-                !health_bounds_of(20, fill, true, Ends::Periodic).in_range,
+                !health_bounds_of(&[1.0; 20], &[0.0; 20], fill, true, Ends::Periodic).in_range,
                 "{eta} {g2}"
             );
         }
