@@ -11,8 +11,10 @@ use super::boundary::{fill_ghosts, pad, Ends, Parity, GHOSTS};
 use super::driver::{Discretisation, Driver, Part, PhysicsParts, Speeds};
 use super::imex::Matrix;
 use super::integrators::Integrator;
-use super::reconstruction::{limited_slopes, Limiter};
-use super::{health_of, CellState, Health, InterfaceView};
+use super::reconstruction::{minmod, Limiter};
+use super::{
+    health_bounds_of, health_of, CellBlock, CellState, Health, HealthBounds, InterfaceView,
+};
 use crate::geometry::{Grid, Sampled};
 use crate::model::{
     menger_curvature_between, sensed_curvature, Parameterisation, Physics, SensedScratch,
@@ -40,6 +42,7 @@ struct Workspace {
     pad_r: Vec<f64>,
     pad_s: Vec<f64>,
     pad_e: Vec<f64>,
+    /// Half each cell's limited slope (padded by one cell each side).
     slope_r: Vec<f64>,
     slope_s: Vec<f64>,
     slope_e: Vec<f64>,
@@ -47,6 +50,8 @@ struct Workspace {
     flux_e: Vec<f64>,
     wave: Vec<f64>,
     diffusion: Vec<f64>,
+    /// `|r_t / r|` per cell, for the step of a closing pore.
+    rate: Vec<f64>,
     /// Each cell's metric, for a law that senses curvature over a length.
     metric: Vec<f64>,
 }
@@ -301,6 +306,7 @@ impl<P: Parameterisation> Driver<KtSystem<P>> {
             flux_e: vec![0.0; n + 1],
             wave: vec![0.0; n + 1],
             diffusion: vec![0.0; n + 1],
+            rate: vec![0.0; n],
             metric: Vec::new(),
         };
         let system = KtSystem {
@@ -329,11 +335,21 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
     }
     fn rhs_and_speeds(&mut self, t: f64, u: &[f64], du: &mut [f64], part: Part) -> Speeds {
         let phys = self.physics.of(part);
-        rhs::<P, true>(&self.p, phys, &self.grid, self.flat, t, u, du, &mut self.ws)
+        let (p, g, f, ws) = (&self.p, &self.grid, self.flat, &mut self.ws);
+        if unit_kf(phys) {
+            rhs::<P, true, true>(p, phys, g, f, t, u, du, ws)
+        } else {
+            rhs::<P, true, false>(p, phys, g, f, t, u, du, ws)
+        }
     }
     fn rhs(&mut self, t: f64, u: &[f64], du: &mut [f64], part: Part) {
         let phys = self.physics.of(part);
-        rhs::<P, false>(&self.p, phys, &self.grid, self.flat, t, u, du, &mut self.ws);
+        let (p, g, f, ws) = (&self.p, &self.grid, self.flat, &mut self.ws);
+        if unit_kf(phys) {
+            rhs::<P, false, true>(p, phys, g, f, t, u, du, ws);
+        } else {
+            rhs::<P, false, false>(p, phys, g, f, t, u, du, ws);
+        }
     }
 
     /// The central parabolic flux of `rhs` written as a matrix, from the thickness and
@@ -401,16 +417,48 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
         };
         health_of(n, cell, self.p.growth_sign() < 0.0, self.ws.ends)
     }
+
+    fn health_bounds(&self, u: &[f64], t: f64) -> Option<HealthBounds> {
+        let n = self.grid.cells;
+        let decay = (-self.physics.whole.depletion_rate * t).exp();
+        let (r, sigma, zeta) = (&u[..n], &u[n..2 * n], &u[2 * n..]);
+        let fill = |start: usize, len: usize, b: &mut CellBlock| {
+            let cells = start..start + len;
+            let (r, sigma, zeta) = (&r[cells.clone()], &sigma[cells.clone()], &zeta[cells]);
+            for ((e, q), ((&r, &s), &z)) in b.eta[..len]
+                .iter_mut()
+                .zip(&mut b.g2[..len])
+                .zip(r.iter().zip(sigma).zip(zeta))
+            {
+                (*e, *q) = (decay * z, self.p.metric_squared(r, s));
+            }
+        };
+        Some(health_bounds_of(
+            r,
+            sigma,
+            fill,
+            self.p.growth_sign() < 0.0,
+            self.ws.ends,
+        ))
+    }
+}
+
+/// Whether every cell's `kf` is 1 (the constant law with `kf0 = 1`, the paper's units):
+/// the kernel then multiplies by the literal 1, which the compiler drops, and loads no
+/// `kf` (`kf · x` is `x` to the bit).
+fn unit_kf(phys: &Physics) -> bool {
+    !phys.secretion_law.needs_curvature() && phys.kf0 == 1.0
 }
 
 /// Right-hand side of the semi-discrete system at time `t`, and with `SPEEDS` the speeds
-/// that bound the step (zero without: the same `du`, without the stores and reductions).
+/// that bound the step (zero without: the same `du`, without the stores and reductions);
+/// with `UNIT_KF` ([`unit_kf`]) `kf = 1` as a literal.
 ///
 /// Longer than the other functions on purpose: it is the kernel, three passes over one
 /// workspace's buffers (the cells' reconstruction, the faces' fluxes and speeds, the
 /// cells' updates) that read as one piece beside the scheme's equations.
 #[allow(clippy::too_many_arguments)]
-fn rhs<P: Parameterisation, const SPEEDS: bool>(
+fn rhs<P: Parameterisation, const SPEEDS: bool, const UNIT_KF: bool>(
     p: &P,
     phys: &Physics,
     grid: &Grid,
@@ -432,7 +480,8 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
         *e = decay * z;
     }
     fill_ghosts(&mut ws.pad_e, ends, Parity::Even);
-    let mut secretion = 0.0;
+    // The speeds of the secretion law and of the source, found before the face loop.
+    let mut secretion_and_source = (0.0, 0.0);
     if phys.secretion_law.needs_curvature() {
         if phys.secretion_law.sensing_length() > 0.0 {
             ws.metric.resize(n, 0.0);
@@ -445,7 +494,7 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
     }
     if SPEEDS && phys.secretion_law.needs_curvature() {
         let eta = &ws.pad_e[2..n + 2];
-        secretion = ws
+        secretion_and_source.0 = ws
             .sec
             .stiffness(phys, n, |i| eta[i].abs() / p.metric(r[i], sigma[i]).powi(3));
     }
@@ -453,14 +502,25 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
     // A parameterisation whose fluxes ignore `r` gets it at the faces as zeros.
     if P::FLUX_USES_R {
         pad(r, &mut ws.pad_r, ends, Parity::Even);
-        limited_slopes(&ws.pad_r, &mut ws.slope_r, limiter);
     }
-    limited_slopes(&ws.pad_s, &mut ws.slope_s, limiter);
-    limited_slopes(&ws.pad_e, &mut ws.slope_e, limiter);
+    let (dr, rest) = du.split_at_mut(n);
+    let (dsig, dzeta) = rest.split_at_mut(n);
+    // The slopes and the cells' `r_t` (a division per cell, and one more for the rate
+    // of a closing pore) in one pass, so that the divisions overlap the limiters' work.
+    match limiter {
+        Limiter::Minmod => cell_pass::<P, SPEEDS, UNIT_KF>(p, r, ws, dr, minmod),
+        Limiter::Mc => cell_pass::<P, SPEEDS, UNIT_KF>(p, r, ws, dr, |a, b| {
+            minmod(minmod(2.0 * a, 2.0 * b), 0.5 * (a + b))
+        }),
+    }
+    if SPEEDS && P::CAN_CLOSE {
+        secretion_and_source.1 = max_of(&ws.rate);
+    }
 
     let d = phys.diffusivity;
     let mut sp = Speeds {
-        secretion,
+        secretion: secretion_and_source.0,
+        source: secretion_and_source.1,
         ..Speeds::default()
     };
     // Face k lies between cells k − 1 (left, padded index k + 1) and k (right, k + 2),
@@ -479,16 +539,22 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
     let (wave, diffusion) = (&mut ws.wave[0..m], &mut ws.diffusion[0..m]);
     for k in 0..m {
         let (rl, rr) = if P::FLUX_USES_R {
-            (r_l[k] + 0.5 * dr_l[k], r_r[k] - 0.5 * dr_r[k])
+            (r_l[k] + dr_l[k], r_r[k] - dr_r[k])
         } else {
             (r_l[k], r_r[k])
         };
-        let sl = s_l[k] + 0.5 * ds_l[k];
-        let sr = s_r[k] - 0.5 * ds_r[k];
-        let el = e_l[k] + 0.5 * de_l[k];
-        let er = e_r[k] - 0.5 * de_r[k];
-        let (fsl, fel, al) = p.flux_and_speed(rl, sl, el, k_l[k]);
-        let (fsr, fer, ar) = p.flux_and_speed(rr, sr, er, k_r[k]);
+        // The half slopes: `u ± slope/2` at the cell's two faces.
+        let sl = s_l[k] + ds_l[k];
+        let sr = s_r[k] - ds_r[k];
+        let el = e_l[k] + de_l[k];
+        let er = e_r[k] - de_r[k];
+        let (kl, kr) = if UNIT_KF {
+            (1.0, 1.0)
+        } else {
+            (k_l[k], k_r[k])
+        };
+        let (fsl, fel, al) = p.flux_and_speed(rl, sl, el, kl);
+        let (fsr, fer, ar) = p.flux_and_speed(rr, sr, er, kr);
         let a = al.max(ar);
         // Rusanov (local Lax–Friedrichs) flux: the KT flux with the one local speed.
         let h_s = 0.5 * (fsl + fsr) - 0.5 * a * (sr - sl);
@@ -520,26 +586,66 @@ fn rhs<P: Parameterisation, const SPEEDS: bool>(
         ws.flux_e[n] = 0.0;
     }
 
-    let (dr, rest) = du.split_at_mut(n);
-    let (dsig, dzeta) = rest.split_at_mut(n);
     let grow = 1.0 / decay;
-    let kf = &ws.sec.kf[2..n + 2];
-    let eta = &ws.pad_e[2..n + 2];
-    for i in 0..n {
-        dr[i] = p.source(r[i], eta[i], kf[i]);
-    }
-    if SPEEDS && P::CAN_CLOSE {
-        let rate = &mut ws.wave[0..n];
-        for i in 0..n {
-            rate[i] = (dr[i] / r[i]).abs();
-        }
-        sp.source = max_of(rate);
-    }
     let (fs_l, fs_r) = (&ws.flux_s[0..n], &ws.flux_s[1..n + 1]);
     let (fe_l, fe_r) = (&ws.flux_e[0..n], &ws.flux_e[1..n + 1]);
+    let (dsig, dzeta) = (&mut dsig[..n], &mut dzeta[..n]);
+    // Equal-length views: no bounds checks.
     for i in 0..n {
         dsig[i] = -(fs_r[i] - fs_l[i]) * inv_ds;
         dzeta[i] = -(fe_r[i] - fe_l[i]) * (inv_ds * grow);
     }
     sp
+}
+
+/// Half the limited slopes of the padded `r`, `sigma` and `eta` (as
+/// [`super::reconstruction::limited_slopes`] writes the slopes, `slope` the limiter;
+/// halved once per cell rather than at each of its two faces) and each
+/// cell's `r_t` into `dr`, with `SPEEDS` of a closing pore also `|r_t / r|` into
+/// `ws.rate`: one pass over the cells, then the two ghosts' slopes.
+#[inline(always)]
+fn cell_pass<P: Parameterisation, const SPEEDS: bool, const UNIT_KF: bool>(
+    p: &P,
+    r: &[f64],
+    ws: &mut Workspace,
+    dr: &mut [f64],
+    slope: impl Fn(f64, f64) -> f64,
+) {
+    let n = r.len();
+    let with_r = P::FLUX_USES_R;
+    // Cell i sits at padded[i + 2]; its slope is slope[i + 1], from padded[i + 1..=i + 3].
+    fn window(v: &[f64], n: usize) -> [&[f64]; 3] {
+        [&v[1..n + 1], &v[2..n + 2], &v[3..n + 3]]
+    }
+    let [r0, r1, r2] = window(&ws.pad_r, n);
+    let [s0, s1, s2] = window(&ws.pad_s, n);
+    let [e0, e1, e2] = window(&ws.pad_e, n);
+    let kf = &ws.sec.kf[2..n + 2];
+    let (slope_r, slope_s, slope_e) = (
+        &mut ws.slope_r[1..n + 1],
+        &mut ws.slope_s[1..n + 1],
+        &mut ws.slope_e[1..n + 1],
+    );
+    let (rate, dr) = (&mut ws.rate[..n], &mut dr[..n]);
+    for i in 0..n {
+        if with_r {
+            slope_r[i] = 0.5 * slope(r1[i] - r0[i], r2[i] - r1[i]);
+        }
+        slope_s[i] = 0.5 * slope(s1[i] - s0[i], s2[i] - s1[i]);
+        slope_e[i] = 0.5 * slope(e1[i] - e0[i], e2[i] - e1[i]);
+        dr[i] = p.source(r[i], e1[i], if UNIT_KF { 1.0 } else { kf[i] });
+        if SPEEDS && P::CAN_CLOSE {
+            rate[i] = (dr[i] / r[i]).abs();
+        }
+    }
+    // The ghosts' slopes: slope[0] from padded[0..=2], slope[n + 1] from padded[n + 1..=n + 3].
+    let ghosts = |v: &[f64], out: &mut [f64]| {
+        out[0] = 0.5 * slope(v[1] - v[0], v[2] - v[1]);
+        out[n + 1] = 0.5 * slope(v[n + 2] - v[n + 1], v[n + 3] - v[n + 2]);
+    };
+    if with_r {
+        ghosts(&ws.pad_r, &mut ws.slope_r);
+    }
+    ghosts(&ws.pad_s, &mut ws.slope_s);
+    ghosts(&ws.pad_e, &mut ws.slope_e);
 }
