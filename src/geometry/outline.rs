@@ -168,20 +168,8 @@ impl Outline {
                 (b[0] - a[0]).hypot(b[1] - a[1])
             })
             .collect();
-        let total: f64 = len.iter().sum();
-        // Each edge keeps its first point; the n − k others go by largest remainder.
-        let extra = (n - k) as f64;
-        let want: Vec<f64> = len.iter().map(|l| extra * l / total).collect();
-        let mut count: Vec<usize> = want.iter().map(|w| w.floor() as usize).collect();
-        let mut order: Vec<usize> = (0..k).collect();
-        order.sort_by(|&a, &b| {
-            let (ra, rb) = (want[a] - want[a].floor(), want[b] - want[b].floor());
-            rb.total_cmp(&ra).then(a.cmp(&b))
-        });
-        let missing = n - k - count.iter().sum::<usize>();
-        for &i in order.iter().take(missing) {
-            count[i] += 1;
-        }
+        // Each edge keeps its first point; the n − k others go by length.
+        let count = shares(&len, n - k);
         let mut out = Vec::with_capacity(n);
         for i in 0..k {
             let (a, b) = (p[i], p[(i + 1) % k]);
@@ -193,6 +181,24 @@ impl Outline {
         }
         Some(out)
     }
+}
+
+/// `points` whole points shared among pieces of the given lengths as near their shares
+/// of the total as whole numbers allow (largest remainders, ties to the earlier piece).
+pub(crate) fn shares(lengths: &[f64], points: usize) -> Vec<usize> {
+    let total: f64 = lengths.iter().sum();
+    let want: Vec<f64> = lengths.iter().map(|l| points as f64 * l / total).collect();
+    let mut count: Vec<usize> = want.iter().map(|w| w.floor() as usize).collect();
+    let mut order: Vec<usize> = (0..lengths.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (ra, rb) = (want[a] - want[a].floor(), want[b] - want[b].floor());
+        rb.total_cmp(&ra).then(a.cmp(&b))
+    });
+    let missing = points - count.iter().sum::<usize>();
+    for &i in order.iter().take(missing) {
+        count[i] += 1;
+    }
+    count
 }
 
 fn extent(p: &[[f64; 2]]) -> f64 {

@@ -311,19 +311,7 @@ impl PoreShape {
                 Piece::Arc { radius, .. } => radius * sweep(j).1,
             })
             .collect();
-        let total: f64 = length.iter().sum();
-        let extra = (n - k) as f64;
-        let want: Vec<f64> = length.iter().map(|l| extra * l / total).collect();
-        let mut count: Vec<usize> = want.iter().map(|w| w.floor() as usize).collect();
-        let mut order: Vec<usize> = (0..k).collect();
-        order.sort_by(|&a, &b| {
-            let (ra, rb) = (want[a] - want[a].floor(), want[b] - want[b].floor());
-            rb.total_cmp(&ra).then(a.cmp(&b))
-        });
-        let missing = n - k - count.iter().sum::<usize>();
-        for &j in order.iter().take(missing) {
-            count[j] += 1;
-        }
+        let count = super::outline::shares(&length, n - k);
         let [cx, cy] = self.centre;
         let mut out = Vec::with_capacity(n);
         for j in 0..k {
