@@ -85,13 +85,9 @@ impl CurveState {
 
     /// `ℓ_i`, the length of edge `i → i+1`.
     pub fn edge_lengths(&self) -> Vec<f64> {
-        let n = self.len();
-        (0..n)
-            .map(|i| {
-                let j = (i + 1) % n;
-                (self.x[j] - self.x[i]).hypot(self.y[j] - self.y[i])
-            })
-            .collect()
+        let mut len = Vec::new();
+        edge_lengths_into(self, &mut len);
+        len
     }
 
     /// `h_i`, each vertex's dual length.
