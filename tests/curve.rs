@@ -128,23 +128,23 @@ fn cells_are_conserved_and_decay_exactly() {
 
 #[test]
 fn tissue_area_grows_at_kf_times_cell_number() {
-    // A = 0: A_T(t) = kf N0 t, to the error of the time integration alone (the scheme
-    // keeps dA/dt = −kf N exactly, and its merges and splits keep the area).
+    // A = 0: A_T(t) = kf N0 t. The semi-discrete scheme keeps dA/dt = −kf N exactly,
+    // its merges and splits keep the area, and each motion step is projected back onto
+    // the area it must have (`project_area`): what is left is round-off, at any step.
     let err = |safety: f64| {
         let c = on_square(1024, physics(0.005, 0.0));
         let (a0, n0) = (c.state().area(), c.state().cells());
-        let (c, _) = advance(c, 13.0, safety);
+        let (c, steps) = advance(c, 13.0, safety);
         let want = n0 * 13.0;
-        ((a0 - c.state().area()) - want).abs() / want
+        (((a0 - c.state().area()) - want).abs() / want, steps)
     };
-    let errs: Vec<f64> = [0.8, 0.4, 0.2].iter().map(|&s| err(s)).collect();
-    let orders: Vec<f64> = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
-    println!("area law at safety 0.8, 0.4, 0.2: {errs:?}, orders {orders:.2?}");
-    // Measured: 7.8e-9 at the default safety.
-    assert!(errs[0] < 1e-8, "{:.2e}", errs[0]);
-    // Measured: 2.1 then 2.6 (2.75 from 0.2 to 0.1): SSP-RK3's third order, reached as
-    // the step shrinks; at least second order from the first halving.
-    assert!(orders[0] > 1.9 && orders[1] > 2.4, "orders {orders:?}");
+    for safety in [0.8, 0.4, 0.2] {
+        let (e, steps) = err(safety);
+        println!("area law at safety {safety}: {e:.1e} after {steps} steps");
+        // Measured: 1.4e-13, 3.0e-13, 3.4e-13 (round-off growing with the steps; the
+        // unprojected scheme had 7.8e-9 at safety 0.8, falling at third order).
+        assert!(e < 2e-12, "{e:.2e}");
+    }
 }
 
 #[test]
@@ -246,10 +246,11 @@ fn a_c_shaped_pore_grows_with_its_balances_kept() {
             a0 - s.area()
         );
         assert!(finite);
-        // Measured: 1.1e-15; the area law 3.2e-7 (D = 1e-4, where the cells crowd into
-        // the C's ends) and 4.6e-9 (D = 0.01) at the default safety.
+        // Measured: 2.2e-15; the area law 2.4e-14 (D = 1e-4, where the cells crowd into
+        // the C's ends) and 9.4e-14 (D = 0.01) at the default safety (3.2e-7 and 4.6e-9
+        // before the motion was projected onto it).
         assert!(n_err < 1e-14, "{n_err:.1e}");
-        assert!(area_err < 1e-6, "{area_err:.1e}");
+        assert!(area_err < 1e-12, "{area_err:.1e}");
     }
 }
 
@@ -308,52 +309,9 @@ fn a_manifest_runs_curve_on_a_pore() {
         "circle by manifest: A_T within {worst:.1e} of kf ∫N dt, N within {:.1e}",
         rec.max_cell_error()
     );
-    // Measured: 7.6e-11 and 3.6e-15 (depletion enters the motion exactly, through its
-    // own time σ; a half-step splitting of it left 1.1e-5).
-    assert!(worst < 5e-10, "{worst:.1e}");
+    // Measured: 1.6e-14 and 3.9e-15 (depletion enters the motion exactly, through its
+    // own time σ, and each motion step is projected onto the area law; a half-step
+    // splitting of depletion left 1.1e-5).
+    assert!(worst < 5e-13, "{worst:.1e}");
     assert!(rec.max_cell_error() < 1e-14);
-}
-
-/// An hourglass: two 1 mm squares joined by a neck 0.2 mm wide. The fronts from the
-/// neck's two sides meet long before either square closes: the run stops there as
-/// `pinched`, naming where, with the state before it kept (splitting the void into two
-/// is not done yet).
-#[test]
-fn an_hourglass_pinches_and_says_where() {
-    let text = "geometry: {shape: outline, points: [[0, 0], [1, 0], [1, 0.4], [1.4, 0.4], [1.4, 0], [2.4, 0], [2.4, 1], [1.4, 1], [1.4, 0.6], [1, 0.6], [1, 1], [0, 1]]}\n\
-                physics: {diffusivity: 0.001, depletion_rate: 0}\n\
-                numerics: {scheme: curve, cells: 480}\n\
-                time: {end: 30, output_interval: 1}\n";
-    let scene = tissuegrowth::experiment::parse_scene(text, "hourglass.yaml").expect("a scene");
-    let rec = run(&scene.spec);
-    println!(
-        "hourglass: {:?} at {:.4} d: {} ({} steps)",
-        rec.outcome, rec.outcome_time, rec.detail, rec.status.steps
-    );
-    assert_eq!(rec.outcome, tissuegrowth::simulation::Outcome::Pinched);
-    assert!(rec.detail.contains("pinches"), "{}", rec.detail);
-    // The neck is 0.2 mm across and its flat sides move at v0 = 0.016 mm/day at most
-    // (their ends are the neck's convex mouths, where the cells thin out and diffuse
-    // in), so they meet after 0.1/v0 = 6.25 days. Measured: 6.40 days.
-    assert!(
-        rec.outcome_time > 6.25 && rec.outcome_time < 7.0,
-        "{}",
-        rec.outcome_time
-    );
-    // Where: on the neck's axis, between the squares.
-    let (x, y) = {
-        let d = &rec.detail;
-        let open = d.find('(').expect("a place");
-        let close = d.find(')').expect("a place");
-        let mut it = d[open + 1..close]
-            .split(", ")
-            .map(|v| v.parse::<f64>().expect("a number"));
-        (it.next().expect("x"), it.next().expect("y"))
-    };
-    assert!(
-        (1.0..=1.4).contains(&x) && (y - 0.5).abs() < 0.1,
-        "({x}, {y})"
-    );
-    assert!(rec.max_cell_error() < 1e-14);
-    assert!(rec.outcome.is_failure(), "not a completed run");
 }

@@ -31,12 +31,14 @@
 //! that no vertex moves more than half of an edge it bounds; depletion exact, through
 //! the motion's own time (see `Curve::take_step`).
 
+mod solver;
+pub mod topology;
+
+pub use solver::CurveSolver;
+
 use crate::model::{Physics, FLAT_CURVATURE};
-use crate::numerics::boundary::Ends;
 use crate::numerics::tridiagonal::CyclicFactor;
-use crate::numerics::{
-    health_of, CellState, Health, InterfaceView, Solver, StepInfo, StepPolicy, Tracked,
-};
+use crate::numerics::{StepInfo, StepPolicy};
 
 /// The time stepping as ids and files name it.
 pub const STEPPING: &str = "strang-trbdf2-ssprk3";
@@ -197,7 +199,13 @@ impl Curve {
         }
         state.m = state.dual_lengths().iter().map(|h| phys.rho0 * h).collect();
         let flat = FLAT_CURVATURE / state.length();
-        Ok(Curve {
+        Ok(Curve::from_state(state, phys, flat))
+    }
+
+    /// A front on `state` as it is (a part of a front that pinched, with its parent's
+    /// `flat`).
+    fn from_state(state: CurveState, phys: Physics, flat: f64) -> Self {
+        Curve {
             previous: state.clone(),
             stage: [state.clone(), state.clone()],
             state,
@@ -206,7 +214,7 @@ impl Curve {
             phys,
             flat,
             remeshes: 0,
-        })
+        }
     }
 
     /// A front on a closed curve sampled at `n` points of equal parameter spacing.
@@ -285,12 +293,23 @@ impl Curve {
         euler(s1, &self.rates, dt, s2);
         let u = std::mem::take(&mut self.state);
         combine(1.0 / 3.0, &u, 2.0 / 3.0, s2, &mut self.state);
+        if !self.phys.secretion_law.needs_curvature() {
+            // With one kf the exact motion takes `kf N dt` off the area, whatever the
+            // shape; Runge–Kutta keeps that only to its own order.
+            let target = u.area() - self.phys.kf0 * u.cells() * dt;
+            project_area(&mut self.state, target, &mut self.rates);
+        }
         self.stage[1] = u;
     }
 
     /// Undo the last step.
     pub fn rollback(&mut self) {
         self.state.clone_from(&self.previous);
+    }
+
+    /// The stable step of the current state (see [`rates`]).
+    fn limit(&mut self) -> f64 {
+        rates(&self.state, &self.phys, self.flat, &mut self.rates)
     }
 }
 
@@ -440,7 +459,10 @@ fn rates(s: &CurveState, phys: &Physics, flat: f64, out: &mut Rates) -> f64 {
             phys.kf0
         };
         // w = s (n_{i−1} + n_i) / (1 + n_{i−1}·n_i), s = kf ρ.
-        let scale = kf * s.m[i] / h / (1.0 + dot);
+        // A cusp (antiparallel edges, as a cut can leave for a step) gets the largest
+        // finite speed rather than a division by zero: the step limit then keeps its
+        // vertex within its edges.
+        let scale = kf * s.m[i] / h / (1.0 + dot).max(f64::EPSILON);
         out.wx[i] = -scale * (ty[im] + ty[i]);
         out.wy[i] = scale * (tx[im] + tx[i]);
     }
@@ -449,6 +471,36 @@ fn rates(s: &CurveState, phys: &Physics, flat: f64, out: &mut Rates) -> f64 {
         let j = if i + 1 == n { 0 } else { i + 1 };
         limit.min(0.5 * l / (speed(i) + speed(j)))
     })
+}
+
+/// Move every vertex along its corner's bisector, `(n₋ + n₊)/(1 + n₋·n₊)` (each edge
+/// then moves by the same distance along its normal), by the one distance that brings
+/// the area to `target`: the motion projected back onto the area law (Hairer, Lubich
+/// & Wanner, *Geometric Numerical Integration*, §IV.4). The distance is of the order of
+/// the step's time error; one Newton step leaves its square.
+fn project_area(s: &mut CurveState, target: f64, r: &mut Rates) {
+    let n = s.len();
+    let excess = s.area() - target;
+    if excess == 0.0 {
+        return;
+    }
+    edge_lengths_into(s, &mut r.len);
+    let length: f64 = r.len.iter().sum();
+    // Moving every edge inwards by δ takes δ L off the area (to first order in δ).
+    let delta = excess / length;
+    r.tx.resize(n, 0.0);
+    r.ty.resize(n, 0.0);
+    for i in 0..n {
+        let j = if i + 1 == n { 0 } else { i + 1 };
+        (r.tx[i], r.ty[i]) = ((s.x[j] - s.x[i]) / r.len[i], (s.y[j] - s.y[i]) / r.len[i]);
+    }
+    for i in 0..n {
+        let im = if i == 0 { n - 1 } else { i - 1 };
+        let dot = r.tx[im] * r.tx[i] + r.ty[im] * r.ty[i];
+        let scale = delta / (1.0 + dot).max(f64::EPSILON);
+        s.x[i] -= scale * (r.ty[im] + r.ty[i]);
+        s.y[i] += scale * (r.tx[im] + r.tx[i]);
+    }
 }
 
 /// Keep the vertices spread: merge edges much shorter than the mean spacing, split the
@@ -570,180 +622,11 @@ fn split(s: &mut CurveState, j: usize, len: &[f64]) {
     s.m.insert(at, take_a + take_b);
 }
 
-/// [`Curve`] as a run's [`Solver`]: its cells and lengths in the units of a grid of
-/// `n` cells over one turn (`Δs = 2π/n`, so that `N = Σ eta Δs` and `L = Σ g Δs` as
-/// for `kt`), `r` each point's distance from the pore's centre, and the area it
-/// started with (for `A_T`).
-pub struct CurveSolver {
-    curve: Curve,
-    ds: f64,
-    centre: [f64; 2],
-    area0: f64,
-    r: Vec<f64>,
-}
-
-impl CurveSolver {
-    pub fn new(curve: Curve, centre: [f64; 2]) -> Self {
-        let n = curve.state().len();
-        let area0 = curve.state().area();
-        let mut solver = CurveSolver {
-            curve,
-            ds: std::f64::consts::TAU / n as f64,
-            centre,
-            area0,
-            r: Vec::new(),
-        };
-        solver.update_r();
-        solver
-    }
-
-    fn update_r(&mut self) {
-        let s = self.curve.state();
-        let [cx, cy] = self.centre;
-        self.r.clear();
-        self.r
-            .extend(s.x.iter().zip(&s.y).map(|(x, y)| (x - cx).hypot(y - cy)));
-    }
-
-    /// The radius of the circle with the void's area: what closes.
-    fn area_radius(&self) -> f64 {
-        (self.curve.state().area().max(0.0) / std::f64::consts::PI).sqrt()
-    }
-}
-
-impl Solver for CurveSolver {
-    fn step(&mut self, _t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo {
-        let info = self.curve.take_step(policy, max_dt);
-        self.update_r();
-        info
-    }
-
-    fn rollback(&mut self) {
-        self.curve.rollback();
-        self.update_r();
-    }
-
-    fn view(&self, _t: f64) -> InterfaceView {
-        let s = self.curve.state();
-        let h = s.dual_lengths();
-        InterfaceView {
-            r: self.r.clone(),
-            eta: s.m.iter().map(|m| m / self.ds).collect(),
-            rho: s.m.iter().zip(&h).map(|(m, h)| m / h).collect(),
-            g: h.iter().map(|h| h / self.ds).collect(),
-        }
-    }
-
-    fn health(&self, _t: f64) -> Health {
-        let s = self.curve.state();
-        let n = s.len();
-        let h = s.dual_lengths();
-        let radius = self.area_radius();
-        let mut health = health_of(
-            n,
-            |i| CellState {
-                r: radius,
-                r_s: 0.0,
-                eta: s.m[i] / self.ds,
-                rho: s.m[i] / h[i],
-                g: h[i] / self.ds,
-            },
-            true,
-            Ends::Periodic,
-        );
-        health.finite &= s.x.iter().chain(&s.y).all(|v| v.is_finite());
-        if health.finite {
-            health.crossing = first_crossing(s);
-        }
-        health
-    }
-
-    fn save(&self, into: &mut Vec<f64>) {
-        let s = self.curve.state();
-        into.clear();
-        into.extend_from_slice(&s.x);
-        into.extend_from_slice(&s.y);
-        into.extend_from_slice(&s.m);
-    }
-
-    fn load(&mut self, from: &[f64]) {
-        let n = from.len() / 3;
-        let s = &mut self.curve.state;
-        s.x.clear();
-        s.x.extend_from_slice(&from[..n]);
-        s.y.clear();
-        s.y.extend_from_slice(&from[n..2 * n]);
-        s.m.clear();
-        s.m.extend_from_slice(&from[2 * n..]);
-        self.update_r();
-    }
-
-    fn thickness(&self) -> &[f64] {
-        &self.r
-    }
-
-    fn tracked(&self) -> Option<Tracked> {
-        let s = self.curve.state();
-        Some(Tracked {
-            x: s.x.clone(),
-            y: s.y.clone(),
-            kappa: s.curvature(),
-            tissue_area: self.area0 - s.area(),
-        })
-    }
-}
-
 /// Where two edges of the polygon that are not neighbours meet (the midpoint of the first
-/// of them), if any: the front meeting itself. Edges are binned on a grid of the longest
-/// edge's size, so only edges in the same or touching bins are compared: O(n).
+/// of them), if any: the front meeting itself.
 pub fn first_crossing(s: &CurveState) -> Option<[f64; 2]> {
-    let n = s.len();
-    let mut len = Vec::new();
-    edge_lengths_into(s, &mut len);
-    let size = len.iter().copied().fold(0.0f64, f64::max);
-    if size.is_nan() || size <= 0.0 {
-        return None;
-    }
-    let (x0, y0) = (
-        s.x.iter().copied().fold(f64::INFINITY, f64::min),
-        s.y.iter().copied().fold(f64::INFINITY, f64::min),
-    );
-    let bin = |x: f64, y: f64| (((x - x0) / size) as i64, ((y - y0) / size) as i64);
-    let mut bins: std::collections::HashMap<(i64, i64), Vec<usize>> =
-        std::collections::HashMap::with_capacity(2 * n);
-    for i in 0..n {
-        let j = if i + 1 == n { 0 } else { i + 1 };
-        let (a, b) = (bin(s.x[i], s.y[i]), bin(s.x[j], s.y[j]));
-        for bx in a.0.min(b.0)..=a.0.max(b.0) {
-            for by in a.1.min(b.1)..=a.1.max(b.1) {
-                bins.entry((bx, by)).or_default().push(i);
-            }
-        }
-    }
-    let point = |i: usize| [s.x[i], s.y[i]];
-    let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
-    let mut first: Option<usize> = None;
-    for edges in bins.values() {
-        for (k, &a) in edges.iter().enumerate() {
-            for &b in &edges[k + 1..] {
-                let neighbours = next(a) == b || next(b) == a;
-                if a == b || neighbours {
-                    continue;
-                }
-                if crate::geometry::outline::segments_meet(
-                    point(a),
-                    point(next(a)),
-                    point(b),
-                    point(next(b)),
-                ) {
-                    let e = a.min(b);
-                    first = Some(first.map_or(e, |f| f.min(e)));
-                }
-            }
-        }
-    }
-    first.map(|i| {
-        let j = next(i);
+    topology::crossing_pair(s).map(|(i, _)| {
+        let j = if i + 1 == s.len() { 0 } else { i + 1 };
         [0.5 * (s.x[i] + s.x[j]), 0.5 * (s.y[i] + s.y[j])]
     })
 }

@@ -110,8 +110,6 @@ pub struct Health {
     /// Fraction of the cells where ρ has a strict local extremum of more than round-off
     /// on both sides: near 1/2 for a grid-scale zigzag, a few cells in a resolved state.
     pub zigzag_fraction: f64,
-    /// Where a tracked front meets itself (`curve`: the void pinching into two), if it does.
-    pub crossing: Option<[f64; 2]>,
 }
 
 /// Bounds on a state's [`Health`] from a cheaper pass than the health check's: the
@@ -162,6 +160,40 @@ pub trait Solver: Send {
     fn tracked(&self) -> Option<Tracked> {
         None
     }
+    /// Cells that have left the interface (where the front met itself, or a void closed
+    /// while others remain), decayed to now: `N = N0 e^{−At} − cells_left` exactly.
+    fn cells_left(&self) -> f64 {
+        0.0
+    }
+    /// What happened to the front's topology so far, in order.
+    fn front_events(&self) -> &[FrontEvent] {
+        &[]
+    }
+}
+
+crate::named! {
+    /// A change of the tracked front's topology.
+    pub enum FrontEventKind as "front event" {
+        /// Two parts of the front met: it was cut there into separate voids.
+        Pinch = "pinch",
+        /// A void closed while others remain; it is dropped with its cells.
+        Closed = "closed",
+    }
+}
+
+/// One change of the front's topology: when, where, the cells that left the interface
+/// with it, and the tissue area it added at once (a closed void's last area; at a pinch,
+/// minus the area both fronts had covered, which the bisection to the first meeting
+/// keeps at round-off). With them, `A_T(t) = kf ∫ N dt + Σ area` and
+/// `N(t) = N0 e^{−At} − Σ cells e^{−A(t − time)}`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrontEvent {
+    pub time: f64,
+    pub kind: FrontEventKind,
+    pub x: f64,
+    pub y: f64,
+    pub cells: f64,
+    pub area: f64,
 }
 
 /// An interface tracked as points ([`Solver::tracked`]).
@@ -173,6 +205,8 @@ pub struct Tracked {
     pub kappa: Vec<f64>,
     /// `A_T`, the tissue area produced since the start.
     pub tissue_area: f64,
+    /// Which void each point is on (0, 1, … in the order the front was cut).
+    pub component: Vec<u32>,
 }
 
 /// One cell as the health check sees it: thickness, slope, projected density, density
@@ -211,7 +245,6 @@ pub(crate) fn health_of(
         eta_sum: 0.0,
         g_sum: 0.0,
         zigzag_fraction: 0.0,
-        crossing: None,
     };
     let (mut eta_lanes, mut g_lanes) = ([0.0f64; 4], [0.0f64; 4]);
     // `rho[0..2]` carry the two cells before the block, to find extrema across blocks.
@@ -531,7 +564,6 @@ mod tests {
             eta_sum: rho.iter().zip(r).map(|(p, g)| p * g).sum(),
             g_sum: r.iter().sum(),
             zigzag_fraction: zigzags as f64 / n as f64,
-            crossing: None,
         }
     }
 

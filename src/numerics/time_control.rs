@@ -125,6 +125,12 @@ impl Solver for TimeControlled {
     fn tracked(&self) -> Option<super::Tracked> {
         self.inner.tracked()
     }
+    fn cells_left(&self) -> f64 {
+        self.inner.cells_left()
+    }
+    fn front_events(&self) -> &[super::FrontEvent] {
+        self.inner.front_events()
+    }
     fn thickness(&self) -> &[f64] {
         self.inner.thickness()
     }

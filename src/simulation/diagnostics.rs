@@ -19,7 +19,13 @@ pub struct Snapshot {
     pub kappa: Vec<f64>,
     /// Thickness h or R (mm).
     pub r: Vec<f64>,
+    /// Which void each point is on, for a tracked front (`curve`; empty otherwise);
+    /// [`NO_POINT`] past the last point when there are fewer points than the grid's.
+    pub component: Vec<i32>,
 }
+
+/// The `component` of a padding entry (the other fields there are NaN).
+pub const NO_POINT: i32 = -1;
 
 /// Scalars over the output times.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -96,6 +102,7 @@ pub(super) fn measure(v: &InterfaceView, t: f64, layout: &Layout) -> (Snapshot, 
         eta: v.eta.clone(),
         kappa,
         r: v.r.clone(),
+        component: Vec::new(),
     };
     (snapshot, n, l, a)
 }
@@ -111,14 +118,23 @@ pub(super) fn measure_tracked(
     let ds = layout.grid.ds;
     let n: f64 = v.eta.iter().sum::<f64>() * ds;
     let l: f64 = v.g.iter().sum::<f64>() * ds;
+    // The file's width is the grid's: a front with fewer points is padded.
+    let width = layout.grid.cells;
+    let pad = |mut v: Vec<f64>| {
+        v.resize(width.max(v.len()), f64::NAN);
+        v
+    };
+    let mut component: Vec<i32> = points.component.iter().map(|&c| c as i32).collect();
+    component.resize(width.max(component.len()), NO_POINT);
     let snapshot = Snapshot {
         t,
-        x: points.x,
-        y: points.y,
-        rho: v.rho.clone(),
-        eta: v.eta.clone(),
-        kappa: points.kappa,
-        r: v.r.clone(),
+        x: pad(points.x),
+        y: pad(points.y),
+        rho: pad(v.rho.clone()),
+        eta: pad(v.eta.clone()),
+        kappa: pad(points.kappa),
+        r: pad(v.r.clone()),
+        component,
     };
     (snapshot, n, l, points.tissue_area)
 }

@@ -150,7 +150,11 @@ fn build_curve(spec: &RunSpec) -> (Box<dyn Solver>, Layout) {
         centre,
         reduction: super::Reduction::NONE,
     };
-    (Box::new(CurveSolver::new(curve, layout.centre)), layout)
+    let closure = radius * spec.numerics.closure_fraction;
+    (
+        Box::new(CurveSolver::new(curve, layout.centre, closure)),
+        layout,
+    )
 }
 
 fn make<P: Parameterisation>(

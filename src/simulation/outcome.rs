@@ -22,9 +22,6 @@ crate::named! {
         /// The cell number drifted from N0 e^{−At} by more than
         /// `numerics.cell_error_limit` (a non-conservative scheme losing or making cells).
         NotConserved = "cells_not_conserved",
-        /// The tracked front met itself (`curve`): the void pinches into two there, which
-        /// the run does not follow yet.
-        Pinched = "pinched",
     }
 }
 
@@ -79,12 +76,6 @@ pub(super) fn judge(h: &Health, x: &Expect) -> Option<(Outcome, String)> {
         return Some((
             Outcome::NonFinite,
             "the state holds a NaN or an infinity".into(),
-        ));
-    }
-    if let Some([x, y]) = h.crossing {
-        return Some((
-            Outcome::Pinched,
-            format!("the front meets itself near ({x:.6}, {y:.6}) mm: the void pinches into two there, and `curve` does not split it into two voids yet"),
         ));
     }
     if h.min_rho < -NEGATIVE_TOLERANCE * mean_rho.abs() {

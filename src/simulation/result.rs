@@ -44,6 +44,8 @@ pub struct RunRecord {
     pub sector_cells: usize,
     /// What `scheme: auto` picked and why.
     pub auto: Option<super::auto::AutoInfo>,
+    /// Changes of the front's topology (`curve`), in order.
+    pub events: Vec<crate::numerics::FrontEvent>,
 }
 
 impl RunRecord {

@@ -44,16 +44,19 @@ pub fn solve(spec: &RunSpec, cancel: &std::sync::atomic::AtomicBool) -> Option<R
         if run.flickers {
             note_flicker(&mut run.status, &snap.kappa, l, t);
         }
-        series.push(t, n, l, a, cell_error(n, n0, decay_rate, t));
+        let left = run.solver.cells_left();
+        series.push(t, n, l, a, cell_error(n + left, n0, decay_rate, t));
         snapshots.push(snap);
     }
     let t = run.t;
     if stop.outcome != Outcome::Completed && series.time.last() != Some(&t) {
         // Keep the last state that passed every check.
         let (snap, n, l, a) = run.record();
-        series.push(t, n, l, a, cell_error(n, n0, decay_rate, t));
+        let left = run.solver.cells_left();
+        series.push(t, n, l, a, cell_error(n + left, n0, decay_rate, t));
         snapshots.push(snap);
     }
+    let events = run.solver.front_events().to_vec();
     let mut status = run.status;
     if status.steps == 0 {
         status.dt_min = 0.0;
@@ -70,6 +73,7 @@ pub fn solve(spec: &RunSpec, cancel: &std::sync::atomic::AtomicBool) -> Option<R
         numerics: spec.numerics.clone(),
         sector_cells: spec.numerics.cells / run.layout.reduction.factor(),
         auto: None,
+        events,
     })
 }
 
@@ -215,7 +219,7 @@ impl<'a> TimeLoop<'a> {
         let decay_rate = self.spec.physics.depletion_rate;
         outcome::Expect {
             // The solver's sums run over one sector.
-            eta_sum: self.n0 * (-decay_rate * t_new).exp()
+            eta_sum: (self.n0 * (-decay_rate * t_new).exp() - self.solver.cells_left())
                 / self.layout.grid.ds
                 / self.layout.reduction.factor() as f64,
             polar: self.layout.polar(),
@@ -247,7 +251,8 @@ fn note_flicker(status: &mut SolverStatus, kappa: &[f64], length: f64, t: f64) {
     }
 }
 
-/// `|N − N0 e^{−A t}| / (N0 e^{−A t})`.
+/// `|N − N0 e^{−A t}| / (N0 e^{−A t})`, with `n` the cells on the interface plus those
+/// that left it (decayed), where a front changes its topology.
 pub fn cell_error(n: f64, n0: f64, a: f64, t: f64) -> f64 {
     let exact = n0 * (-a * t).exp();
     (n - exact).abs() / exact

@@ -14,6 +14,9 @@
 //!     s (s)                  interface parameter (x in mm or θ in rad); dimension scale
 //!     x, y, rho, eta, kappa, r (time, s)
 //!     N, L, tissue_area, cell_number_error (time)
+//!     component (time, s)    `curve` runs only (layout 3): the void each point is on
+//!     event (event)          `curve` runs only (layout 3): changes of the front's
+//!     event_time, event_kind, event_x, event_y, event_cells, event_area (event)
 //!   fit/                     written by `tissuegrowth fit` (layout 2); attrs: alpha,
 //!                            best_*, kappa_window, the data files verbatim, …
 //!     depletion_rate (depletion_rate), diffusivity (diffusivity)   dimension scales
@@ -22,7 +25,9 @@
 
 /// Version of this layout, stored in the root attribute `layout_version`.
 /// 1: runs and summary. 2: adds the optional `/fit` group (nothing else changed).
-pub const LAYOUT_VERSION: i64 = 2;
+/// 3: adds, to `curve` runs only, `component` and the front's events (a front that
+/// pinches goes on as several voids); every earlier name is unchanged.
+pub const LAYOUT_VERSION: i64 = 3;
 /// Oldest layout this build still reads (every later one only added to it).
 pub const OLDEST_READABLE: i64 = 1;
 /// Identifies files written by this tool.
@@ -50,6 +55,40 @@ pub const FIELDS: &[(&str, &str, &str)] = &[
     ("kappa", "1/mm", "signed curvature, negative where concave"),
     ("r", "mm", "thickness: trench height h or pore radius R"),
 ];
+/// Per-point labels over (time, s) of a tracked front (`curve`).
+pub const COMPONENT: (&str, &str, &str) = (
+    "component",
+    "1",
+    "void the point is on (0, 1, ... in the order the front was cut); -1 past the last point",
+);
+/// The dimension of a tracked front's changes of topology, a scale of event indices.
+pub const EVENT: &str = "event";
+/// Numbers over `event`, in the order of [`crate::numerics::FrontEvent`]'s fields.
+pub const EVENT_NUMBERS: &[(&str, &str, &str)] = &[
+    (
+        "event_time",
+        "day",
+        "time of the change of the front's topology",
+    ),
+    (
+        "event_x",
+        "mm",
+        "where: the first cut (pinch) or the void's centre (closed)",
+    ),
+    (
+        "event_y",
+        "mm",
+        "where: the first cut (pinch) or the void's centre (closed)",
+    ),
+    (
+        "event_cells",
+        "mm/day x mm (kf0 = 1)",
+        "cells that left the interface with the event",
+    ),
+    ("event_area", "mm^2", "tissue area the event added at once"),
+];
+/// The kind of each event, a name (`pinch`, `closed`).
+pub const EVENT_KIND: (&str, &str, &str) = ("event_kind", "", "pinch or closed");
 /// Per-run series over time.
 pub const SERIES: &[(&str, &str, &str)] = &[
     (

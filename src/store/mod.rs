@@ -18,5 +18,5 @@ mod write;
 
 pub use fit::write_fit;
 pub use read::{read_file, read_run_ids, StoreError};
-pub use record::{Attr, Field, Results, Series, StoredRun};
+pub use record::{Attr, Field, Results, Series, StoredFront, StoredRun};
 pub use write::{now_utc, write_file, write_part, FileInfo};

@@ -1,8 +1,9 @@
 //! Reading files back: for resume, for assembling parts, for checks and tests.
 
 use super::layout::*;
-use super::record::{Attr, StoredRun};
+use super::record::{Attr, StoredFront, StoredRun};
 use super::write::FileInfo;
+use crate::numerics::{FrontEvent, FrontEventKind};
 use hdf5::types::{TypeDescriptor, VarLenUnicode};
 use hdf5::{File, Group, Location};
 use std::path::Path;
@@ -129,7 +130,39 @@ fn read_run(g: &Group, id: &str) -> hdf5::Result<StoredRun> {
             .iter()
             .map(|(n, _, _)| read(n))
             .collect::<hdf5::Result<_>>()?,
+        front: read_front(g)?,
     })
+}
+
+/// A tracked front's labels and events, where the run has them (`curve`, layout 3).
+fn read_front(g: &Group) -> hdf5::Result<Option<StoredFront>> {
+    if !g.link_exists(COMPONENT.0) {
+        return Ok(None);
+    }
+    let component = g.dataset(COMPONENT.0)?.read_raw::<i32>()?;
+    let column = |name: &str| -> hdf5::Result<Vec<f64>> { g.dataset(name)?.read_raw::<f64>() };
+    let numbers: Vec<Vec<f64>> = EVENT_NUMBERS
+        .iter()
+        .map(|(n, _, _)| column(n))
+        .collect::<hdf5::Result<_>>()?;
+    let kinds = g.dataset(EVENT_KIND.0)?.read_raw::<VarLenUnicode>()?;
+    let mut events = Vec::with_capacity(kinds.len());
+    for (i, k) in kinds.iter().enumerate() {
+        let kind = k
+            .as_str()
+            .parse::<FrontEventKind>()
+            .map_err(|_| hdf5::Error::from(format!("event {i}: unknown kind `{k}`")))?;
+        let at = |c: usize| numbers[c].get(i).copied().unwrap_or(f64::NAN);
+        events.push(FrontEvent {
+            time: at(0),
+            kind,
+            x: at(1),
+            y: at(2),
+            cells: at(3),
+            area: at(4),
+        });
+    }
+    Ok(Some(StoredFront { component, events }))
 }
 
 /// Everything in a file: its root information (where present) and every run, in the

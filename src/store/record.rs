@@ -18,6 +18,16 @@ pub struct StoredRun {
     pub fields: Vec<Vec<f64>>,
     /// Series over time, in the order of `layout::SERIES`.
     pub series: Vec<Vec<f64>>,
+    /// What a tracked front (`curve`) adds.
+    pub front: Option<StoredFront>,
+}
+
+/// A tracked front's labels and events, as stored.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StoredFront {
+    /// The void each point is on, over (time, s), row-major; −1 where no point is.
+    pub component: Vec<i32>,
+    pub events: Vec<crate::numerics::FrontEvent>,
 }
 
 /// A per-run field over (time, s), in the order of `layout::FIELDS`.
@@ -179,6 +189,18 @@ impl StoredRun {
                 rec.series.tissue_area.clone(),
                 rec.series.cell_error.clone(),
             ],
+            front: rec
+                .snapshots
+                .iter()
+                .all(|s| !s.component.is_empty())
+                .then(|| StoredFront {
+                    component: rec
+                        .snapshots
+                        .iter()
+                        .flat_map(|s| s.component.iter().copied())
+                        .collect(),
+                    events: rec.events.clone(),
+                }),
         }
     }
 }

@@ -83,7 +83,57 @@ fn write_run(parent: &Group, run: &StoredRun) -> Result<()> {
         dimscale::attach(&ds, &time, 0)?;
         describe(&ds, units, long)?;
     }
+    if let Some(front) = &run.front {
+        write_front(&g, front, (&time, &s), (nt, ns))?;
+    }
     Ok(())
+}
+
+/// A tracked front's `component` over (time, s) and its events over `event`.
+fn write_front(
+    g: &Group,
+    front: &super::record::StoredFront,
+    (time, s): (&hdf5::Dataset, &hdf5::Dataset),
+    (nt, ns): (usize, usize),
+) -> Result<()> {
+    let (name, units, long) = COMPONENT;
+    let a = Array2::from_shape_vec((nt, ns), front.component.clone())
+        .map_err(|e| hdf5::Error::from(e.to_string()))?;
+    let ds = g.new_dataset_builder().with_data(&a).create(name)?;
+    dimscale::attach(&ds, time, 0)?;
+    dimscale::attach(&ds, s, 1)?;
+    describe(&ds, units, long)?;
+    let ev = &front.events;
+    let index: Vec<i64> = (0..ev.len() as i64).collect();
+    let scale = g
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(&index[..]))
+        .create(EVENT)?;
+    dimscale::set_scale(&scale, EVENT)?;
+    describe(&scale, "1", "index of the change of the front's topology")?;
+    let columns: [Vec<f64>; 5] = [
+        ev.iter().map(|e| e.time).collect(),
+        ev.iter().map(|e| e.x).collect(),
+        ev.iter().map(|e| e.y).collect(),
+        ev.iter().map(|e| e.cells).collect(),
+        ev.iter().map(|e| e.area).collect(),
+    ];
+    for ((name, units, long), data) in EVENT_NUMBERS.iter().zip(&columns) {
+        let ds = g
+            .new_dataset_builder()
+            .with_data(ArrayView1::from(&data[..]))
+            .create(*name)?;
+        dimscale::attach(&ds, &scale, 0)?;
+        describe(&ds, units, long)?;
+    }
+    let (name, units, long) = EVENT_KIND;
+    let kinds: Vec<VarLenUnicode> = ev.iter().map(|e| text(e.kind.name())).collect();
+    let ds = g
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(&kinds[..]))
+        .create(name)?;
+    dimscale::attach(&ds, &scale, 0)?;
+    describe(&ds, units, long)
 }
 
 /// The per-run summary over the `run` dimension at the root.

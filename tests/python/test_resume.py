@@ -229,7 +229,12 @@ def test_a_file_of_an_earlier_binary_resumes_with_nothing_recomputed(tool, tmp_p
     sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
     from compare_results import differences
 
-    assert differences(fixture / "resume.h5", tmp_path / "resume.h5") == []
+    # The file is rewritten at this build's layout (3: it only added `curve` datasets,
+    # none of which these runs have); everything else is byte for byte the fixture's.
+    with h5py.File(fixture / "resume.h5", "r") as old, h5py.File(tmp_path / "resume.h5", "r") as new:
+        assert (old.attrs["layout_version"], new.attrs["layout_version"]) == (2, 3)
+    diffs = differences(fixture / "resume.h5", tmp_path / "resume.h5")
+    assert diffs == ["/: attribute layout_version differs"], diffs
 
 
 def run_datasets(path):

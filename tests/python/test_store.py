@@ -31,6 +31,7 @@ time: {end: 20, output_interval: 5}
 
 FIELDS = ["x", "y", "rho", "eta", "kappa", "r"]
 SERIES = ["N", "L", "tissue_area", "cell_number_error"]
+EVENT_NUMBERS = ["event_time", "event_x", "event_y", "event_cells", "event_area"]
 RUN_ATTRS = ["diffusivity", "depletion_rate", "kf0", "secretion_law", "rho0", "scheme", "integrator",
              "reconstruction", "cells", "safety", "forced_dt", "max_steps", "closure_fraction",
              "cell_error_limit", "symmetry_copies", "end_time", "outcome", "outcome_time",
@@ -60,7 +61,7 @@ def test_h5py_sees_the_documented_layout(sweep_file, tool):
     assert len(ids) == 4
     with h5py.File(path, "r") as f:
         assert f.attrs["tool"] == "tissuegrowth"
-        assert f.attrs["layout_version"] == 2
+        assert f.attrs["layout_version"] == 3
         assert f.attrs["manifest"] == SWEEP
         assert f.attrs["run_count"] == 4
         assert f.attrs["axes"] == "geometry=2 physics.diffusivity=2"
@@ -79,6 +80,8 @@ def test_h5py_sees_the_documented_layout(sweep_file, tool):
                 assert name in g.attrs, name
             assert not any(name in g.attrs for name in AUTO_ATTRS)
             assert g.attrs["id"] == rid
+            # Only tracked fronts (`curve`) have components and events.
+            assert not any(name in g for name in ["component", "event"] + EVENT_NUMBERS)
 
 
 def test_xarray_opens_each_run_and_the_summary_with_named_dimensions(sweep_file, tool):
@@ -129,24 +132,64 @@ def test_values_are_what_the_solver_reported(tool, tmp_path):
     np.testing.assert_allclose(ds["kappa"], -1 / np.hypot(ds["x"], ds["y"]), rtol=1e-9)
 
 
-def test_layout_1_files_are_still_read_and_unknown_newer_layouts_refused(sweep_file, tool, tmp_path):
-    """Layout 2 only added the optional /fit group: a layout-1 file is checked and resumed
-    as before; a file from a newer layout is refused by name, not misread."""
+@pytest.mark.parametrize("version", [1, 2])
+def test_older_layouts_are_still_read_and_unknown_newer_layouts_refused(sweep_file, tool, tmp_path, version):
+    """Layouts 2 and 3 only added (the optional /fit group; `curve` runs' components and
+    events): files of layouts 1 and 2 are checked and resumed as before; a file from a
+    newer layout is refused by name, not misread."""
     path, manifest = sweep_file
     old = tmp_path / "old.h5"
     shutil.copy(path, old)
     with h5py.File(old, "r+") as f:
-        f.attrs["layout_version"] = 1
+        f.attrs["layout_version"] = version
     assert tool("check", old).returncode == 0
     out = tool("run", manifest, "-o", old)
     assert "computed     0 runs, reused 4" in out.stdout
     newer = tmp_path / "newer.h5"
     shutil.copy(path, newer)
     with h5py.File(newer, "r+") as f:
-        f.attrs["layout_version"] = 3
+        f.attrs["layout_version"] = 4
     proc = tool("check", newer, check=False)
     assert proc.returncode == 2
-    assert "written with layout version 3, this tool reads 1 to 2" in proc.stderr
+    assert "written with layout version 4, this tool reads 1 to 3" in proc.stderr
+
+
+HOURGLASS = """\
+name: hourglass
+geometry: {shape: outline, points: [[0, 0], [1, 0], [1, 0.4], [1.4, 0.4], [1.4, 0], [2.4, 0], [2.4, 1], [1.4, 1], [1.4, 0.6], [1, 0.6], [1, 1], [0, 1]]}
+physics: {diffusivity: 0.001, depletion_rate: 0.05}
+numerics: {scheme: curve, cells: 256}
+time: {end: 30, output_interval: 0.5}
+"""
+
+
+def test_a_front_that_pinches_stores_its_voids_and_events(tool, tmp_path):
+    """A `curve` run labels each point with its void (`component`) and lists the front's
+    changes of topology over `event`; xarray opens both with named dimensions, and the
+    stored events close the cell balance: N = N0 e^(-At) - sum of cells e^(-A(t - t_k))."""
+    (tmp_path / "h.yaml").write_text(HOURGLASS)
+    tool("run", "h.yaml", "-o", "h.h5", "-q")
+    (rid,) = planned_ids(tool, tmp_path / "h.yaml")
+    ds = xr.open_dataset(tmp_path / "h.h5", group=f"runs/{rid}", engine="h5netcdf")
+    assert ds["component"].dims == ("time", "s") and ds["component"].shape == ds["x"].shape
+    assert ds["event_time"].dims == ("event",)
+    kinds = list(ds["event_kind"].values)
+    assert kinds[0] == "pinch" and set(kinds[1:]) <= {"closed"}, kinds
+    assert ds.attrs["outcome"] == "pore_closed"
+    # Two voids from the pinch until one is dropped as closed (or both close at once).
+    voids = ds["component"].max("s") + 1
+    t_pinch = float(ds["event_time"][0])
+    t_closed = float(ds["event_time"][1]) if len(kinds) > 1 else ds.attrs["outcome_time"]
+    np.testing.assert_array_equal(voids, np.where((ds.time >= t_pinch) & (ds.time < t_closed), 2, 1))
+    assert abs(float(ds["event_y"][0]) - 0.5) < 1e-3
+    t = ds["time"].values
+    lost = sum(c * np.exp(-0.05 * (t - tk)) * (t >= tk)
+               for tk, c in zip(ds["event_time"].values, ds["event_cells"].values))
+    n0 = float(ds["N"][0])
+    np.testing.assert_allclose(ds["N"].values, n0 * np.exp(-0.05 * t) - lost, rtol=1e-12)
+    assert float(ds["cell_number_error"].max()) < 1e-12
+    with h5py.File(tmp_path / "h.h5", "r") as f:
+        assert f.attrs["layout_version"] == 3
 
 
 def test_a_reduced_run_stores_the_whole_interface(tool, tmp_path):

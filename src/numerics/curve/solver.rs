@@ -1,0 +1,384 @@
+//! [`Curve`] as a run's [`Solver`]: the front as one or more voids, cut where it meets
+//! itself and dropped void by void as they close.
+
+use super::topology::{crossing_pair, share_points, untangle};
+use super::{Curve, CurveState};
+use crate::numerics::boundary::Ends;
+use crate::numerics::{
+    health_of, CellState, FrontEvent, FrontEventKind, Health, InterfaceView, Solver, StepInfo,
+    StepPolicy, Tracked,
+};
+
+/// Halvings of a step in which the front met itself, to find when it first did: the
+/// step shrinks by 2⁻⁶⁰, far below the round-off of the time itself.
+const MAX_HALVINGS: usize = 60;
+
+/// [`Curve`] as a run's [`Solver`]: its cells and lengths in the units of a grid of
+/// `n` cells over one turn (`Δs = 2π/n`, so that `N = Σ eta Δs` and `L = Σ g Δs` as
+/// for `kt`), `r` each point's distance from the pore's centre, and the area it
+/// started with (for `A_T`).
+///
+/// When the front meets itself within a step, the step is shortened by bisection to the
+/// first time it does (so the fronts overlap by round-off, not by a step's advance), the
+/// polygon is cut there into its voids ([`untangle`]) and the cells on ground both
+/// fronts reached leave the interface. A void whose area radius falls to the closure
+/// radius while others remain is dropped with its cells. Every such event is recorded,
+/// and the points stay `n` in all, shared among the voids by their lengths.
+pub struct CurveSolver {
+    parts: Vec<Curve>,
+    /// The parts before the last step, if it changed them (for [`Solver::rollback`]).
+    before: Option<Vec<Curve>>,
+    events: Vec<FrontEvent>,
+    events_before: usize,
+    /// Cells that have left the interface, decayed to now; and before the last step.
+    left: f64,
+    left_before: f64,
+    ds: f64,
+    points: usize,
+    centre: [f64; 2],
+    area0: f64,
+    closure_radius: f64,
+    r: Vec<f64>,
+}
+
+impl CurveSolver {
+    /// The run of `curve` about `centre`; a void closes at an area radius of
+    /// `closure_radius`.
+    pub fn new(curve: Curve, centre: [f64; 2], closure_radius: f64) -> Self {
+        let n = curve.state().len();
+        let area0 = curve.state().area();
+        let mut solver = CurveSolver {
+            parts: vec![curve],
+            before: None,
+            events: Vec::new(),
+            events_before: 0,
+            left: 0.0,
+            left_before: 0.0,
+            ds: std::f64::consts::TAU / n as f64,
+            points: n,
+            centre,
+            area0,
+            closure_radius,
+            r: Vec::new(),
+        };
+        solver.update_r();
+        solver
+    }
+
+    /// The voids' fronts.
+    pub fn parts(&self) -> impl Iterator<Item = &CurveState> {
+        self.parts.iter().map(Curve::state)
+    }
+
+    fn update_r(&mut self) {
+        let [cx, cy] = self.centre;
+        self.r.clear();
+        for s in self.parts.iter().map(Curve::state) {
+            self.r
+                .extend(s.x.iter().zip(&s.y).map(|(x, y)| (x - cx).hypot(y - cy)));
+        }
+    }
+
+    /// Every part advanced by one step of `policy`, no longer than `max_dt`, all by the
+    /// same step (the smallest part's stable step sets it).
+    fn advance(&mut self, policy: StepPolicy, max_dt: f64) -> StepInfo {
+        if let [only] = self.parts.as_mut_slice() {
+            return only.take_step(policy, max_dt);
+        }
+        let limit = self
+            .parts
+            .iter_mut()
+            .map(Curve::limit)
+            .fold(f64::INFINITY, f64::min);
+        let dt = match policy {
+            StepPolicy::Adaptive { safety } => safety * limit,
+            StepPolicy::Fixed { dt } => dt,
+        }
+        .min(max_dt);
+        for c in &mut self.parts {
+            c.take_step(StepPolicy::Fixed { dt }, dt);
+        }
+        StepInfo {
+            dt,
+            dt_limit: limit,
+        }
+    }
+
+    fn crosses(&self) -> bool {
+        self.parts
+            .iter()
+            .any(|c| crossing_pair(c.state()).is_some())
+    }
+
+    fn undo_parts(&mut self) {
+        self.parts.iter_mut().for_each(Curve::rollback);
+    }
+
+    /// After a step of `dt` in which the front met itself: the shortest step (to
+    /// [`MAX_HALVINGS`] bisections) after which it does, taken.
+    fn shorten_to_meeting(&mut self, dt: f64) -> f64 {
+        let (mut lo, mut hi) = (0.0, dt);
+        for _ in 0..MAX_HALVINGS {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            self.undo_parts();
+            self.step_all(mid);
+            if self.crosses() {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        self.undo_parts();
+        self.step_all(hi);
+        hi
+    }
+
+    fn step_all(&mut self, dt: f64) {
+        for c in &mut self.parts {
+            c.take_step(StepPolicy::Fixed { dt }, dt);
+        }
+    }
+
+    /// Cut every part that crosses itself into its voids, at time `t`.
+    fn cut_crossings(&mut self, t: f64) {
+        let mut parts = Vec::with_capacity(self.parts.len() + 1);
+        for c in self.parts.drain(..) {
+            match untangle(c.state()) {
+                None => parts.push(c),
+                Some(u) => {
+                    let after: f64 = u.loops.iter().map(CurveState::area).sum();
+                    self.left += u.removed;
+                    self.events.push(FrontEvent {
+                        time: t,
+                        kind: FrontEventKind::Pinch,
+                        x: u.at[0],
+                        y: u.at[1],
+                        cells: u.removed,
+                        area: c.state().area() - after,
+                    });
+                    let (phys, flat) = (c.phys.clone(), c.flat);
+                    parts.extend(
+                        u.loops
+                            .into_iter()
+                            .map(|l| Curve::from_state(l, phys.clone(), flat)),
+                    );
+                }
+            }
+        }
+        self.parts = parts;
+    }
+
+    /// Whether the void of `c` has closed.
+    fn closed(&self, c: &Curve) -> bool {
+        area_radius(c.state()) <= self.closure_radius
+    }
+
+    /// The parts as they were before the step just taken (each part's own rollback).
+    fn as_before_step(&self) -> Vec<Curve> {
+        self.parts
+            .iter()
+            .map(|c| {
+                let mut c = c.clone();
+                c.rollback();
+                c
+            })
+            .collect()
+    }
+
+    /// Drop, at time `t`, every void that has closed but the largest (if every one has,
+    /// the run ends on that one).
+    fn drop_closed(&mut self, t: f64) {
+        let largest = (0..self.parts.len())
+            .max_by(|&i, &j| {
+                let area = |k: usize| self.parts[k].state().area();
+                area(i).total_cmp(&area(j))
+            })
+            .unwrap_or(0);
+        let parts = std::mem::take(&mut self.parts);
+        for (i, c) in parts.into_iter().enumerate() {
+            if i != largest && self.closed(&c) {
+                let s = c.state();
+                let n = s.len() as f64;
+                let cells = s.cells();
+                self.left += cells;
+                self.events.push(FrontEvent {
+                    time: t,
+                    kind: FrontEventKind::Closed,
+                    x: s.x.iter().sum::<f64>() / n,
+                    y: s.y.iter().sum::<f64>() / n,
+                    cells,
+                    area: s.area(),
+                });
+            } else {
+                self.parts.push(c);
+            }
+        }
+    }
+
+    /// The parts' points shared out again after an event.
+    fn share_points(&mut self) {
+        let mut states: Vec<CurveState> = self.parts.iter().map(|c| c.state().clone()).collect();
+        share_points(&mut states, self.points);
+        for (c, s) in self.parts.iter_mut().zip(states) {
+            c.state = s;
+        }
+    }
+
+    fn decay_left(&mut self, dt: f64) {
+        let a = self.parts[0].phys.depletion_rate;
+        if a != 0.0 && self.left != 0.0 {
+            self.left *= (-a * dt).exp();
+        }
+    }
+
+    /// The smallest area radius of the voids: what closes the run.
+    fn min_area_radius(&self) -> f64 {
+        self.parts
+            .iter()
+            .map(|c| area_radius(c.state()))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// The radius of the circle with the void's area.
+fn area_radius(s: &CurveState) -> f64 {
+    (s.area().max(0.0) / std::f64::consts::PI).sqrt()
+}
+
+impl Solver for CurveSolver {
+    fn step(&mut self, t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo {
+        self.before = None;
+        self.events_before = self.events.len();
+        self.left_before = self.left;
+        let mut info = self.advance(policy, max_dt);
+        let mut changed = false;
+        if self.crosses() {
+            self.before = Some(self.as_before_step());
+            info.dt = self.shorten_to_meeting(info.dt);
+            self.decay_left(info.dt);
+            self.cut_crossings(t + info.dt);
+            changed = true;
+        } else {
+            self.decay_left(info.dt);
+        }
+        if self.parts.len() > 1 && self.parts.iter().any(|c| self.closed(c)) {
+            if self.before.is_none() {
+                self.before = Some(self.as_before_step());
+            }
+            self.drop_closed(t + info.dt);
+            changed = true;
+        }
+        if changed {
+            self.share_points();
+        }
+        self.update_r();
+        info
+    }
+
+    fn rollback(&mut self) {
+        match self.before.take() {
+            Some(parts) => self.parts = parts,
+            None => self.undo_parts(),
+        }
+        self.events.truncate(self.events_before);
+        self.left = self.left_before;
+        self.update_r();
+    }
+
+    fn view(&self, _t: f64) -> InterfaceView {
+        let mut v = InterfaceView {
+            r: self.r.clone(),
+            eta: Vec::with_capacity(self.points),
+            rho: Vec::with_capacity(self.points),
+            g: Vec::with_capacity(self.points),
+        };
+        for s in self.parts() {
+            let h = s.dual_lengths();
+            v.eta.extend(s.m.iter().map(|m| m / self.ds));
+            v.rho.extend(s.m.iter().zip(&h).map(|(m, h)| m / h));
+            v.g.extend(h.iter().map(|h| h / self.ds));
+        }
+        v
+    }
+
+    fn health(&self, _t: f64) -> Health {
+        let radius = self.min_area_radius();
+        let (mut m, mut h) = (Vec::with_capacity(self.points), Vec::new());
+        let mut finite = true;
+        for s in self.parts() {
+            m.extend_from_slice(&s.m);
+            h.extend(s.dual_lengths());
+            finite &= s.x.iter().chain(&s.y).all(|v| v.is_finite());
+        }
+        // Each void is periodic on its own; the zigzag count across the seam between two
+        // is off by at most two points, far below its threshold.
+        let mut health = health_of(
+            m.len(),
+            |i| CellState {
+                r: radius,
+                r_s: 0.0,
+                eta: m[i] / self.ds,
+                rho: m[i] / h[i],
+                g: h[i] / self.ds,
+            },
+            true,
+            Ends::Periodic,
+        );
+        health.finite &= finite;
+        health
+    }
+
+    fn save(&self, into: &mut Vec<f64>) {
+        // Only `time_tolerance` saves and loads, and `curve` refuses it.
+        into.clear();
+        for s in self.parts() {
+            into.extend_from_slice(&s.x);
+            into.extend_from_slice(&s.y);
+            into.extend_from_slice(&s.m);
+        }
+    }
+
+    fn load(&mut self, from: &[f64]) {
+        debug_assert_eq!(self.parts.len(), 1, "a saved state of one void");
+        let n = from.len() / 3;
+        let s = &mut self.parts[0].state;
+        s.x.clear();
+        s.x.extend_from_slice(&from[..n]);
+        s.y.clear();
+        s.y.extend_from_slice(&from[n..2 * n]);
+        s.m.clear();
+        s.m.extend_from_slice(&from[2 * n..]);
+        self.update_r();
+    }
+
+    fn thickness(&self) -> &[f64] {
+        &self.r
+    }
+
+    fn tracked(&self) -> Option<Tracked> {
+        let mut t = Tracked {
+            tissue_area: self.area0,
+            ..Tracked::default()
+        };
+        for (k, s) in self.parts().enumerate() {
+            t.x.extend_from_slice(&s.x);
+            t.y.extend_from_slice(&s.y);
+            t.kappa.extend(s.curvature());
+            t.component
+                .extend(std::iter::repeat(k as u32).take(s.len()));
+            t.tissue_area -= s.area();
+        }
+        Some(t)
+    }
+
+    fn cells_left(&self) -> f64 {
+        self.left
+    }
+
+    fn front_events(&self) -> &[FrontEvent] {
+        &self.events
+    }
+}
