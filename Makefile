@@ -8,7 +8,9 @@ VENV := .venv
 # The error-map manifest is run by `fit` (against the data below) instead of `run`.
 FIT_MANIFEST := experiments/bioscaffold-error-map.yaml
 FIT_DATA := --data experiments/data/bidan-synthetic-areas.csv --interface experiments/data/bidan-synthetic-interface.csv
-MANIFESTS := $(filter-out $(FIT_MANIFEST),$(sort $(wildcard experiments/*.yaml)))
+# The paper's experiments, and the made-up pores that are not star-shaped (scheme: curve,
+# about 10 s; their figure is fig_outlines.png).
+MANIFESTS := $(filter-out $(FIT_MANIFEST),$(sort $(wildcard experiments/*.yaml))) experiments/outlines/non-star.yaml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all build deps sweep synthetic-data figures report charts stability auto-cost bdf-compare nightly slurm-test test lint pytest bench clean

@@ -44,16 +44,27 @@ def periodic_interp(s_ref, r_ref, period, s):
     return np.interp(s, np.concatenate([s_ref - period, s_ref, s_ref + period]), np.tile(r_ref, 3))
 
 
+def loops(ds, t):
+    """The interface at output `t` as (x, y, rho) per void: a `curve` run's points split by
+    `component` (padding, component -1, dropped); any other run's as one."""
+    x, y, rho = ds.x[t].values, ds.y[t].values, ds.rho[t].values
+    if "component" not in ds:
+        return [(x, y, rho)]
+    c = ds.component[t].values
+    return [(x[c == k], y[c == k], rho[c == k]) for k in np.unique(c[c >= 0])]
+
+
 def coloured_interfaces(ax, ds, norm, cmap="viridis", closed=False, lw=1.2):
-    """Every stored interface of a run as a line coloured by rho; returns the collection."""
+    """Every stored interface of a run as a line coloured by rho (each void of a `curve`
+    run closed on its own); returns the collection."""
     segments, colours = [], []
     for t in range(ds.sizes["time"]):
-        x, y, rho = ds.x[t].values, ds.y[t].values, ds.rho[t].values
-        if closed:
-            x, y, rho = np.append(x, x[0]), np.append(y, y[0]), np.append(rho, rho[0])
-        pts = np.column_stack([x, y])
-        segments.extend(np.stack([pts[:-1], pts[1:]], axis=1))
-        colours.extend(0.5 * (rho[:-1] + rho[1:]))
+        for x, y, rho in loops(ds, t):
+            if closed:
+                x, y, rho = np.append(x, x[0]), np.append(y, y[0]), np.append(rho, rho[0])
+            pts = np.column_stack([x, y])
+            segments.extend(np.stack([pts[:-1], pts[1:]], axis=1))
+            colours.extend(0.5 * (rho[:-1] + rho[1:]))
     lc = LineCollection(segments, cmap=cmap, norm=norm, linewidths=lw)
     lc.set_array(np.asarray(colours))
     ax.add_collection(lc)

@@ -118,3 +118,28 @@ fn an_hourglass_pinches_into_two_voids_that_close_one_by_one() {
     assert!(rec.max_cell_error() < 1e-10, "{:.1e}", rec.max_cell_error());
     assert!(area_law(&rec, 1.0, a) < 1e-8);
 }
+
+/// The pinch time converges as the points double: the hourglass at 240, 480, 960 and
+/// 1920 points (D = 1e-3, A = 0). Measured: 6.4254, 6.3984, 6.3861, 6.3824 days, the
+/// differences 2.7e-2, 1.2e-2, 3.7e-3 (orders 1.1 and 1.7: the pinch is where the neck's
+/// sides are flattest, between its mouths' rounded corners, which the points resolve at
+/// first to second order); the two finest 0.06 % apart.
+#[test]
+fn the_pinch_time_converges() {
+    let times: Vec<f64> = [240, 480, 960, 1920]
+        .iter()
+        .map(|&n| {
+            let rec = hourglass(n, 0.001, 0.0, 7.0, 7.0);
+            let pinch = rec.events.first().expect("the neck pinches before 7 days");
+            assert_eq!(pinch.kind, FrontEventKind::Pinch);
+            assert!(rec.max_cell_error() < 1e-12, "{:.1e}", rec.max_cell_error());
+            pinch.time
+        })
+        .collect();
+    let diffs: Vec<f64> = times.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
+    println!("pinch times {times:.6?}, successive differences {diffs:?}");
+    for w in diffs.windows(2) {
+        assert!(w[1] < 0.5 * w[0], "{diffs:?}");
+    }
+    assert!(diffs[2] < 5e-3, "{diffs:?}");
+}

@@ -149,16 +149,17 @@ impl CurveSolver {
             match untangle(c.state()) {
                 None => parts.push(c),
                 Some(u) => {
-                    let after: f64 = u.loops.iter().map(CurveState::area).sum();
-                    self.left += u.removed;
-                    self.events.push(FrontEvent {
-                        time: t,
-                        kind: FrontEventKind::Pinch,
-                        x: u.at[0],
-                        y: u.at[1],
-                        cells: u.removed,
-                        area: c.state().area() - after,
-                    });
+                    for p in &u.pinches {
+                        self.left += p.removed;
+                        self.events.push(FrontEvent {
+                            time: t,
+                            kind: FrontEventKind::Pinch,
+                            x: p.at[0],
+                            y: p.at[1],
+                            cells: p.removed,
+                            area: p.area,
+                        });
+                    }
                     let (phys, flat) = (c.phys.clone(), c.flat);
                     parts.extend(
                         u.loops

@@ -199,17 +199,38 @@ pub fn cut(s: &CurveState, a: usize, b: usize, p: [f64; 2]) -> [CurveState; 2] {
     loops
 }
 
+/// Where the front met itself, as one event: the cuts made within [`SAME_PINCH`]
+/// mean spacings of one another (a neck zipped along its length is one pinch; four
+/// pockets cut off at once are four).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pinch {
+    /// The first cut.
+    pub at: [f64; 2],
+    /// Cells on the loops dropped at its cuts (clockwise, slivers, fewer than three
+    /// points): they leave the interface.
+    pub removed: f64,
+    /// The signed area of those loops: what the tissue area changes by at once.
+    pub area: f64,
+}
+
+/// Cuts closer than this many mean spacings belong to one [`Pinch`].
+pub const SAME_PINCH: f64 = 4.0;
+
 /// What [`untangle`] made of a front that crossed itself.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Untangled {
     /// The voids: loops that run counter-clockwise, wider than the contact distance,
     /// and that cross nothing.
     pub loops: Vec<CurveState>,
-    /// Cells on the loops that were dropped (clockwise, slivers, or fewer than three
-    /// points).
-    pub removed: f64,
-    /// Where the first cut was made.
-    pub at: [f64; 2],
+    /// Where it met itself, in the order found.
+    pub pinches: Vec<Pinch>,
+}
+
+impl Untangled {
+    /// Cells that left the interface.
+    pub fn removed(&self) -> f64 {
+        self.pinches.iter().map(|p| p.removed).sum()
+    }
 }
 
 /// `s` cut at its crossings, then where its edges come within the contact distance,
@@ -217,28 +238,52 @@ pub struct Untangled {
 pub fn untangle(s: &CurveState) -> Option<Untangled> {
     let (a, b) = crossing_pair(s)?;
     let at = meeting_point(s, a, b);
-    let within = CONTACT * s.length() / s.len() as f64;
-    let mut todo: Vec<CurveState> = cut(s, a, b, at).into();
+    let spacing = s.length() / s.len() as f64;
+    let within = CONTACT * spacing;
+    let mut pinches = vec![Pinch {
+        at,
+        removed: 0.0,
+        area: 0.0,
+    }];
+    // Each cut's place, and the pinch it belongs to.
+    let mut cuts: Vec<([f64; 2], usize)> = vec![(at, 0)];
+    let mut todo: Vec<(CurveState, usize)> = cut(s, a, b, at).into_iter().map(|l| (l, 0)).collect();
     let mut loops = Vec::new();
-    let mut removed = 0.0;
     // Each cut leaves loops of fewer points than it took, so this ends.
-    while let Some(mut l) = todo.pop() {
+    while let Some((mut l, pinch)) = todo.pop() {
         drop_short(&mut l, within);
-        if l.len() < 3 || l.area() <= within * l.length() {
-            removed += l.cells();
+        let area = l.area();
+        if l.len() < 3 || area <= within * l.length() {
+            pinches[pinch].removed += l.cells();
+            pinches[pinch].area += area;
             continue;
         }
         match near_pair(&l, within) {
             None => loops.push(l),
             Some((a, b)) => {
                 let p = meeting_point(&l, a, b);
-                todo.extend(cut(&l, a, b, p));
+                let near = cuts
+                    .iter()
+                    .find(|(q, _)| (p[0] - q[0]).hypot(p[1] - q[1]) <= SAME_PINCH * spacing);
+                let k = match near {
+                    Some(&(_, k)) => k,
+                    None => {
+                        pinches.push(Pinch {
+                            at: p,
+                            removed: 0.0,
+                            area: 0.0,
+                        });
+                        pinches.len() - 1
+                    }
+                };
+                cuts.push((p, k));
+                todo.extend(cut(&l, a, b, p).into_iter().map(|l| (l, k)));
             }
         }
     }
     // The first cut's first loop first (the stack gave them last).
     loops.reverse();
-    Some(Untangled { loops, removed, at })
+    Some(Untangled { loops, pinches })
 }
 
 /// Merge each vertex closer than `within` to its predecessor into it (a cut through or
@@ -334,7 +379,7 @@ mod tests {
         let signed = s.area();
         let u = untangle(&s).expect("the neck's sides cross");
         let removed_area: f64 = signed - u.loops.iter().map(CurveState::area).sum::<f64>();
-        let cells: f64 = u.loops.iter().map(CurveState::cells).sum::<f64>() + u.removed;
+        let cells: f64 = u.loops.iter().map(CurveState::cells).sum::<f64>() + u.removed();
         assert!(
             (cells - s.cells()).abs() <= 1e-15 * s.cells(),
             "cells {cells}"
@@ -342,7 +387,9 @@ mod tests {
         assert_eq!(u.loops.len(), 2, "{:?}", u.loops);
         // The lens between the crossed sides is the one clockwise loop.
         assert!(removed_area < 0.0 && removed_area > -0.2, "{removed_area}");
-        assert!(u.removed > 0.0);
+        assert!(u.removed() > 0.0);
+        assert_eq!(u.pinches.len(), 1, "one neck, one pinch");
+        assert!((u.pinches[0].area - removed_area).abs() < 1e-15);
         for l in &u.loops {
             assert!(crossing_pair(l).is_none());
             // The unit square and the half-unit one, each with its half of the neck.
