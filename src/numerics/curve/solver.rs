@@ -1,7 +1,7 @@
 //! [`Curve`] as a run's [`Solver`]: the front as one or more voids, cut where it meets
 //! itself and dropped void by void as they close.
 
-use super::topology::{crossing_pair, share_points, untangle};
+use super::topology::{near_pair, share_points, untangle, Scratch};
 use super::{Curve, CurveState};
 use crate::numerics::boundary::Ends;
 use crate::numerics::{
@@ -39,6 +39,7 @@ pub struct CurveSolver {
     area0: f64,
     closure_radius: f64,
     r: Vec<f64>,
+    scratch: Scratch,
 }
 
 impl CurveSolver {
@@ -60,6 +61,7 @@ impl CurveSolver {
             area0,
             closure_radius,
             r: Vec::new(),
+            scratch: Scratch::default(),
         };
         solver.update_r();
         solver
@@ -104,10 +106,11 @@ impl CurveSolver {
         }
     }
 
-    fn crosses(&self) -> bool {
+    fn crosses(&mut self) -> bool {
+        let scratch = &mut self.scratch;
         self.parts
             .iter()
-            .any(|c| crossing_pair(c.state()).is_some())
+            .any(|c| near_pair(c.state(), 0.0, scratch).is_some())
     }
 
     fn undo_parts(&mut self) {
@@ -307,27 +310,35 @@ impl Solver for CurveSolver {
 
     fn health(&self, _t: f64) -> Health {
         let radius = self.min_area_radius();
-        let (mut m, mut h) = (Vec::with_capacity(self.points), Vec::new());
-        let mut finite = true;
-        for s in self.parts() {
-            m.extend_from_slice(&s.m);
-            h.extend(s.dual_lengths());
-            finite &= s.x.iter().chain(&s.y).all(|v| v.is_finite());
-        }
-        // Each void is periodic on its own; the zigzag count across the seam between two
-        // is off by at most two points, far below its threshold.
-        let mut health = health_of(
-            m.len(),
-            |i| CellState {
-                r: radius,
-                r_s: 0.0,
-                eta: m[i] / self.ds,
-                rho: m[i] / h[i],
-                g: h[i] / self.ds,
-            },
-            true,
-            Ends::Periodic,
-        );
+        let check = |m: &[f64], h: &[f64]| {
+            health_of(
+                m.len(),
+                |i| CellState {
+                    r: radius,
+                    r_s: 0.0,
+                    eta: m[i] / self.ds,
+                    rho: m[i] / h[i],
+                    g: h[i] / self.ds,
+                },
+                true,
+                Ends::Periodic,
+            )
+        };
+        let finite = self
+            .parts()
+            .all(|s| s.x.iter().chain(&s.y).all(|v| v.is_finite()));
+        let mut health = if let [only] = self.parts.as_slice() {
+            check(&only.state.m, &only.state.dual_lengths())
+        } else {
+            // Each void is periodic on its own; the zigzag count across the seam between
+            // two is off by at most two points, far below its threshold.
+            let (mut m, mut h) = (Vec::with_capacity(self.points), Vec::new());
+            for s in self.parts() {
+                m.extend_from_slice(&s.m);
+                h.extend(s.dual_lengths());
+            }
+            check(&m, &h)
+        };
         health.finite &= finite;
         health
     }

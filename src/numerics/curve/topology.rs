@@ -26,45 +26,75 @@ pub const MIN_LOOP_POINTS: usize = 4;
 
 /// The first crossing of two edges that are not neighbours, as the pair of their start
 /// indices `(a, b)`, `a < b` (the smallest `a`, then the smallest `b`). Edges are binned
-/// on a grid of the longest edge's size, so only edges in the same or touching bins are
-/// compared: O(n).
+/// on a grid of the longest edge's size, so only edges in the same bin are compared:
+/// O(n log n) for the sort of the bins, with no allocation once `scratch` has grown.
 pub fn crossing_pair(s: &CurveState) -> Option<(usize, usize)> {
-    near_pair(s, 0.0)
+    near_pair(s, 0.0, &mut Scratch::default())
 }
 
+/// Buffers of [`near_pair`], kept between calls: a hash table of bins, each bucket a
+/// list threaded through `entries`.
+#[derive(Clone, Debug, Default)]
+pub struct Scratch {
+    len: Vec<f64>,
+    head: Vec<u32>,
+    /// (edge, next entry of its bucket) for every bin an edge's box touches.
+    entries: Vec<(u32, u32)>,
+}
+
+const END: u32 = u32::MAX;
+
 /// [`crossing_pair`] of edges that cross or come closer than `within`.
-fn near_pair(s: &CurveState, within: f64) -> Option<(usize, usize)> {
+pub fn near_pair(s: &CurveState, within: f64, scratch: &mut Scratch) -> Option<(usize, usize)> {
     let n = s.len();
     if n < 4 {
         return None;
     }
-    let mut len = Vec::new();
-    edge_lengths_into(s, &mut len);
-    let size = len.iter().copied().fold(0.0f64, f64::max) + within;
+    edge_lengths_into(s, &mut scratch.len);
+    let size = scratch.len.iter().copied().fold(0.0f64, f64::max) + within;
     if size.is_nan() || size <= 0.0 {
         return None;
     }
     let (x0, y0) = (
-        s.x.iter().copied().fold(f64::INFINITY, f64::min),
-        s.y.iter().copied().fold(f64::INFINITY, f64::min),
+        s.x.iter().copied().fold(f64::INFINITY, f64::min) - within,
+        s.y.iter().copied().fold(f64::INFINITY, f64::min) - within,
     );
-    let bin = |x: f64, y: f64| (((x - x0) / size) as i64, ((y - y0) / size) as i64);
-    let mut bins: std::collections::HashMap<(i64, i64), Vec<usize>> =
-        std::collections::HashMap::with_capacity(2 * n);
+    let bin = |x: f64, y: f64| (((x - x0) / size) as u32, ((y - y0) / size) as u32);
     let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
+    // Edges in one bucket share a bin or collide in the table: either way they are
+    // compared, which costs a test and changes no answer.
+    let buckets = (4 * n).next_power_of_two();
+    let mask = buckets - 1;
+    let Scratch { head, entries, .. } = scratch;
+    head.clear();
+    head.resize(buckets, END);
+    entries.clear();
     for i in 0..n {
-        let (a, b) = (bin(s.x[i], s.y[i]), bin(s.x[next(i)], s.y[next(i)]));
-        for bx in a.0.min(b.0)..=a.0.max(b.0) {
-            for by in a.1.min(b.1)..=a.1.max(b.1) {
-                bins.entry((bx, by)).or_default().push(i);
+        // An edge is no longer than a bin, so its box (grown by `within`) spans at most
+        // two bins each way.
+        let (ax, ay) = (s.x[i].min(s.x[next(i)]), s.y[i].min(s.y[next(i)]));
+        let (bx, by) = (s.x[i].max(s.x[next(i)]), s.y[i].max(s.y[next(i)]));
+        let (lo, hi) = (bin(ax, ay), bin(bx + within, by + within));
+        for gx in lo.0..=hi.0 {
+            for gy in lo.1..=hi.1 {
+                let h =
+                    (gx.wrapping_mul(0x9E37_79B1) ^ gy.wrapping_mul(0x85EB_CA77)) as usize & mask;
+                entries.push((i as u32, head[h]));
+                head[h] = (entries.len() - 1) as u32;
             }
         }
     }
     let point = |i: usize| [s.x[i], s.y[i]];
     let mut first: Option<(usize, usize)> = None;
-    for edges in bins.values() {
-        for (k, &a) in edges.iter().enumerate() {
-            for &b in &edges[k + 1..] {
+    for &start in head.iter() {
+        let mut e = start;
+        while e != END {
+            let (a, rest) = entries[e as usize];
+            let mut f = rest;
+            while f != END {
+                let (b, after) = entries[f as usize];
+                f = after;
+                let (a, b) = (a as usize, b as usize);
                 if a == b || next(a) == b || next(b) == a {
                     continue;
                 }
@@ -76,6 +106,7 @@ fn near_pair(s: &CurveState, within: f64) -> Option<(usize, usize)> {
                     first = Some(first.map_or(pair, |f| f.min(pair)));
                 }
             }
+            e = rest;
         }
     }
     first
@@ -236,7 +267,8 @@ impl Untangled {
 /// `s` cut at its crossings, then where its edges come within the contact distance,
 /// until no loop crosses or touches itself; `None` if it crosses nothing.
 pub fn untangle(s: &CurveState) -> Option<Untangled> {
-    let (a, b) = crossing_pair(s)?;
+    let mut scratch = Scratch::default();
+    let (a, b) = near_pair(s, 0.0, &mut scratch)?;
     let at = meeting_point(s, a, b);
     let spacing = s.length() / s.len() as f64;
     let within = CONTACT * spacing;
@@ -258,7 +290,7 @@ pub fn untangle(s: &CurveState) -> Option<Untangled> {
             pinches[pinch].area += area;
             continue;
         }
-        match near_pair(&l, within) {
+        match near_pair(&l, within, &mut scratch) {
             None => loops.push(l),
             Some((a, b)) => {
                 let p = meeting_point(&l, a, b);
