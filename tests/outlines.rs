@@ -184,6 +184,7 @@ fn the_real_traced_pores_run_with_their_cells_conserved() {
     assert_eq!(files.len(), 82, "{files:?}");
     let dir = std::path::Path::new(DATA);
     let (mut closed, mut worst_closure) = (0, 0.0f64);
+    let (mut concave_closed, mut flickering) = (0, 0);
     for name in &files {
         let text = scene(&format!("{{shape: outline, file: {name}, scale: 0.001}}")).replace(
             "end: 2, output_interval: 1",
@@ -221,7 +222,35 @@ fn the_real_traced_pores_run_with_their_cells_conserved() {
         );
         assert!(curve.series.tissue_area.iter().all(|a| a.is_finite()));
         worst_closure = worst_closure.max((curve.outcome_time - rec.outcome_time).abs());
+        // The paper's concave-only law on the same front: it runs and keeps its cells,
+        // but on these straight sides it flickers, and the run says so.
+        let concave = tracked.replace(
+            "depletion_rate: 0.1",
+            "depletion_rate: 0.1, secretion_law: concave-only",
+        );
+        assert_ne!(concave, tracked, "the scene names its depletion rate");
+        let m = parse_in(dir, &concave).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let c = run(&m.runs[0].spec);
+        assert!(
+            matches!(c.outcome, Outcome::Completed | Outcome::PoreClosed),
+            "{name}: concave-only {:?} {}",
+            c.outcome,
+            c.detail
+        );
+        assert!(c.max_cell_error() < 1e-13, "{name}: {}", c.max_cell_error());
+        assert!(c.series.tissue_area.iter().all(|a| a.is_finite()));
+        concave_closed += usize::from(c.outcome == Outcome::PoreClosed);
+        flickering += usize::from(c.status.flicker_time.is_some());
     }
+    println!(
+        "concave-only law with curve: {concave_closed} of 82 closed by 21 days, {flickering} flickered (more than {} % of the points switching)",
+        100.0 * tissuegrowth::simulation::FLICKER_FRACTION
+    );
+    // Measured (128 points): 29 closed, the rest completed, all 82 flickered; with daily
+    // outputs instead (other steps) 34 closed, the flicker fraction (points whose
+    // secretion state differs from both neighbours') up to 0.75, median 0.34: the law's
+    // answer on straight sides follows the step.
+    assert!(flickering > files.len() / 2, "{flickering}");
     println!(
         "closure times of curve and kt at 128 points/cells: at most {worst_closure:.3} days apart"
     );
