@@ -144,6 +144,13 @@ fn bad_outlines_are_refused_with_file_line_and_key() {
         p,
         &["point 1 is not a finite number"],
     );
+    dir.write("nan.dat", "0 0\n1 nan\n1 1\n0 1\n");
+    refused(
+        &dir.0,
+        "{shape: outline, file: nan.dat}",
+        f,
+        &["nan.dat: line 2 is not a finite number"],
+    );
     // A C-shaped pore is a simple outline, but not one R(θ) can describe: `kt`, `fd`
     // and `auto` refuse it and say which scheme runs it.
     let c_shape =
