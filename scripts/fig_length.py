@@ -8,7 +8,7 @@ import numpy as np
 from matplotlib.cm import ScalarMappable
 from matplotlib.colors import LogNorm
 
-from tgplot import run, save, summary
+from tgplot import save, summary
 
 
 def oscillates(length):
@@ -17,22 +17,22 @@ def oscillates(length):
 
 
 def analyse(name="cosine-length-sweep"):
+    """L(t) of every run, from the file's stacked series over (run, time)."""
     table = summary(name).sortby("diffusivity")
-    d = table.diffusivity.values
-    runs = [run(name, rid) for rid in table.run.values]
-    excess = np.array([np.trapezoid(ds.L.values - 2 * np.pi, ds.time.values) for ds in runs])
+    d, length = table.diffusivity.values, table.L
+    excess = (length - 2 * np.pi).integrate("time").values
     best = d[np.argmin(excess)]
-    wiggly = np.array([oscillates(ds.L.values) for ds in runs])
+    wiggly = np.array([oscillates(row) for row in length.values])
     smooth_from = next((d[k] for k in range(len(d)) if not wiggly[k:].any()), np.nan)
-    return d, runs, excess, best, wiggly, smooth_from
+    return d, length, excess, best, wiggly, smooth_from
 
 
 def main():
-    d, runs, excess, best, wiggly, smooth_from = analyse()
+    d, length, excess, best, wiggly, smooth_from = analyse()
     norm = LogNorm(d.min(), d.max())
     fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
-    for dk, ds in zip(d, runs):
-        ax.plot(ds.time, ds.L, color=plt.cm.plasma(norm(dk)), lw=1)
+    for dk, row in zip(d, length):
+        ax.plot(row.time, row, color=plt.cm.plasma(norm(dk)), lw=1)
     ax.axhline(2 * np.pi, color="k", ls=":", lw=0.8, label="flat interface, L = 2π")
     ax.set_xlabel("t (day)")
     ax.set_ylabel("interface length L (mm)")

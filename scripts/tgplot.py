@@ -19,6 +19,13 @@ def summary(name):
     return xr.open_dataset(RESULTS / f"{name}.h5", engine="h5netcdf").set_index(run="id")
 
 
+def grid(ds, *dims):
+    """A summary's `run` (and its stacked series over (run, time)) as the named
+    dimensions of a full cartesian sweep, e.g. `grid(summary("polygon-pores"), "shape",
+    "diffusivity").L` over (time, shape, diffusivity)."""
+    return ds.set_index(run=list(dims)).unstack("run")
+
+
 def run_table(name, last=()):
     """Every run's attributes of results/<name>.h5 as a pandas table (one row per run), with
     the last value of each variable in `last` as an extra column. Read with h5py: opening

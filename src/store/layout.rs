@@ -9,6 +9,11 @@
 //!   diffusivity, depletion_rate, kf0, rho0, cells, steps,
 //!   wall_seconds, outcome_time, max_cell_error (run)         summary, numbers
 //!   scheme, secretion_law, shape, outcome (run)             summary, strings
+//!   L_final, N_final, tissue_area_final (run)               summary, last values (layout 3)
+//!   time (time)              the union of every run's output times (layout 3)
+//!   N, L, tissue_area, cell_number_error (run, time)        every run's series, NaN
+//!                            where a run has no output (layout 3); coordinates: the
+//!                            summary columns that vary and `outcome`
 //!   runs/<id>/               attrs: every parameter, outcome, steps, wall_seconds, …
 //!     time (time)            output times, day; dimension scale
 //!     s (s)                  interface parameter (x in mm or θ in rad); dimension scale
@@ -26,7 +31,8 @@
 /// Version of this layout, stored in the root attribute `layout_version`.
 /// 1: runs and summary. 2: adds the optional `/fit` group (nothing else changed).
 /// 3: adds, to `curve` runs only, `component` and the front's events (a front that
-/// pinches goes on as several voids); every earlier name is unchanged.
+/// pinches goes on as several voids), and at the root every run's series stacked over
+/// (run, time) with the final values in the summary; every earlier name is unchanged.
 pub const LAYOUT_VERSION: i64 = 3;
 /// Oldest layout this build still reads (every later one only added to it).
 pub const OLDEST_READABLE: i64 = 1;
@@ -104,6 +110,11 @@ pub const SERIES: &[(&str, &str, &str)] = &[
         "|N - N0 exp(-A t)| / (N0 exp(-A t))",
     ),
 ];
+/// The series whose last value is a summary column `<name>_final` (layout 3).
+pub const FINAL_OF: &[&str] = &["L", "N", "tissue_area"];
+/// The suffix of those columns.
+pub const FINAL: &str = "_final";
+
 /// Root summary variables over `run` that are results (the parameters' columns are the
 /// registry's, [`crate::experiment::registry::summary_columns`]): numbers, then names.
 const RESULT_NUMBERS: &[&str] = &["steps", "wall_seconds", "outcome_time", "max_cell_error"];

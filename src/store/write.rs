@@ -153,7 +153,7 @@ fn write_summary(f: &Group, runs: &[StoredRun]) -> Result<()> {
     dimscale::attach(&ds, &run, 0)?;
     describe(&ds, "", "run id: the group runs/<id>")?;
     let (numbers, names) = summary_columns();
-    for name in numbers {
+    for name in &numbers {
         let v: Vec<f64> = runs
             .iter()
             .map(|r| r.attr(name).and_then(Attr::as_f64).unwrap_or(f64::NAN))
@@ -161,19 +161,99 @@ fn write_summary(f: &Group, runs: &[StoredRun]) -> Result<()> {
         let ds = f
             .new_dataset_builder()
             .with_data(ArrayView1::from(&v[..]))
-            .create(name)?;
+            .create(*name)?;
         dimscale::attach(&ds, &run, 0)?;
+    }
+    // Parameters that vary, and the outcome, are the stacked series' coordinates.
+    let (parameters, parameter_names) = crate::experiment::registry::summary_columns();
+    let mut varying = Vec::new();
+    for name in numbers.iter().filter(|n| parameters.contains(n)) {
+        let v: Vec<f64> = runs
+            .iter()
+            .map(|r| r.attr(name).and_then(Attr::as_f64).unwrap_or(f64::NAN))
+            .collect();
+        if v.iter().any(|x| x.to_bits() != v[0].to_bits()) {
+            varying.push(*name);
+        }
     }
     for name in names {
         let v: Vec<VarLenUnicode> = runs
             .iter()
             .map(|r| text(r.attr(name).and_then(Attr::as_text).unwrap_or("")))
             .collect();
+        if name == "outcome" || (parameter_names.contains(&name) && v.iter().any(|x| x != &v[0])) {
+            varying.push(name);
+        }
         let ds = f
             .new_dataset_builder()
             .with_data(ArrayView1::from(&v[..]))
             .create(name)?;
         dimscale::attach(&ds, &run, 0)?;
+    }
+    write_stacked(f, runs, &run, &varying)
+}
+
+/// Every run's series over (run, time) at the root, `time` the union of the runs'
+/// output times (NaN where a run has none: it ended first, or its outputs differ), and
+/// their last values as summary columns. Each stacked series names the summary columns
+/// that vary (and the outcome) as its coordinates, so that xarray puts them on `run`.
+fn write_stacked(
+    f: &Group,
+    runs: &[StoredRun],
+    run: &hdf5::Dataset,
+    varying: &[&str],
+) -> Result<()> {
+    let mut times: Vec<f64> = runs.iter().flat_map(|r| r.time.iter().copied()).collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    let time = f
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(&times[..]))
+        .create(TIME)?;
+    dimscale::set_scale(&time, TIME)?;
+    describe(&time, "day", "output times of any run")?;
+    // Where each run's outputs fall among them.
+    let columns: Vec<Vec<usize>> = runs
+        .iter()
+        .map(|r| {
+            r.time
+                .iter()
+                .map(|t| times.partition_point(|u| u < t))
+                .collect()
+        })
+        .collect();
+    let coordinates = varying.join(" ");
+    for (k, (name, units, long)) in SERIES.iter().enumerate() {
+        let mut a = Array2::from_elem((runs.len(), times.len()), f64::NAN);
+        for (i, (r, cols)) in runs.iter().zip(&columns).enumerate() {
+            for (&j, v) in cols.iter().zip(&r.series[k]) {
+                a[[i, j]] = *v;
+            }
+        }
+        let ds = f.new_dataset_builder().with_data(&a).create(*name)?;
+        dimscale::attach(&ds, run, 0)?;
+        dimscale::attach(&ds, &time, 1)?;
+        describe(&ds, units, long)?;
+        if !coordinates.is_empty() {
+            put_attr(&ds, "coordinates", &Attr::Text(coordinates.clone()))?;
+        }
+    }
+    for name in FINAL_OF {
+        let k = SERIES
+            .iter()
+            .position(|(n, _, _)| n == name)
+            .expect("FINAL_OF names series of the layout");
+        let v: Vec<f64> = runs
+            .iter()
+            .map(|r| r.series[k].last().copied().unwrap_or(f64::NAN))
+            .collect();
+        let ds = f
+            .new_dataset_builder()
+            .with_data(ArrayView1::from(&v[..]))
+            .create(format!("{name}{FINAL}").as_str())?;
+        dimscale::attach(&ds, run, 0)?;
+        let (_, units, long) = SERIES[k];
+        describe(&ds, units, &format!("{long}, at the run's last output"))?;
     }
     Ok(())
 }

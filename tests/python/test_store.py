@@ -88,7 +88,7 @@ def test_xarray_opens_each_run_and_the_summary_with_named_dimensions(sweep_file,
     path, manifest = sweep_file
     ids = planned_ids(tool, manifest)
     summary = xr.open_dataset(path, engine="h5netcdf")
-    assert summary.sizes == {"run": 4}
+    assert summary.sizes == {"run": 4, "time": 5}
     assert list(summary["id"].values) == ids
     np.testing.assert_allclose(summary["diffusivity"].values, [1e-4, 0.0075, 1e-4, 0.0075])
     assert list(summary["shape"].values) == ["circle", "circle", "cosine", "cosine"]
@@ -247,3 +247,42 @@ def test_a_hamilton_jacobi_run_says_so(tool, tmp_path):
         for g in f["runs"].values():
             for name in RUN_ATTRS:
                 assert name in g.attrs, name
+
+
+def test_the_summary_stacks_every_runs_series_over_run_and_time(sweep_file, tool, tmp_path):
+    """One open gives every run's N, L, tissue_area and cell_number_error over (run, time),
+    the varying parameters and the outcome as coordinates on `run`, the final values in the
+    summary, and (scripts/tgplot.grid) named dimensions for a full grid."""
+    import sys
+    from pathlib import Path
+
+    path, manifest = sweep_file
+    summary = xr.open_dataset(path, engine="h5netcdf")
+    for name in SERIES:
+        assert summary[name].dims == ("run", "time")
+    assert {"diffusivity", "shape", "outcome"} <= set(summary.coords)
+    assert "depletion_rate" not in summary.coords, "the same for every run: no coordinate"
+    for k, rid in enumerate(summary["id"].values):
+        ds = xr.open_dataset(path, group=f"runs/{rid}", engine="h5netcdf")
+        for name in SERIES:
+            np.testing.assert_array_equal(summary[name][k].sel(time=ds.time).values, ds[name].values)
+        for name in ["L", "N", "tissue_area"]:
+            assert float(summary[f"{name}_final"][k]) == float(ds[name][-1])
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
+    from tgplot import grid
+
+    g = grid(summary, "shape", "diffusivity")
+    assert g["L"].sizes == {"time": 5, "shape": 2, "diffusivity": 2}
+    # Runs with different output times: the union, NaN where a run has no output.
+    (tmp_path / "two.yaml").write_text(
+        "geometry: {shape: circle, radius: [0.2, 1.0]}\nphysics: {diffusivity: 0.001}\n"
+        "numerics: {scheme: kt, cells: 64}\ntime: {end: 20, output_interval: 5}\n")
+    tool("run", "two.yaml", "-o", "two.h5", "-q")
+    two = xr.open_dataset(tmp_path / "two.h5", engine="h5netcdf").sortby("outcome_time")
+    # Its last output: the last state that passed every check, just before closure.
+    closes = float(two["time"].where(np.isfinite(two["L"][0])).max())
+    # The small circle closes at R0 / (2 v0) = 6.25 days (R² = R0² − 2 v0 R0 t).
+    assert list(two["outcome"].values) == ["pore_closed", "completed"] and 5 < closes < 10
+    np.testing.assert_allclose(two["time"].values, [0, 5, closes, 10, 15, 20])
+    assert np.isnan(two["L"].sel(time=[10, 15, 20])[0]).all() and np.isnan(two["L"].sel(time=closes)[1])
+    assert np.isfinite(two["L"][1].sel(time=[0, 5, 10, 15, 20])).all()
