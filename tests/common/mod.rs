@@ -106,3 +106,36 @@ impl Drop for Scratch {
         std::fs::remove_dir_all(&self.0).ok();
     }
 }
+
+/// Distance from `p` to the closed polygon through `(qx, qy)`.
+pub fn distance_to_polygon(p: [f64; 2], qx: &[f64], qy: &[f64]) -> f64 {
+    let n = qx.len();
+    (0..n)
+        .map(|i| {
+            let j = (i + 1) % n;
+            let (ax, ay) = (qx[i], qy[i]);
+            let (ex, ey) = (qx[j] - ax, qy[j] - ay);
+            let len2 = ex * ex + ey * ey;
+            let t = if len2 > 0.0 {
+                (((p[0] - ax) * ex + (p[1] - ay) * ey) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (ax + t * ex - p[0]).hypot(ay + t * ey - p[1])
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Mean and largest distance from the points `(px, py)` to the closed polygon through
+/// `(qx, qy)`: how far one interface is from another when their points differ.
+pub fn polygon_distances(px: &[f64], py: &[f64], qx: &[f64], qy: &[f64]) -> (f64, f64) {
+    let d: Vec<f64> = px
+        .iter()
+        .zip(py)
+        .map(|(&x, &y)| distance_to_polygon([x, y], qx, qy))
+        .collect();
+    (
+        d.iter().sum::<f64>() / d.len() as f64,
+        d.iter().copied().fold(0.0, f64::max),
+    )
+}
