@@ -154,8 +154,7 @@ fn equal_accuracy(c: &mut Criterion) {
             &[256, 384, 512, 768, 1024, 1536, 2048],
         ),
     ];
-    let mut group = c.benchmark_group("accuracy/square-1e-4");
-    group.sample_size(10);
+    let mut chosen = Vec::new();
     for (name, numerics, grids) in methods {
         let found = grids.iter().find_map(|&n| {
             let spec = square(&format!("{numerics}, cells: {n}"));
@@ -165,14 +164,35 @@ fn equal_accuracy(c: &mut Criterion) {
                 "square, {name} at {n}: mean distance {d:.2e} mm, {} steps, {:.4} s",
                 r.status.steps, r.wall_seconds
             );
-            (d <= 1e-4).then_some((n, spec))
+            (d <= 1e-4).then_some((name, n, spec))
         });
-        let Some((n, spec)) = found else {
-            println!("square, {name}: no grid of {grids:?} within 1e-4 mm");
-            continue;
-        };
-        group.bench_function(BenchmarkId::new(name, n), |b| {
-            b.iter(|| black_box(run(&spec)))
+        match found {
+            Some(f) => chosen.push(f),
+            None => println!("square, {name}: no grid of {grids:?} within 1e-4 mm"),
+        }
+    }
+    // The shortest of 20 runs each, taken in turn, so that other work on the machine
+    // weighs on every method alike; relative to `curve`'s.
+    let mut best = vec![f64::INFINITY; chosen.len()];
+    for _ in 0..20 {
+        for (k, (_, _, spec)) in chosen.iter().enumerate() {
+            let start = std::time::Instant::now();
+            black_box(run(spec));
+            best[k] = best[k].min(start.elapsed().as_secs_f64());
+        }
+    }
+    for (k, (name, n, _)) in chosen.iter().enumerate() {
+        println!(
+            "square at 1e-4 mm, {name} at {n}: shortest of 20 runs {:.2} ms, curve / it {:.2}",
+            1e3 * best[k],
+            best[0] / best[k]
+        );
+    }
+    let mut group = c.benchmark_group("accuracy/square-1e-4");
+    group.sample_size(10);
+    for (name, n, spec) in &chosen {
+        group.bench_function(BenchmarkId::new(*name, n), |b| {
+            b.iter(|| black_box(run(spec)))
         });
     }
     group.finish();
