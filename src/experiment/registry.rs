@@ -256,7 +256,7 @@ pub const PERIOD: Param = geometry(
     Value("2π"),
     "mm",
     "trench period",
-    false,
+    true,
 );
 /// `geometry.mean`.
 pub const MEAN: Param = geometry(
@@ -265,7 +265,7 @@ pub const MEAN: Param = geometry(
     Required,
     "mm",
     "cosine trench: mean height",
-    false,
+    true,
 );
 /// `geometry.amplitude`.
 pub const AMPLITUDE: Param = geometry(
@@ -274,7 +274,7 @@ pub const AMPLITUDE: Param = geometry(
     Required,
     "mm",
     "cosine trench: amplitude",
-    false,
+    true,
 );
 /// `geometry.wavenumber`.
 pub const WAVENUMBER: Param = Param {
@@ -293,7 +293,7 @@ pub const WAVENUMBER: Param = Param {
         Value("1"),
         "",
         "cosine trench: waves per period",
-        false,
+        true,
     )
 };
 /// `geometry.height`.
@@ -303,7 +303,7 @@ pub const HEIGHT: Param = geometry(
     Value("0"),
     "mm",
     "flat trench: height",
-    false,
+    true,
 );
 /// `geometry.points`.
 pub const POINTS: Param = geometry(
@@ -321,7 +321,7 @@ pub const RADIUS: Param = geometry(
     Required,
     "mm",
     "circle and semicircle: radius",
-    false,
+    true,
 );
 /// `geometry.sides`.
 pub const SIDES: Param = Param {
@@ -338,7 +338,7 @@ pub const SIDES: Param = Param {
         Required,
         "",
         "polygon: number of sides (3 to 100000)",
-        false,
+        true,
     )
 };
 /// `geometry.perimeter`.
@@ -348,7 +348,7 @@ pub const PERIMETER: Param = geometry(
     Absent("give side or perimeter"),
     "mm",
     "polygon: perimeter",
-    false,
+    true,
 );
 /// `geometry.side`.
 pub const SIDE: Param = geometry(
@@ -357,7 +357,7 @@ pub const SIDE: Param = geometry(
     Absent("give side or perimeter"),
     "mm",
     "polygon: side length",
-    false,
+    true,
 );
 /// `geometry.rotation`.
 pub const ROTATION: Param = geometry(
@@ -366,7 +366,7 @@ pub const ROTATION: Param = geometry(
     Value("0"),
     "degrees",
     "polygon: rotation (0: bottom side horizontal)",
-    false,
+    true,
 );
 /// `geometry.arm_length`.
 pub const ARM_LENGTH: Param = geometry(
@@ -375,7 +375,7 @@ pub const ARM_LENGTH: Param = geometry(
     Required,
     "mm",
     "cross: centre to arm tip",
-    false,
+    true,
 );
 /// `geometry.width`.
 pub const WIDTH: Param = geometry(
@@ -384,7 +384,7 @@ pub const WIDTH: Param = geometry(
     Required,
     "mm",
     "cross: width of an arm",
-    false,
+    true,
 );
 /// `geometry.vertices`.
 pub const VERTICES: Param = geometry(
@@ -414,7 +414,7 @@ pub const LABEL: Param = Param {
         Absent("the shape's name names it"),
         "",
         "any shape: a name for the run (a traced pore's id), which a fit's data rows use; not in the run id",
-        false,
+        true,
     )
 };
 /// `geometry.file`.
@@ -433,7 +433,7 @@ pub const SCALE: Param = geometry(
     Value("1"),
     "mm per unit",
     "outline: what the points are multiplied by (0.001 for µm)",
-    false,
+    true,
 );
 /// `physics.diffusivity`.
 pub const DIFFUSIVITY: Param = Param {
@@ -966,7 +966,7 @@ pub fn summary_columns() -> (Vec<&'static str>, Vec<&'static str>) {
     for p in params().filter(|p| p.summary) {
         let name = p.attribute().expect("a summary column is stored");
         match p.kind {
-            Kind::Name(_) => names.push(name),
+            Kind::Name(_) | Kind::Text => names.push(name),
             _ => numbers.push(name),
         }
     }

@@ -230,13 +230,17 @@ def test_a_file_of_an_earlier_binary_resumes_with_nothing_recomputed(tool, tmp_p
     from compare_results import differences
 
     # The file is rewritten at this build's layout (3 only added: `curve` datasets, none
-    # of which these runs have, and the root's stacked series, derived from the runs');
+    # of which these runs have, the root's stacked series and the geometry's summary
+    # columns, derived from the runs');
     # everything else is byte for byte the fixture's.
     with h5py.File(fixture / "resume.h5", "r") as old, h5py.File(tmp_path / "resume.h5", "r") as new:
         assert (old.attrs["layout_version"], new.attrs["layout_version"]) == (2, 3)
-        added = {"time", "N", "L", "tissue_area", "cell_number_error", "L_final", "N_final",
-                 "tissue_area_final"}
-        assert set(new) - set(old) == added
+        stacked = {"time", "N", "L", "tissue_area", "cell_number_error", "L_final", "N_final",
+                   "tissue_area_final"}
+        geometry = {"period", "mean", "amplitude", "wavenumber", "height", "radius", "sides",
+                    "perimeter", "side", "rotation", "arm_length", "width", "label", "scale"}
+        added = set(new) - set(old)
+        assert stacked <= added and added - stacked <= geometry, added
     diffs = differences(fixture / "resume.h5", tmp_path / "resume.h5")
     only_new = [f"{name}: only in {tmp_path / 'resume.h5'}" for name in sorted(added)]
     assert sorted(diffs) == sorted(["/: attribute layout_version differs"] + only_new), diffs
