@@ -1,5 +1,6 @@
 # Paper fig3 (appendix errorcalc): the error map eps(A, D) = alpha eps_PTA + eps_kappa over
-# the four bioscaffold pores. `make sweep` runs it with `tissuegrowth fit` against the
+# the four bioscaffold pores; the estimate minimises the paper's eps too (`fit:` below;
+# `--objective likelihood` for the likelihood of docs/fitting.md). `make sweep` runs it with `tissuegrowth fit` against the
 # synthetic data of experiments/data/ (made by the tool at A = 0.1, D = 1e-4 with noise);
 # bring your own measurements with `--data` and `--interface` (README, "Fitting A and D").
 # Pore sizes as bioscaffold-pores.yaml (semicircle, square and cross are ASSUMPTIONS).
@@ -22,3 +23,8 @@ physics:
 numerics: {scheme: kt, integrator: imex-ssp2, cells: 256, safety: 0.4}
 # The data days must be output times: the fit interpolates linearly between outputs.
 time: {end: 21, output_times: [4, 7, 10, 14, 17, 21]}
+# The paper's objective. Free: the grid's A and D over its extent (D on a log scale).
+# Under the concave-only law eps moves with the step on straight sides, so the estimate
+# refines the grid's minimiser less than under the constant law (docs/fitting.md).
+fit:
+  objective: epsilon

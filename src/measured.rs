@@ -33,7 +33,8 @@ pub struct Measurements {
     pub interface_text: String,
 }
 
-/// The error map over the grid, row-major in (A, D).
+/// The error map over the grid, row-major in (A, D): the paper's ε and its parts, and
+/// the likelihood's residual sums and −2 log L.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ErrorMap {
     /// Depletion rates A (1/day), increasing.
@@ -43,6 +44,15 @@ pub struct ErrorMap {
     pub epsilon_pta: Vec<f64>,
     pub epsilon_kappa: Vec<f64>,
     pub epsilon: Vec<f64>,
+    /// Σ (A_T^model − A_T^data)² over the measured areas (mm⁴).
+    pub rss_area: Vec<f64>,
+    /// Σ d² over the traced points, d the distance to the model's front (mm²).
+    pub rss_distance: Vec<f64>,
+    /// −2 log L with the noise levels profiled out (`fit::likelihood`).
+    pub neg2_log_likelihood: Vec<f64>,
+    /// How many areas and traced points the likelihood compares.
+    pub n_area: usize,
+    pub n_distance: usize,
     /// 0 where compared, else the code of why not (`fit::objective::Excluded::code`).
     pub excluded: Vec<u8>,
     pub alpha: f64,
@@ -58,10 +68,55 @@ pub struct ErrorMap {
     pub best: Option<(usize, usize)>,
     pub best_pta: Option<(usize, usize)>,
     pub best_kappa: Option<(usize, usize)>,
+    /// Grid index of the smallest −2 log L.
+    pub best_likelihood: Option<(usize, usize)>,
 }
 
 impl ErrorMap {
     pub fn at(&self, v: &[f64], i: (usize, usize)) -> f64 {
         v[i.0 * self.diffusivity.len() + i.1]
     }
+}
+
+/// A free parameter of an estimate: its search range, where the search began and ended.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FreeEstimate {
+    /// `depletion_rate`, `diffusivity` or `v0`.
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub lower: f64,
+    pub upper: f64,
+    /// `linear` or `log`.
+    pub scale: &'static str,
+    /// The grid's best point (clamped into the bounds).
+    pub start: f64,
+    pub value: f64,
+}
+
+/// The estimate: the objective minimised over the free parameters, from the grid's best
+/// point, by runs made for it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Estimate {
+    /// `epsilon` or `likelihood`.
+    pub objective: &'static str,
+    pub free: Vec<FreeEstimate>,
+    /// A (1/day), D (mm²/day) and v0 = kf0·rho0 (mm/day) at the estimate, the fixed ones
+    /// at the grid's best point (v0 of the first measured shape's run).
+    pub depletion_rate: f64,
+    pub diffusivity: f64,
+    pub v0: f64,
+    /// The objective at the estimate, and at the start as the estimate's runs give it.
+    pub value: f64,
+    pub start_value: f64,
+    /// Both objectives and the noise levels (σ̂_A in mm², σ̂_x in mm) at the estimate.
+    pub epsilon: f64,
+    pub neg2_log_likelihood: f64,
+    pub sigma_area: f64,
+    pub sigma_distance: f64,
+    /// Distinct parameter points run.
+    pub evaluations: usize,
+    pub converged: bool,
+    pub seconds: f64,
+    /// Each distinct point run, in order: `[A, D, v0, objective]` (NaN: left out).
+    pub trace: Vec<[f64; 4]>,
 }

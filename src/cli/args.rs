@@ -34,10 +34,11 @@ pub(super) enum Command {
     /// Write a Slurm job array (one shard per task) and a dependent merge job for a
     /// manifest, and print the command that submits them.
     Slurm(SlurmArgs),
-    /// Fit the depletion rate A and diffusivity D to measured data: run the manifest's
-    /// (A, D) grid (reusing finished runs), evaluate the paper's error function
-    /// ε = α ε_PTA + ε_κ at every grid point, store the map as `/fit` of the result file
-    /// and print the minimiser.
+    /// Fit the model to measured data: run the manifest's (A, D) grid (reusing finished
+    /// runs), evaluate the paper's error function ε = α ε_PTA + ε_κ and the likelihood at
+    /// every grid point, then minimise the objective over the free parameters (A, D,
+    /// v0 = kf0·rho0) within their bounds from the grid's best point; store the maps and
+    /// the estimate as `/fit` of the result file and print them.
     Fit(FitArgs),
     /// Print the runs a manifest expands to, with their estimated cost, without running.
     Plan { manifest: PathBuf },
@@ -123,9 +124,23 @@ pub(super) struct FitArgs {
     /// Arc length (mm) the curvature estimate of both interfaces spans.
     #[arg(long, default_value_t = tissuegrowth::fit::DEFAULT_KAPPA_WINDOW)]
     pub(super) kappa_window: f64,
-    /// Compare every traced interface, not only each shape's last.
+    /// Compare every traced interface in ε_κ, not only each shape's last (the
+    /// likelihood compares them all).
     #[arg(long)]
     pub(super) all_interface_days: bool,
+    /// What the estimate minimises: `likelihood` (Gaussian area and front-distance
+    /// residuals, noise levels estimated) or `epsilon` (the paper's error function)
+    /// [default: the manifest's `fit.objective`, else likelihood].
+    #[arg(long)]
+    pub(super) objective: Option<String>,
+    /// A free parameter of the estimate, NAME:LOWER:UPPER[:linear|log], NAME one of
+    /// depletion_rate, diffusivity, v0 (repeat for each); replaces the manifest's
+    /// `fit.free` [default: those the grid varies, over its extent].
+    #[arg(long, value_name = "NAME:LOWER:UPPER[:SCALE]")]
+    pub(super) free: Vec<String>,
+    /// Only the grid: no estimate.
+    #[arg(long)]
+    pub(super) grid_only: bool,
     #[command(flatten)]
     pub(super) existing: ExistingArgs,
     /// No progress output.

@@ -83,10 +83,18 @@ fn run(a: RunArgs) -> Result<Status, Box<dyn std::error::Error>> {
     Ok(status_of(&report))
 }
 
-/// `fit`: the manifest's (A, D) grid, then the error map against the measured data.
+/// `fit`: the manifest's (A, D) grid, the maps against the measured data, then the
+/// estimate.
 fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
+    use tissuegrowth::fit::settings;
     let m = load_manifest(&a.manifest)?;
-    // The data are read before anything runs: a typo there should not cost a sweep.
+    // The settings and data are read before anything runs: a typo there should not
+    // cost a sweep.
+    let fs = settings::overridden(
+        settings::from_manifest(&m)?,
+        a.objective.as_deref(),
+        &a.free,
+    )?;
     let measured = tissuegrowth::fit::data::load(&a.data, &a.interface)?;
     let mut opts = sweep_options(
         a.output,
@@ -106,10 +114,23 @@ fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
         alpha: a.alpha,
         kappa_window: a.kappa_window,
         all_interface_days: a.all_interface_days,
+        jobs: opts.jobs,
     };
     let map = tissuegrowth::fit::error_map(&runs, &measured, &fo)?;
-    tissuegrowth::store::write_fit(&out, &map, &measured)?;
-    emit(&fit_summary(&m, &report, &map, &out));
+    let estimate = if a.grid_only {
+        None
+    } else {
+        tissuegrowth::fit::estimate::estimate(&m.runs, &runs, &measured, &map, &fs, &fo)?
+    };
+    tissuegrowth::store::write_fit(&out, &map, estimate.as_ref(), &measured)?;
+    emit(&fit_summary(
+        &m,
+        &report,
+        &map,
+        estimate.as_ref(),
+        fs.objective,
+        &out,
+    ));
     Ok(status_of(&report))
 }
 

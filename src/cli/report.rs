@@ -3,16 +3,21 @@
 
 use tissuegrowth::experiment::registry;
 use tissuegrowth::experiment::Manifest;
+use tissuegrowth::fit::settings::Objective;
 use tissuegrowth::fit::ErrorMap;
+use tissuegrowth::measured::Estimate;
 use tissuegrowth::runner::Report;
 use tissuegrowth::simulation::{estimate, Outcome, SchemeName};
 use tissuegrowth::store::{Series, StoredRun};
 
-/// The `fit` report: the minimiser, how α was set, what was left out, and the map.
+/// The `fit` report: the grid's minimisers, how α was set, what was left out, the map of
+/// the objective, and the estimate.
 pub(super) fn fit_summary(
     m: &Manifest,
     rep: &Report,
     map: &ErrorMap,
+    estimate: Option<&Estimate>,
+    objective: Objective,
     out: &std::path::Path,
 ) -> String {
     let (na, nd) = (map.depletion_rate.len(), map.diffusivity.len());
@@ -36,8 +41,65 @@ pub(super) fn fit_summary(
     s += &format!("kappa window {} mm\n", map.kappa_window);
     s += &excluded_line(map);
     s += &minima(map);
-    s += &error_table(map);
+    s += &match objective {
+        Objective::Epsilon => table(map, &map.epsilon, map.best, "eps"),
+        Objective::Likelihood => table(
+            map,
+            &map.neg2_log_likelihood,
+            map.best_likelihood,
+            "-2 log L",
+        ),
+    };
+    if let Some(e) = estimate {
+        s += &estimate_lines(e);
+    }
     s += &format!("output       {} (group /fit)\n", out.display());
+    s
+}
+
+/// The estimate: each free parameter with its range, the fixed ones, the objective and
+/// the noise levels, and how the search went.
+fn estimate_lines(e: &Estimate) -> String {
+    let mut s = format!(
+        "estimate     minimising {} from the grid's best point\n",
+        e.objective
+    );
+    for f in &e.free {
+        s += &format!(
+            "  {:<14} = {:.6e} {} (start {:.6e}; free in [{:?}, {:?}], {} scale)\n",
+            f.name, f.value, f.unit, f.start, f.lower, f.upper, f.scale
+        );
+    }
+    let fixed: Vec<String> = [
+        ("depletion_rate", e.depletion_rate, "1/day"),
+        ("diffusivity", e.diffusivity, "mm²/day"),
+        ("v0", e.v0, "mm/day"),
+    ]
+    .iter()
+    .filter(|(n, _, _)| !e.free.iter().any(|f| f.name == *n))
+    .map(|(n, v, u)| format!("{n} = {v} {u}"))
+    .collect();
+    if !fixed.is_empty() {
+        s += &format!("  fixed          {}\n", fixed.join(", "));
+    }
+    s += &format!(
+        "  objective      {:.6e} (grid's best point {:.6e}); -2 log L = {:.6e}, eps = {:.6e}\n",
+        e.value, e.start_value, e.neg2_log_likelihood, e.epsilon
+    );
+    s += &format!(
+        "  noise          sigma_area = {:.3e} mm^2, sigma_front = {:.3e} mm (maximum likelihood)\n",
+        e.sigma_area, e.sigma_distance
+    );
+    s += &format!(
+        "  search         {} parameter points run, {}, {:.2} s\n",
+        e.evaluations,
+        if e.converged {
+            "converged"
+        } else {
+            "NOT converged (evaluation budget spent)"
+        },
+        e.seconds
+    );
     s
 }
 
@@ -87,13 +149,23 @@ fn minima(map: &ErrorMap) -> String {
     s += "\n";
     s += &format!("  eps_pta alone   {}\n", at(map.best_pta));
     s += &format!("  eps_kappa alone {}\n", at(map.best_kappa));
+    s += &format!(
+        "  likelihood      {}{}\n",
+        at(map.best_likelihood),
+        map.best_likelihood.map_or(String::new(), |b| format!(
+            ", -2 log L = {:.4e} ({} areas, {} traced points)",
+            map.at(&map.neg2_log_likelihood, b),
+            map.n_area,
+            map.n_distance
+        ))
+    );
     s
 }
 
-/// ε over the grid, one row per A.
-fn error_table(map: &ErrorMap) -> String {
+/// `values` (named `what`) over the grid, one row per A; `best` marked.
+fn table(map: &ErrorMap, values: &[f64], best: Option<(usize, usize)>, what: &str) -> String {
     let mut s =
-        "eps over A (rows) and D (columns); * marks the minimum, - an excluded point\n".to_string();
+        format!("{what} over A (rows) and D (columns); * marks the minimum, - an excluded point\n");
     s += &format!("{:>10}", "A \\ D");
     for d in &map.diffusivity {
         s += &format!(" {d:>10.3e}");
@@ -102,8 +174,8 @@ fn error_table(map: &ErrorMap) -> String {
     for (i, a) in map.depletion_rate.iter().enumerate() {
         s += &format!("{a:>10.4}");
         for j in 0..map.diffusivity.len() {
-            let v = map.at(&map.epsilon, (i, j));
-            let mark = if map.best == Some((i, j)) { "*" } else { " " };
+            let v = map.at(values, (i, j));
+            let mark = if best == Some((i, j)) { "*" } else { " " };
             if v.is_finite() {
                 s += &format!(" {v:>9.3e}{mark}");
             } else {

@@ -40,6 +40,8 @@ const TOP_KEYS: &[&str] = &[
     "time",
     "cases",
     "max_runs",
+    // What `tissuegrowth fit` estimates (`fit::settings`); no run's parameter.
+    "fit",
 ];
 
 /// One run of a manifest.

@@ -1,18 +1,27 @@
-//! Parameter estimation on measured data: the paper's error map
-//! `ε(A, D) = α ε_PTA + ε_κ` over a manifest's (depletion rate A, diffusivity D) grid,
-//! each grid point summing the discrepancies of its runs (one per measured shape) with
-//! the measured tissue areas and traced interfaces, and the grid point that minimises it.
+//! Parameter estimation on measured data. A first look over a manifest's (depletion rate
+//! A, diffusivity D) grid: the paper's error map `ε(A, D) = α ε_PTA + ε_κ` and the
+//! likelihood's `−2 log L(A, D)`, each grid point summing the discrepancies of its runs
+//! (one per measured shape) with the measured tissue areas and traced interfaces. Then
+//! the estimate: the chosen objective minimised over the free parameters within their
+//! bounds, from the grid's best point, by runs made as the search asks for them.
 //!
 //! `data` reads the measurement files, `objective` compares one run with one shape's
-//! data; this file pairs runs with shapes and grid points and weighs the two parts.
+//! data as the paper's ε does and `likelihood` as the likelihood does, `settings` says
+//! what is free, `optimise` searches and `estimate` runs the model for it; this file
+//! pairs runs with shapes and grid points and weighs the parts.
 
 pub mod data;
+pub mod estimate;
+pub mod likelihood;
 pub mod objective;
+pub mod optimise;
+pub mod settings;
 
 use crate::experiment::registry;
 pub use crate::measured::ErrorMap;
 use crate::store::StoredRun;
 use data::Measurements;
+use likelihood::{area_residuals, front_residuals, Residuals};
 use objective::{epsilon_kappa, epsilon_pta, Excluded, ModelRun};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -31,8 +40,11 @@ pub struct FitOptions {
     pub alpha: Option<f64>,
     /// Arc length spanned by the curvature estimate (mm).
     pub kappa_window: f64,
-    /// Compare every traced interface, not only each shape's last (the paper's choice).
+    /// Compare every traced interface in ε_κ, not only each shape's last (the paper's
+    /// choice). The likelihood compares every traced point whatever this says.
     pub all_interface_days: bool,
+    /// Threads the estimate's runs use (one per shape at most).
+    pub jobs: usize,
 }
 
 impl Default for FitOptions {
@@ -41,6 +53,7 @@ impl Default for FitOptions {
             alpha: None,
             kappa_window: DEFAULT_KAPPA_WINDOW,
             all_interface_days: false,
+            jobs: 1,
         }
     }
 }
@@ -62,10 +75,12 @@ fn sorted_unique(mut v: Vec<f64>) -> Vec<f64> {
     v
 }
 
+/// The smallest value's grid index; NaN marks an excluded point (−∞, a likelihood whose
+/// model meets the data exactly, is a minimum like any other).
 fn argmin(v: &[f64], nd: usize) -> Option<(usize, usize)> {
     v.iter()
         .enumerate()
-        .filter(|(_, e)| e.is_finite())
+        .filter(|(_, e)| !e.is_nan())
         .min_by(|a, b| a.1.total_cmp(b.1))
         .map(|(k, _)| (k / nd, k % nd))
 }
@@ -83,7 +98,7 @@ type RunsByPoint<'a> = BTreeMap<(u64, u64, String), &'a StoredRun>;
 
 /// What the data rows call a run: its label, or its shape when it has none (so that data
 /// keyed by shape type keep working).
-fn shape_of(r: &StoredRun) -> String {
+pub fn shape_of(r: &StoredRun) -> String {
     match r
         .param(&registry::LABEL)
         .and_then(|a| a.as_text().map(str::to_string))
@@ -104,7 +119,6 @@ pub fn error_map(
     let shapes = measured_shapes(runs, data)?;
     let traces = compared_traces(data, o);
     let comparison = Comparison {
-        grid: &grid,
         data,
         shapes: &shapes,
         traces: &traces,
@@ -122,25 +136,49 @@ pub fn error_map(
             .collect(),
     );
     let (na, nd) = (a_values.len(), d_values.len());
-    let (pta, kap, excluded) = comparison.over_grid(&a_values, &d_values);
-    let compared: Vec<usize> = (0..na * nd).filter(|&k| excluded[k] == 0).collect();
+    let over = comparison.over_grid(&grid, &a_values, &d_values);
+    let compared: Vec<usize> = (0..na * nd).filter(|&k| over.excluded[k] == 0).collect();
     if compared.is_empty() {
         return Err(FitError(
             "no grid point could be compared with the data: every one has a failed, missing or closed run".into(),
         ));
     }
+    let (pta, kap) = (over.pta, over.kappa);
     let (alpha, alpha_rule) = weight_of_pta(o.alpha, &pta, &kap, &compared);
     let epsilon: Vec<f64> = (0..na * nd).map(|k| alpha * pta[k] + kap[k]).collect();
+    let neg2_log_likelihood: Vec<f64> = over
+        .residuals
+        .iter()
+        .map(|r| r.map_or(f64::NAN, |r| r.neg2_log_likelihood()))
+        .collect();
+    let counts = compared
+        .first()
+        .and_then(|&k| over.residuals[k])
+        .unwrap_or_default();
     Ok(ErrorMap {
         best: argmin(&epsilon, nd),
         best_pta: argmin(&pta, nd),
         best_kappa: argmin(&kap, nd),
+        best_likelihood: argmin(&neg2_log_likelihood, nd),
         depletion_rate: a_values,
         diffusivity: d_values,
         epsilon_pta: pta,
         epsilon_kappa: kap,
         epsilon,
-        excluded,
+        rss_area: over
+            .residuals
+            .iter()
+            .map(|r| r.map_or(f64::NAN, |r| r.rss_area))
+            .collect(),
+        rss_distance: over
+            .residuals
+            .iter()
+            .map(|r| r.map_or(f64::NAN, |r| r.rss_distance))
+            .collect(),
+        neg2_log_likelihood,
+        n_area: counts.n_area,
+        n_distance: counts.n_distance,
+        excluded: over.excluded,
         alpha,
         alpha_rule,
         kappa_window: o.kappa_window,
@@ -204,7 +242,10 @@ fn measured_rows(data: &Measurements) -> Vec<MeasuredRow<'_>> {
 /// The measured shapes, sorted, once every measured row is known to have a run that
 /// reaches its day. A run that stopped early because its pore closed is handled per grid
 /// point instead.
-fn measured_shapes(runs: &[StoredRun], data: &Measurements) -> Result<Vec<String>, FitError> {
+pub(crate) fn measured_shapes(
+    runs: &[StoredRun],
+    data: &Measurements,
+) -> Result<Vec<String>, FitError> {
     let mut run_shapes: Vec<String> = runs.iter().map(shape_of).collect();
     run_shapes.sort();
     run_shapes.dedup();
@@ -241,7 +282,7 @@ fn measured_shapes(runs: &[StoredRun], data: &Measurements) -> Result<Vec<String
 }
 
 /// The traced interfaces compared: each shape's last, unless asked for all.
-fn compared_traces<'a>(data: &'a Measurements, o: &FitOptions) -> Vec<&'a data::Trace> {
+pub(crate) fn compared_traces<'a>(data: &'a Measurements, o: &FitOptions) -> Vec<&'a data::Trace> {
     data.traces
         .iter()
         .filter(|t| {
@@ -255,49 +296,76 @@ fn compared_traces<'a>(data: &'a Measurements, o: &FitOptions) -> Vec<&'a data::
         .collect()
 }
 
-/// What one grid point is compared with.
-struct Comparison<'a> {
-    grid: &'a RunsByPoint<'a>,
-    data: &'a Measurements,
-    shapes: &'a [String],
-    traces: &'a [&'a data::Trace],
-    kappa_window: f64,
+/// What the runs of one parameter point are compared with.
+pub(crate) struct Comparison<'a> {
+    pub(crate) data: &'a Measurements,
+    /// The measured shapes, which a point's runs are aligned with.
+    pub(crate) shapes: &'a [String],
+    /// The traced interfaces ε_κ compares.
+    pub(crate) traces: &'a [&'a data::Trace],
+    pub(crate) kappa_window: f64,
+}
+
+/// The discrepancies of one parameter point with the data.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct PointErrors {
+    pub(crate) pta: f64,
+    pub(crate) kappa: f64,
+    pub(crate) residuals: Residuals,
+}
+
+/// The grid's discrepancies, row-major in (A, D): NaN (and `None`) where a point is left
+/// out, with the code of why.
+struct OverGrid {
+    pta: Vec<f64>,
+    kappa: Vec<f64>,
+    residuals: Vec<Option<Residuals>>,
+    excluded: Vec<u8>,
 }
 
 impl Comparison<'_> {
-    /// `(ε_PTA, ε_κ, excluded)` over the grid, row-major in (A, D): NaN errors and the
-    /// code of why where a grid point is left out.
-    fn over_grid(&self, a_values: &[f64], d_values: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<u8>) {
+    fn over_grid(&self, grid: &RunsByPoint, a_values: &[f64], d_values: &[f64]) -> OverGrid {
         let (na, nd) = (a_values.len(), d_values.len());
-        let mut pta = vec![f64::NAN; na * nd];
-        let mut kap = vec![f64::NAN; na * nd];
-        let mut excluded = vec![0u8; na * nd];
+        let mut out = OverGrid {
+            pta: vec![f64::NAN; na * nd],
+            kappa: vec![f64::NAN; na * nd],
+            residuals: vec![None; na * nd],
+            excluded: vec![0u8; na * nd],
+        };
         for (ia, &a) in a_values.iter().enumerate() {
             for (id, &d) in d_values.iter().enumerate() {
                 let k = ia * nd + id;
-                match self.errors_at(a, d) {
-                    Ok((p, q)) => {
-                        pta[k] = p;
-                        kap[k] = q;
+                let runs: Vec<Option<&StoredRun>> = self
+                    .shapes
+                    .iter()
+                    .map(|shape| {
+                        grid.get(&(a.to_bits(), d.to_bits(), shape.clone()))
+                            .copied()
+                    })
+                    .collect();
+                match self.compare(&runs) {
+                    Ok(e) => {
+                        out.pta[k] = e.pta;
+                        out.kappa[k] = e.kappa;
+                        out.residuals[k] = Some(e.residuals);
                     }
-                    Err(e) => excluded[k] = e.code(),
+                    Err(e) => out.excluded[k] = e.code(),
                 }
             }
         }
-        (pta, kap, excluded)
+        out
     }
 
-    /// `(ε_PTA, ε_κ)` at (A, D), summed over the measured shapes, or why the grid point
-    /// is left out.
-    fn errors_at(&self, a: f64, d: f64) -> Result<(f64, f64), Excluded> {
-        let mut e_pta = 0.0;
-        let mut e_kap = 0.0;
-        for shape in self.shapes {
-            let run = self
-                .grid
-                .get(&(a.to_bits(), d.to_bits(), shape.clone()))
-                .ok_or(Excluded::Missing)?;
-            let model = ModelRun::new(run);
+    /// The discrepancies of one point's runs, one per measured shape in the order of
+    /// `shapes`, summed over the shapes; or why the point is left out.
+    pub(crate) fn compare(&self, runs: &[Option<&StoredRun>]) -> Result<PointErrors, Excluded> {
+        let mut e = PointErrors {
+            pta: 0.0,
+            kappa: 0.0,
+            residuals: Residuals::default(),
+        };
+        for (shape, run) in self.shapes.iter().zip(runs) {
+            let model = ModelRun::new(run.ok_or(Excluded::Missing)?);
             if model.failed() {
                 return Err(Excluded::Failed);
             }
@@ -308,12 +376,16 @@ impl Comparison<'_> {
                 .filter(|p| &p.shape == shape)
                 .map(|p| (p.day, p.area))
                 .collect();
-            e_pta += epsilon_pta(&model, &areas);
+            e.pta += epsilon_pta(&model, &areas);
+            e.residuals.add(area_residuals(&model, &areas));
             for t in self.traces.iter().filter(|t| &t.shape == shape) {
-                e_kap += epsilon_kappa(&model, t.day, &t.points, self.kappa_window)?;
+                e.kappa += epsilon_kappa(&model, t.day, &t.points, self.kappa_window)?;
+            }
+            for t in self.data.traces.iter().filter(|t| &t.shape == shape) {
+                e.residuals.add(front_residuals(&model, t.day, &t.points)?);
             }
         }
-        Ok((e_pta, e_kap))
+        Ok(e)
     }
 }
 

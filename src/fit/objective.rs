@@ -139,6 +139,21 @@ impl<'a> ModelRun<'a> {
             .collect())
     }
 
+    /// The model interface at `day` as a polyline (closed for a pore), its points linear
+    /// in time between outputs.
+    pub fn front_at(&self, day: f64) -> Result<Vec<[f64; 2]>, Excluded> {
+        let (i, j, w) = self.bracket(day).ok_or(Excluded::Closed)?;
+        let (x, y) = (self.run.field(Field::X), self.run.field(Field::Y));
+        let n = self.n;
+        let at = |v: &[f64], k: usize| v[i * n + k] + w * (v[j * n + k] - v[i * n + k]);
+        Ok((0..n).map(|k| [at(x, k), at(y, k)]).collect())
+    }
+
+    /// The trench's period (its x repeats with it); a pore's polar period is 2π.
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
     /// The model interface point at the parameter of data point `p`: same polar angle
     /// about the centre (pores), same x (trenches).
     pub fn point_at(&self, thickness: &[f64], p: [f64; 2]) -> [f64; 2] {

@@ -1,4 +1,5 @@
-//! The error map of a fit, stored as group `/fit` of the manifest's result file.
+//! The maps and the estimate of a fit, stored as group `/fit` of the manifest's result
+//! file.
 //!
 //! Written into a copy of the file that then replaces it in one rename, so the result
 //! file is never seen half-written; a second fit replaces the first.
@@ -7,13 +8,24 @@ use super::dimscale;
 use super::layout::*;
 use super::record::Attr;
 use super::write::{describe, io, put_attr, replace_whole};
-use crate::measured::{ErrorMap, Measurements};
+use crate::measured::{ErrorMap, Estimate, Measurements};
 use hdf5::{Dataset, File, Group, H5Type, Result};
 use ndarray::{Array2, ArrayView1};
 use std::path::Path;
 
-/// Store `map` (and the data it was computed from, verbatim) as `/fit` of `path`.
-pub fn write_fit(path: &Path, map: &ErrorMap, data: &Measurements) -> Result<()> {
+/// The group of the estimate's search within `/fit`, and its dimension: one entry per
+/// parameter point run.
+const FIT_SEARCH: &str = "search";
+const FIT_EVALUATION: &str = "evaluation";
+
+/// Store `map`, the `estimate` if there is one, and the data they were computed from
+/// (verbatim) as `/fit` of `path`.
+pub fn write_fit(
+    path: &Path,
+    map: &ErrorMap,
+    estimate: Option<&Estimate>,
+    data: &Measurements,
+) -> Result<()> {
     replace_whole(path, |tmp| {
         std::fs::copy(path, tmp).map_err(io)?;
         let f = File::open_rw(tmp)?;
@@ -23,7 +35,13 @@ pub fn write_fit(path: &Path, map: &ErrorMap, data: &Measurements) -> Result<()>
         let g = f.create_group(FIT)?;
         write_maps(&g, map)?;
         for (k, v) in fit_attrs(map, data) {
-            put_attr(&g, k, &v)?;
+            put_attr(&g, &k, &v)?;
+        }
+        if let Some(e) = estimate {
+            write_trace(&g, e)?;
+            for (k, v) in estimate_attrs(e) {
+                put_attr(&g, &k, &v)?;
+            }
         }
         f.close()
     })
@@ -62,6 +80,24 @@ fn write_maps(g: &Group, map: &ErrorMap) -> Result<()> {
         &map.epsilon_kappa,
         "1/mm",
         "sum over traced points of |kappa model - kappa data|^2 dl",
+    )?;
+    grid.write(
+        "rss_area",
+        &map.rss_area,
+        "mm^4",
+        "sum over shapes and days of (A_T model - A_T data)^2",
+    )?;
+    grid.write(
+        "rss_distance",
+        &map.rss_distance,
+        "mm^2",
+        "sum over traced points of their squared distance to the model front",
+    )?;
+    grid.write(
+        "neg2_log_likelihood",
+        &map.neg2_log_likelihood,
+        "1",
+        "-2 log L of Gaussian area and front-distance residuals, noise levels profiled out (NaN where excluded)",
     )?;
     grid.write(
         "excluded",
@@ -103,7 +139,7 @@ impl Grid<'_> {
 
 /// The fit's scalars and its record as `/fit`'s attributes: α and how it was set, the
 /// minimisers (NaN where none), what was compared, and the data files verbatim.
-fn fit_attrs(map: &ErrorMap, data: &Measurements) -> Vec<(&'static str, Attr)> {
+fn fit_attrs(map: &ErrorMap, data: &Measurements) -> Vec<(String, Attr)> {
     let text = |s: &str| Attr::Text(s.to_string());
     let best = |b: Option<(usize, usize)>, v: &[f64]| {
         b.map_or((f64::NAN, f64::NAN, f64::NAN), |(i, j)| {
@@ -113,6 +149,7 @@ fn fit_attrs(map: &ErrorMap, data: &Measurements) -> Vec<(&'static str, Attr)> {
     let (ba, bd, be) = best(map.best, &map.epsilon);
     let (pa, pd, _) = best(map.best_pta, &map.epsilon_pta);
     let (ka, kd, _) = best(map.best_kappa, &map.epsilon_kappa);
+    let (la, ld, le) = best(map.best_likelihood, &map.neg2_log_likelihood);
     let interfaces: Vec<String> = map
         .interfaces
         .iter()
@@ -129,6 +166,11 @@ fn fit_attrs(map: &ErrorMap, data: &Measurements) -> Vec<(&'static str, Attr)> {
         ("best_pta_diffusivity", Attr::Num(pd)),
         ("best_kappa_depletion_rate", Attr::Num(ka)),
         ("best_kappa_diffusivity", Attr::Num(kd)),
+        ("best_likelihood_depletion_rate", Attr::Num(la)),
+        ("best_likelihood_diffusivity", Attr::Num(ld)),
+        ("best_neg2_log_likelihood", Attr::Num(le)),
+        ("n_area", Attr::Int(map.n_area as i64)),
+        ("n_distance", Attr::Int(map.n_distance as i64)),
         ("shapes", text(&map.shapes.join(" "))),
         ("area_days", text(&map.area_days.join(" "))),
         ("interfaces", text(&interfaces.join(" "))),
@@ -138,4 +180,95 @@ fn fit_attrs(map: &ErrorMap, data: &Measurements) -> Vec<(&'static str, Attr)> {
         ("interface_csv", text(&data.interface_text)),
         ("created", text(&super::now_utc())),
     ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect()
+}
+
+/// Every point the estimate's search ran, over dimension `evaluation`, in subgroup
+/// `search` (so that `/fit` itself stays a dataset over the grid).
+fn write_trace(fit: &Group, e: &Estimate) -> Result<()> {
+    let g = fit.create_group(FIT_SEARCH)?;
+    let index: Vec<i64> = (0..e.trace.len() as i64).collect();
+    let scale = g
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(&index))
+        .create(FIT_EVALUATION)?;
+    dimscale::set_scale(&scale, FIT_EVALUATION)?;
+    describe(
+        &scale,
+        "1",
+        "the estimate's search: each parameter point run, in order",
+    )?;
+    let columns = [
+        ("evaluation_depletion_rate", "1/day", "depletion rate A"),
+        ("evaluation_diffusivity", "mm^2/day", "cell diffusivity D"),
+        (
+            "evaluation_v0",
+            "mm/day",
+            "initial normal speed v0 = kf0 rho0",
+        ),
+        (
+            "evaluation_objective",
+            "1",
+            "the objective minimised (NaN: not comparable)",
+        ),
+    ];
+    for (c, (name, units, long)) in columns.into_iter().enumerate() {
+        let v: Vec<f64> = e.trace.iter().map(|row| row[c]).collect();
+        let ds = g
+            .new_dataset_builder()
+            .with_data(ArrayView1::from(&v))
+            .create(name)?;
+        describe(&ds, units, long)?;
+        dimscale::attach(&ds, &scale, 0)?;
+    }
+    Ok(())
+}
+
+/// The estimate as attributes: what was minimised, A, D and v0 at the minimum, and per
+/// free parameter its bounds, scale and start (`<name>_lower`, …).
+fn estimate_attrs(e: &Estimate) -> Vec<(String, Attr)> {
+    let text = |s: &str| Attr::Text(s.to_string());
+    let mut out = vec![
+        ("objective".to_string(), text(e.objective)),
+        (
+            "free_parameters".to_string(),
+            text(&e.free.iter().map(|f| f.name).collect::<Vec<_>>().join(" ")),
+        ),
+        (
+            "estimate_depletion_rate".into(),
+            Attr::Num(e.depletion_rate),
+        ),
+        ("estimate_diffusivity".into(), Attr::Num(e.diffusivity)),
+        ("estimate_v0".into(), Attr::Num(e.v0)),
+        ("estimate_objective".into(), Attr::Num(e.value)),
+        ("estimate_start_objective".into(), Attr::Num(e.start_value)),
+        ("estimate_epsilon".into(), Attr::Num(e.epsilon)),
+        (
+            "estimate_neg2_log_likelihood".into(),
+            Attr::Num(e.neg2_log_likelihood),
+        ),
+        ("estimate_sigma_area".into(), Attr::Num(e.sigma_area)),
+        (
+            "estimate_sigma_distance".into(),
+            Attr::Num(e.sigma_distance),
+        ),
+        (
+            "estimate_evaluations".into(),
+            Attr::Int(e.evaluations as i64),
+        ),
+        (
+            "estimate_converged".into(),
+            Attr::Int(i64::from(e.converged)),
+        ),
+        ("estimate_seconds".into(), Attr::Num(e.seconds)),
+    ];
+    for f in &e.free {
+        out.push((format!("{}_lower", f.name), Attr::Num(f.lower)));
+        out.push((format!("{}_upper", f.name), Attr::Num(f.upper)));
+        out.push((format!("{}_scale", f.name), text(f.scale)));
+        out.push((format!("{}_start", f.name), Attr::Num(f.start)));
+    }
+    out
 }

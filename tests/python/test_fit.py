@@ -1,7 +1,9 @@
 """`tissuegrowth fit`: the error map eps(A, D) = alpha eps_PTA + eps_kappa on the shipped
 synthetic data recovers the (A, D) the data were made at; data made off the grid and at
-a finer resolution than the fit's runs put the minimiser in the grid cell of their truth;
-the map is stored as /fit, readable with xarray; bad data are refused before anything runs."""
+a finer resolution than the fit's runs put the minimiser in the grid cell of their truth,
+and the continuous estimate far closer to it; the maps and the estimate are stored as
+/fit, readable with xarray; bad data and bad fit settings are refused before anything
+runs."""
 import shutil
 import subprocess
 import sys
@@ -50,6 +52,16 @@ def test_the_fit_recovers_the_parameters_the_data_were_made_at(fitted):
         assert g.attrs["best_pta_depletion_rate"] == pytest.approx(a, rel=1e-9)
         assert g.attrs["best_kappa_diffusivity"] == pytest.approx(d, rel=1e-9)
     assert "minimum      A = 0.1 /day, D = 1.0000e-4" in stdout, stdout
+    # The manifest asks for the paper's objective: the estimate minimises eps from the
+    # grid's minimiser, and its eps is no larger there.
+    with h5py.File(out, "r") as f:
+        g = f["fit"]
+        assert g.attrs["objective"] == "epsilon"
+        assert g.attrs["depletion_rate_start"] == g.attrs["best_depletion_rate"]
+        assert g.attrs["diffusivity_start"] == g.attrs["best_diffusivity"]
+        assert g.attrs["estimate_objective"] <= g.attrs["best_epsilon"]
+        assert g.attrs["estimate_epsilon"] == g.attrs["estimate_objective"]
+    assert "estimate     minimising epsilon from the grid's best point" in stdout, stdout
 
 
 def test_the_map_is_a_labelled_xarray_dataset_and_adds_up(fitted):
@@ -231,6 +243,82 @@ def test_a_finer_fit_grid_moves_the_minimiser_closer_to_an_off_grid_truth(offgri
     # eps_kappa), the finer grid's (0.09, 10^-3.25) its cell's near corner in both.
     assert fine_a < 0.6 * coarse_a  # 0.003 < 0.0042
     assert fine_d < 0.5 * coarse_d  # 0.075 < 0.16
+
+
+def test_the_estimate_refines_the_grids_best_point_towards_an_off_grid_truth(offgrid):
+    """The continuous estimate (the likelihood, the default objective; free: the grid's A
+    and D) from either grid lands far closer to the truth than the grid's best point."""
+    fits, truth = offgrid
+    (a, ), (d, ) = np.unique(truth.depletion_rate), np.unique(truth.diffusivity)
+    searches = {name: xr.open_dataset(fit.encoding["source"], group="fit/search", engine="h5netcdf")
+                for name, (fit, _) in fits.items()}
+    estimates = []
+    for name, (fit, _) in fits.items():
+        attrs = fit.attrs
+        assert attrs["objective"] == "likelihood"
+        assert attrs["free_parameters"] == "depletion_rate diffusivity"
+        assert attrs["diffusivity_scale"] == "log" and attrs["depletion_rate_scale"] == "linear"
+        grid_a, grid_d = attrs["best_likelihood_depletion_rate"], attrs["best_likelihood_diffusivity"]
+        est_a, est_d = attrs["estimate_depletion_rate"], attrs["estimate_diffusivity"]
+        assert (attrs["depletion_rate_start"], attrs["diffusivity_start"]) == (grid_a, grid_d)
+        # Measured (coarse grid): the grid's best point is 0.007 off in A and 0.325 in
+        # log10 D, the estimate 0.00015 and 0.023.
+        assert abs(est_a - a) < min(1e-3, abs(grid_a - a) / 5), (name, est_a, grid_a)
+        assert abs(np.log10(est_d / d)) < min(0.05, abs(np.log10(grid_d / d)) / 2), (name, est_d, grid_d)
+        assert attrs["estimate_converged"] == 1
+        assert attrs["estimate_objective"] < attrs["best_neg2_log_likelihood"]
+        # The grid's best point run afresh for the search gives the grid's value there.
+        assert attrs["estimate_start_objective"] == pytest.approx(attrs["best_neg2_log_likelihood"], rel=1e-9)
+        # The search's points (group /fit/search): over a named dimension, inside the
+        # bounds, the estimate the least of them.
+        search = searches[name]
+        ev = search.evaluation_objective
+        assert ev.dims == ("evaluation",) and ev.size == attrs["estimate_evaluations"]
+        for p in ["depletion_rate", "diffusivity"]:
+            v = search[f"evaluation_{p}"].values
+            assert ((v >= attrs[f"{p}_lower"]) & (v <= attrs[f"{p}_upper"])).all()
+        assert float(ev.min()) == attrs["estimate_objective"]
+        assert (search.evaluation_v0 == 0.016).all() and attrs["estimate_v0"] == 0.016
+        # The likelihood's map is its closed form of the stored residual sums.
+        n_a, n_x = attrs["n_area"], attrs["n_distance"]
+        closed = (n_a * (np.log(fit.rss_area / n_a) + 1 + np.log(2 * np.pi))
+                  + n_x * (np.log(fit.rss_distance / n_x) + 1 + np.log(2 * np.pi)))
+        np.testing.assert_allclose(fit.neg2_log_likelihood, closed, rtol=1e-12)
+        estimates.append((est_a, est_d))
+    # The two grids start the search at different points and end it at the same one.
+    (a1, d1), (a2, d2) = estimates
+    assert abs(a1 - a2) < 1e-4 and abs(np.log10(d1 / d2)) < 0.01, estimates
+
+
+@pytest.mark.parametrize(
+    "args, expected",
+    [
+        (["--free", "kf0:1:2"], "unknown free parameter \"kf0\""),
+        (["--free", "depletion_rate:0.2:0.1"], "upper bound 0.1 must be above the lower bound 0.2"),
+        (["--free", "diffusivity:0:1e-2:log"], "a log scale needs bounds > 0"),
+        (["--free", "v0:0.01:0.02", "--free", "v0:0.01:0.03"], "--free names v0 twice"),
+        (["--objective", "chi2"], "unknown objective \"chi2\""),
+    ],
+)
+def test_bad_fit_settings_are_refused_before_anything_runs(tool, tmp_path, args, expected):
+    shutil.copy(MANIFEST, tmp_path / "m.yaml")
+    proc = tool("fit", "m.yaml", "--data", AREAS, "--interface", INTERFACE, "-o", "map.h5", "-q",
+                *args, check=False)
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    assert expected in proc.stderr, proc.stderr
+    assert not (tmp_path / "map.h5").exists()
+
+
+def test_bad_fit_settings_in_the_manifest_name_file_line_and_key(tool, tmp_path):
+    text = MANIFEST.read_text().replace("  objective: epsilon\n",
+                                        "  objective: epsilon\n  free:\n    v0: {lower: 0.02, upper: 0.01}\n")
+    (tmp_path / "m.yaml").write_text(text)
+    line = text.splitlines().index("    v0: {lower: 0.02, upper: 0.01}") + 1
+    proc = tool("fit", "m.yaml", "--data", AREAS, "--interface", INTERFACE, "-o", "map.h5", "-q",
+                check=False)
+    assert proc.returncode == 2
+    assert f"m.yaml:{line}:" in proc.stderr and "key `fit.free.v0.upper`" in proc.stderr, proc.stderr
+    assert not (tmp_path / "map.h5").exists()
 
 
 AREA_HEADER = "shape,day,area_mm2\n"
