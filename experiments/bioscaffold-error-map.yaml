@@ -1,8 +1,9 @@
 # Paper fig3 (appendix errorcalc): the error map eps(A, D) = alpha eps_PTA + eps_kappa over
-# the four bioscaffold pores; the estimate minimises the paper's eps too (`fit:` below;
-# `--objective likelihood` for the likelihood of docs/fitting.md). `make sweep` runs it with `tissuegrowth fit` against the
-# synthetic data of experiments/data/ (made by the tool at A = 0.1, D = 1e-4 with noise);
-# bring your own measurements with `--data` and `--interface` (README, "Fitting A and D").
+# the four bioscaffold pores, and the estimate that minimises the paper's eps from the
+# map's minimiser (`fit:` at the end; `--objective likelihood` for the likelihood of
+# docs/fitting.md). `make sweep` runs it with `tissuegrowth fit` against the synthetic
+# data of experiments/data/ (made by the tool at A = 0.1, D = 1e-4 with noise); bring
+# your own measurements with `--data` and `--interface` (docs/fitting.md).
 # Pore sizes as bioscaffold-pores.yaml (semicircle, square and cross are ASSUMPTIONS).
 # Grid: A every 0.02 /day from 0.04 (below, the circular pore closes before day 21 and
 # no interface is left to compare); D at 2 points per decade (ratio sqrt(10)) from 1e-6

@@ -156,17 +156,13 @@ fn the_estimate_lands_far_closer_to_an_off_grid_truth_than_the_grids_best_point(
         );
         assert!(e.converged, "{e:?}");
         // The search is no worse than its start, and its start, the grid's best point
-        // run afresh in memory, is the grid's value there.
+        // run afresh in memory, is the grid's value there to the last bit (the same runs).
         assert!(e.value < e.start_value);
         let grid_value = match objective {
             Objective::Epsilon => f.map.at(&f.map.epsilon, best),
             Objective::Likelihood => f.map.at(&f.map.neg2_log_likelihood, best),
         };
-        assert!(
-            (e.start_value - grid_value).abs() <= 1e-9 * grid_value.abs(),
-            "{} vs {grid_value}",
-            e.start_value
-        );
+        assert_eq!(e.start_value, grid_value);
         assert!(e.evaluations < 150, "{}", e.evaluations);
     }
 }

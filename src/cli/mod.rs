@@ -115,12 +115,22 @@ fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
         kappa_window: a.kappa_window,
         all_interface_days: a.all_interface_days,
         jobs: opts.jobs,
+        cancel: Arc::clone(&opts.cancel),
     };
     let map = tissuegrowth::fit::error_map(&runs, &measured, &fo)?;
     let estimate = if a.grid_only {
-        None
+        Ok(None)
     } else {
-        tissuegrowth::fit::estimate::estimate(&m.runs, &runs, &measured, &map, &fs, &fo)?
+        tissuegrowth::fit::estimate::estimate(&m.runs, &runs, &measured, &map, &fs, &fo)
+    };
+    // Stopped during the estimate: the grid's maps are kept all the same.
+    let interrupted = opts.cancel.load(std::sync::atomic::Ordering::Relaxed);
+    let estimate = match estimate {
+        Err(e) if interrupted => {
+            eprintln!("tissuegrowth: {e}");
+            None
+        }
+        other => other?,
     };
     tissuegrowth::store::write_fit(&out, &map, estimate.as_ref(), &measured)?;
     emit(&fit_summary(
@@ -131,7 +141,11 @@ fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
         fs.objective,
         &out,
     ));
-    Ok(status_of(&report))
+    Ok(if interrupted {
+        Status::Interrupted
+    } else {
+        status_of(&report)
+    })
 }
 
 /// `slurm`: the job array and merge job for a manifest, and the command that submits them.

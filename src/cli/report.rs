@@ -52,6 +52,12 @@ pub(super) fn fit_summary(
     };
     if let Some(e) = estimate {
         s += &estimate_lines(e);
+        if m.runs
+            .iter()
+            .any(|r| r.spec.physics.secretion_law == tissuegrowth::model::SecretionLaw::ConcaveOnly)
+        {
+            s += "  note           the concave-only law's answer moves with the time step on straight sides: the estimate is rough at the scale it resolves (docs/fitting.md)\n";
+        }
     }
     s += &format!("output       {} (group /fit)\n", out.display());
     s
@@ -65,8 +71,16 @@ fn estimate_lines(e: &Estimate) -> String {
         e.objective
     );
     for f in &e.free {
+        // On a bound the data would have it beyond: say so, it is no interior minimum.
+        let bound = if f.value == f.lower {
+            ", AT ITS LOWER BOUND"
+        } else if f.value == f.upper {
+            ", AT ITS UPPER BOUND"
+        } else {
+            ""
+        };
         s += &format!(
-            "  {:<14} = {:.6e} {} (start {:.6e}; free in [{:?}, {:?}], {} scale)\n",
+            "  {:<14} = {:.6e} {} (start {:.6e}; free in [{:?}, {:?}], {} scale{bound})\n",
             f.name, f.value, f.unit, f.start, f.lower, f.upper, f.scale
         );
     }

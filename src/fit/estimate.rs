@@ -144,7 +144,7 @@ pub fn estimate(
         if let Some(hit) = seen.get(&key) {
             return *hit;
         }
-        let made: Vec<StoredRun> = pool.install(|| {
+        let made: Option<Vec<StoredRun>> = pool.install(|| {
             templates
                 .par_iter()
                 .map(|t| {
@@ -152,10 +152,16 @@ pub fn estimate(
                     for (b, &v) in free.iter().zip(values) {
                         b.free.set(&mut p.spec.physics, v);
                     }
-                    StoredRun::new(&p, &crate::simulation::run(&p.spec))
+                    crate::simulation::run_cancellable(&p.spec, &o.cancel)
+                        .map(|rec| StoredRun::new(&p, &rec))
                 })
-                .collect()
+                .collect::<Option<Vec<StoredRun>>>()
         });
+        // Interrupted: no value, and nothing remembered (the search then ends at once,
+        // each further point failing as fast).
+        let Some(made) = made else {
+            return (f64::NAN, None);
+        };
         let aligned: Vec<Option<&StoredRun>> = made.iter().map(Some).collect();
         let errors = comparison.compare(&aligned).ok();
         let value = errors.map_or(f64::NAN, |e| objective_of(s.objective, map.alpha, &e));
@@ -173,13 +179,20 @@ pub fn estimate(
         seen.insert(key, (value, errors));
         (value, errors)
     };
-    let to_values =
-        |u: &[f64]| -> Vec<f64> { free.iter().zip(u).map(|(b, &x)| b.from_unit(x)).collect() };
     let u0: Vec<f64> = free
         .iter()
         .zip(&start)
         .map(|(b, &v)| b.to_unit(v))
         .collect();
+    // The start is the grid's point itself, not its round trip through the unit range,
+    // so that the search's first runs are the grid's runs.
+    let to_values = |u: &[f64]| -> Vec<f64> {
+        free.iter()
+            .zip(u)
+            .zip(u0.iter().zip(&start))
+            .map(|((b, &x), (&x0, &v0))| if x == x0 { v0 } else { b.from_unit(x) })
+            .collect()
+    };
     let step: Vec<f64> = free
         .iter()
         .zip(&start)
@@ -194,6 +207,11 @@ pub fn estimate(
     );
     let best = to_values(&m.x);
     let (value, errors) = run_at(&best);
+    if o.cancel.load(std::sync::atomic::Ordering::Relaxed) {
+        return Err(FitError(
+            "the estimate was interrupted; the grid's maps are stored".into(),
+        ));
+    }
     let e = errors.ok_or_else(|| {
         FitError("the estimate's best point could not be compared with the data".into())
     })?;

@@ -25,6 +25,8 @@ use likelihood::{area_residuals, front_residuals, Residuals};
 use objective::{epsilon_kappa, epsilon_pta, Excluded, ModelRun};
 use std::collections::BTreeMap;
 use std::fmt;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 /// Default arc length the curvature window spans (mm). Tracing noise of σ moves a
 /// window's curvature by about 8σ/w², so with σ = 3 µm a 0.1 mm window has noise of
@@ -45,6 +47,8 @@ pub struct FitOptions {
     pub all_interface_days: bool,
     /// Threads the estimate's runs use (one per shape at most).
     pub jobs: usize,
+    /// Set (by SIGINT or SIGTERM) to abandon the estimate.
+    pub cancel: Arc<AtomicBool>,
 }
 
 impl Default for FitOptions {
@@ -54,6 +58,7 @@ impl Default for FitOptions {
             kappa_window: DEFAULT_KAPPA_WINDOW,
             all_interface_days: false,
             jobs: 1,
+            cancel: Arc::new(AtomicBool::new(false)),
         }
     }
 }

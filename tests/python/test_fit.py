@@ -267,8 +267,9 @@ def test_the_estimate_refines_the_grids_best_point_towards_an_off_grid_truth(off
         assert abs(np.log10(est_d / d)) < min(0.05, abs(np.log10(grid_d / d)) / 2), (name, est_d, grid_d)
         assert attrs["estimate_converged"] == 1
         assert attrs["estimate_objective"] < attrs["best_neg2_log_likelihood"]
-        # The grid's best point run afresh for the search gives the grid's value there.
-        assert attrs["estimate_start_objective"] == pytest.approx(attrs["best_neg2_log_likelihood"], rel=1e-9)
+        # The grid's best point run afresh for the search gives the grid's value there,
+        # to the last bit: the same runs, through the file or not.
+        assert attrs["estimate_start_objective"] == attrs["best_neg2_log_likelihood"]
         # The search's points (group /fit/search): over a named dimension, inside the
         # bounds, the estimate the least of them.
         search = searches[name]
