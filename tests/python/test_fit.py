@@ -7,6 +7,7 @@ runs."""
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import h5py
 import numpy as np
@@ -289,6 +290,44 @@ def test_the_estimate_refines_the_grids_best_point_towards_an_off_grid_truth(off
     # The two grids start the search at different points and end it at the same one.
     (a1, d1), (a2, d2) = estimates
     assert abs(a1 - a2) < 1e-4 and abs(np.log10(d1 / d2)) < 0.01, estimates
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_with_noise_of_the_assumed_kind_the_estimate_holds_and_the_noise_levels_are_found(
+        binary, offgrid, tmp_path, seed):
+    """The off-grid data plus the likelihood's own noise: areas + N(0, (3e-3 mm^2)^2), each
+    traced point moved by N(0, (3 um)^2) in x and in y. The estimate stays near the truth,
+    and the estimated noise levels are the noise added combined with the noise-free fit's
+    (the runs' discretisation): sigma_x^2 = (3 um)^2 + sigma_x0^2."""
+    fits, truth = offgrid
+    (a, ), (d, ) = np.unique(truth.depletion_rate), np.unique(truth.diffusivity)
+    clean = fits["offgrid-grid"][0]
+    source = Path(clean.encoding["source"])
+    rng = np.random.default_rng(seed)
+    areas, traced = pd.read_csv(source.parent / "areas.csv"), pd.read_csv(source.parent / "interface.csv")
+    sigma_a, sigma_x = 3e-3, 3e-3
+    areas["area_mm2"] += rng.normal(0, sigma_a, len(areas))
+    for c in ["x_mm", "y_mm"]:
+        traced[c] += rng.normal(0, sigma_x, len(traced))
+    areas.to_csv(tmp_path / "areas.csv", index=False)
+    traced.to_csv(tmp_path / "interface.csv", index=False)
+    out = tmp_path / "fit.h5"
+    shutil.copy(source, out)  # the grid's runs are reused
+    proc = subprocess.run([binary, "fit", OFFGRID / "offgrid-grid.yaml", "--data", tmp_path / "areas.csv",
+                           "--interface", tmp_path / "interface.csv", "-o", out, "-q"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    with h5py.File(out, "r") as f:
+        g = dict(f["fit"].attrs)
+    # Measured over seeds 1-5: A off by 0.00016-0.00027, log10 D by 0.008-0.027.
+    assert abs(g["estimate_depletion_rate"] - a) < 1e-3, g["estimate_depletion_rate"]
+    assert abs(np.log10(g["estimate_diffusivity"] / d)) < 0.06, g["estimate_diffusivity"]
+    # 2304 traced points: sigma_x^2 to a few per cent (measured 3.37-3.51 um against
+    # sqrt(3^2 + 1.72^2) = 3.46 um); 18 areas: sigma_A^2 only to a factor (chi-square, 18
+    # degrees of freedom less those fitted; measured 0.67-1.28 of the expected).
+    x0, a0 = clean.attrs["estimate_sigma_distance"], clean.attrs["estimate_sigma_area"]
+    assert g["estimate_sigma_distance"] ** 2 == pytest.approx(sigma_x ** 2 + x0 ** 2, rel=0.1)
+    assert 0.5 < g["estimate_sigma_area"] / np.hypot(sigma_a, a0) < 1.6, g["estimate_sigma_area"]
 
 
 @pytest.mark.parametrize(
