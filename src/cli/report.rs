@@ -3,7 +3,7 @@
 
 use tissuegrowth::experiment::registry;
 use tissuegrowth::experiment::Manifest;
-use tissuegrowth::fit::settings::Objective;
+use tissuegrowth::fit::settings::{Free, Objective};
 use tissuegrowth::fit::ErrorMap;
 use tissuegrowth::measured::Estimate;
 use tissuegrowth::runner::Report;
@@ -84,15 +84,18 @@ fn estimate_lines(e: &Estimate) -> String {
             f.name, f.value, f.unit, f.start, f.lower, f.upper, f.scale
         );
     }
-    let fixed: Vec<String> = [
-        ("depletion_rate", e.depletion_rate, "1/day"),
-        ("diffusivity", e.diffusivity, "mm²/day"),
-        ("v0", e.v0, "mm/day"),
-    ]
-    .iter()
-    .filter(|(n, _, _)| !e.free.iter().any(|f| f.name == *n))
-    .map(|(n, v, u)| format!("{n} = {v} {u}"))
-    .collect();
+    let fixed: Vec<String> = Free::ALL
+        .iter()
+        .filter(|f| !e.free.iter().any(|x| x.name == f.name()))
+        .map(|&f| {
+            let v = match f {
+                Free::DepletionRate => e.depletion_rate,
+                Free::Diffusivity => e.diffusivity,
+                Free::V0 => e.v0,
+            };
+            format!("{} = {v} {}", f.name(), f.unit())
+        })
+        .collect();
     if !fixed.is_empty() {
         s += &format!("  fixed          {}\n", fixed.join(", "));
     }

@@ -17,7 +17,7 @@
 //! The fit varies it through kf0 at the manifest's rho0.
 
 use crate::experiment::locate::locate;
-use crate::experiment::{registry, Manifest, SceneError};
+use crate::experiment::{registry, show, Manifest, SceneError};
 use crate::model::Physics;
 use serde_yaml_ng::{Mapping, Value};
 
@@ -216,12 +216,14 @@ pub fn from_manifest(m: &Manifest) -> Result<Settings, SceneError> {
             format!(
                 "expected a mapping of {}, got {}",
                 FIT_KEYS.join(", "),
-                kind_of(section)
+                show(section)
             ),
         ));
     };
     for (k, v) in section {
-        let k = name_of(k).ok_or_else(|| err(&["fit"], "keys must be names".into()))?;
+        let k = k
+            .as_str()
+            .ok_or_else(|| err(&["fit"], "keys must be names".into()))?;
         match k {
             "objective" => {
                 let name = v.as_str().ok_or_else(|| {
@@ -230,7 +232,7 @@ pub fn from_manifest(m: &Manifest) -> Result<Settings, SceneError> {
                         format!(
                             "expected {}, got {}",
                             crate::names::one_of(Objective::NAMES),
-                            kind_of(v)
+                            show(v)
                         ),
                     )
                 })?;
@@ -253,22 +255,6 @@ pub fn from_manifest(m: &Manifest) -> Result<Settings, SceneError> {
     Ok(s)
 }
 
-fn name_of(k: &Value) -> Option<&str> {
-    k.as_str()
-}
-
-fn kind_of(v: &Value) -> String {
-    match v {
-        Value::Mapping(_) => "a mapping".into(),
-        Value::Sequence(_) => "a list".into(),
-        Value::String(s) => format!("\"{s}\""),
-        Value::Number(n) => n.to_string(),
-        Value::Bool(b) => b.to_string(),
-        Value::Null => "nothing".into(),
-        Value::Tagged(_) => "a tagged value".into(),
-    }
-}
-
 /// `free: {name: {lower, upper, scale}, …}`.
 fn free_section(
     v: &Value,
@@ -280,7 +266,7 @@ fn free_section(
             format!(
                 "expected a mapping of free parameters ({}) to {{lower, upper, scale}}, got {}",
                 Free::NAMES.join(", "),
-                kind_of(v)
+                show(v)
             ),
         ));
     };
@@ -289,7 +275,9 @@ fn free_section(
     }
     let mut out = Vec::new();
     for (k, b) in m {
-        let k = name_of(k).ok_or_else(|| err(&["fit", "free"], "keys must be names".into()))?;
+        let k = k
+            .as_str()
+            .ok_or_else(|| err(&["fit", "free"], "keys must be names".into()))?;
         let free: Free = k
             .parse()
             .map_err(|e: crate::names::UnknownName| err(&["fit", "free", k], e.to_string()))?;
@@ -307,12 +295,12 @@ fn bounds(
     let Value::Mapping(m): &Value = v else {
         return Err(err(
             &["fit", "free", k],
-            format!("expected {{lower, upper, scale}}, got {}", kind_of(v)),
+            format!("expected {{lower, upper, scale}}, got {}", show(v)),
         ));
     };
     let m: &Mapping = m;
     for (key, _) in m {
-        let key = name_of(key).unwrap_or("");
+        let key = key.as_str().unwrap_or("");
         if !BOUND_KEYS.contains(&key) {
             return Err(err(
                 &["fit", "free", k, key],
@@ -329,7 +317,7 @@ fn bounds(
             Some(x) => x.as_f64().ok_or_else(|| {
                 err(
                     &["fit", "free", k, key],
-                    format!("expected a number, got {}", kind_of(x)),
+                    format!("expected a number, got {}", show(x)),
                 )
             }),
         }
@@ -341,7 +329,7 @@ fn bounds(
             .as_str()
             .ok_or_else(|| crate::names::UnknownName {
                 what: "scale",
-                got: kind_of(x),
+                got: show(x),
                 expected: Scale::NAMES,
             })
             .and_then(str::parse)
