@@ -32,7 +32,8 @@
 /// 1: runs and summary. 2: adds the optional `/fit` group (nothing else changed).
 /// 3: adds, to `curve` runs only, `component` and the front's events (a front that
 /// pinches goes on as several voids), and at the root every run's series stacked over
-/// (run, time) with the final values in the summary; every earlier name is unchanged.
+/// (run, time) with the final values in the summary, and to `/fit` the likelihood's
+/// maps, the bounded estimate and its search; every earlier name is unchanged.
 pub const LAYOUT_VERSION: i64 = 3;
 /// Oldest layout this build still reads (every later one only added to it).
 pub const OLDEST_READABLE: i64 = 1;
