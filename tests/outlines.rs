@@ -144,8 +144,8 @@ fn bad_outlines_are_refused_with_file_line_and_key() {
         p,
         &["point 1 is not a finite number"],
     );
-    // A C-shaped pore is a simple outline, but not one R(θ) can describe: `kt`, `fd`
-    // and `auto` refuse it and say which scheme runs it.
+    // A C-shaped pore is a simple outline, but not one R(θ) can describe: `kt` and `fd`
+    // refuse it and say which schemes run it (`curve`, and `auto`, which runs `curve`).
     let c_shape =
         "{shape: outline, points: [[0, 0], [3, 0], [3, 1], [1, 1], [1, 2], [3, 2], [3, 3], [0, 3]]}";
     refused(

@@ -428,3 +428,57 @@ fn curve_refuses_what_it_does_not_do() {
         .replacen("cells: 64", "cells: 8", 1);
     check(&cross, "numerics.cells", 10, &["corners", "12"]);
 }
+
+/// An outline that is not star-shaped about its centroid: `kt` and `fd` refuse it and
+/// name the schemes that run it; `auto` takes it (it runs `curve` there) and refuses, as
+/// `curve` does, what `curve` does not do.
+#[test]
+fn an_outline_that_is_not_star_shaped_runs_with_curve_or_auto_only() {
+    let c_shape = "  shape: outline\n  points: [[0, 0], [3, 0], [3, 1], [1, 1], [1, 2], [3, 2], [3, 3], [0, 3]]";
+    let kt = with("  shape: square\n  perimeter: 9", c_shape);
+    check(
+        &kt,
+        "geometry.points",
+        3,
+        &[
+            "not star-shaped",
+            "`kt` and `fd`",
+            "scheme: curve",
+            "scheme: auto",
+        ],
+    );
+    check(
+        &kt.replacen("scheme: kt", "scheme: fd", 1),
+        "geometry.points",
+        3,
+        &["not star-shaped"],
+    );
+    let auto = kt.replacen(
+        "  scheme: kt\n  cells: 64",
+        "  scheme: auto\n  tolerance: 1e-3",
+        1,
+    );
+    let s = parse_scene(&auto, "scene.yaml").expect("auto takes any outline");
+    assert!(s.spec.numerics.scheme.is_auto());
+    check(
+        &auto.replacen(
+            "tolerance: 1e-3",
+            "tolerance: 1e-3\n  starting_cells: exact",
+            1,
+        ),
+        "numerics.starting_cells",
+        10,
+        &["`auto` runs this outline", "`curve`"],
+    );
+    let sensed = auto.replacen(
+        "  depletion_rate: 0.1",
+        "  depletion_rate: 0.1\n  secretion_law: concave-smooth\n  kappa0: 1\n  sensing_length: 0.1",
+        1,
+    );
+    check(
+        &sensed,
+        "physics.sensing_length",
+        9,
+        &["`auto` runs this outline", "`curve`", "over a length"],
+    );
+}

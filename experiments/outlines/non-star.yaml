@@ -1,5 +1,6 @@
 # Made-up pores that are not star-shaped about their centroid, which only
-# `scheme: curve` runs (kt, fd and auto refuse them and say so); docs/numerics.md.
+# `scheme: curve` runs (kt and fd refuse them and say so; `scheme: auto` runs curve
+# on them); docs/numerics.md.
 #   tissuegrowth run experiments/outlines/non-star.yaml
 # - a C-shaped pore: an annular sector of radii 0.5 and 1 mm over 270°; it closes
 #   (`pore_closed`) at 13.6 days, the fronts of its two arcs meeting at once;

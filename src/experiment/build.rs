@@ -34,21 +34,34 @@ pub fn run_spec(p: &Params, src: Source) -> Result<RunSpec, SceneError> {
         numerics: numerics(p, src)?,
         time: time(p, src)?,
     };
+    // `auto` runs an outline that is not star-shaped with `curve` (on as many points as
+    // it needs), so what `curve` refuses it refuses too.
+    let mut tracked = spec.numerics.scheme == Scheme::Curve;
     if let Substrate::Outline(o) = &spec.substrate {
-        if spec.numerics.scheme != Scheme::Curve {
-            let [x, y] = o.outline.centroid();
-            let key = if p.has(FILE.key) {
-                FILE.key
-            } else {
-                POINTS.key
-            };
-            return Err(p.fail(src, key, format!("the outline is not star-shaped about its centroid ({x:.6}, {y:.6}): `kt`, `fd` and `auto` describe a pore by its radius R(θ) about one centre; run it with `numerics: {{scheme: curve}}`")));
-        }
-        if o.outline.resampled(spec.numerics.cells).is_none() {
-            return Err(p.fail(src, CELLS.key, format!("scheme `curve` keeps every point of the outline: give at least its {} points as cells", o.outline.points().len())));
+        match spec.numerics.scheme {
+            Scheme::Kt | Scheme::Fd => {
+                let [x, y] = o.outline.centroid();
+                let key = if p.has(FILE.key) {
+                    FILE.key
+                } else {
+                    POINTS.key
+                };
+                return Err(p.fail(src, key, format!("the outline is not star-shaped about its centroid ({x:.6}, {y:.6}): `kt` and `fd` describe a pore by its radius R(θ) about one centre; run it with `numerics: {{scheme: curve}}` (or `scheme: auto`, which runs `curve` here)")));
+            }
+            Scheme::Curve => {
+                if o.outline.resampled(spec.numerics.cells).is_none() {
+                    return Err(p.fail(src, CELLS.key, format!("scheme `curve` keeps every point of the outline: give at least its {} points as cells", o.outline.points().len())));
+                }
+            }
+            Scheme::Auto { .. } => {
+                tracked = true;
+                if p.has(STARTING_CELLS.key) {
+                    return Err(p.fail(src, STARTING_CELLS.key, "`auto` runs this outline (not star-shaped) with `curve`, which starts each vertex from ρ0 × its dual length".into()));
+                }
+            }
         }
     }
-    if spec.numerics.scheme == Scheme::Curve {
+    if tracked {
         if let Substrate::Trench(_) = spec.substrate {
             return Err(p.fail(
                 src,
@@ -66,11 +79,15 @@ pub fn run_spec(p: &Params, src: Source) -> Result<RunSpec, SceneError> {
             }
         }
         if spec.physics.secretion_law.sensing_length() > 0.0 {
+            let by = if spec.numerics.scheme.is_auto() {
+                "`auto` runs this outline (not star-shaped) with `curve`, which"
+            } else {
+                "scheme `curve`"
+            };
             return Err(p.fail(
                 src,
                 SENSING_LENGTH.key,
-                "scheme `curve` senses curvature at its vertices only, not over a length yet"
-                    .into(),
+                format!("{by} senses curvature at its vertices only, not over a length yet"),
             ));
         }
     }

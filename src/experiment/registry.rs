@@ -537,7 +537,7 @@ pub const SCHEME: Param = Param {
     kind: Name(crate::simulation::SchemeName::NAMES),
     default: Required,
     unit: "",
-    doc: "finite volumes (kt), the paper's finite differences (fd), front tracking of a pore's outline as a polygon (curve), or the cheapest kt that meets `tolerance` (auto)",
+    doc: "finite volumes (kt), the paper's finite differences (fd), front tracking of a pore's outline as a polygon (curve), or the cheapest kt that meets `tolerance` (auto; curve on an outline that is not star-shaped)",
     id: Id::Slot(6, |s| Some(s.numerics.scheme.name().into())),
     stored: Stored::Attr("scheme", |c| Some(Attr::Text(c.numerics.scheme.name().into()))),
     summary: true,

@@ -50,8 +50,20 @@
 //! halved once more where time takes more than half the tolerance, or the grid ladder
 //! goes on, whose next check from below that half-step solve then is (the cosine at
 //! D = 1e-5, 100 days: 2112 cells, space 9.1e-4 and time 4.0e-4 mm; then 4224).
+//!
+//! An outline that is not star-shaped about its centroid has no `R(θ)`, so `kt` cannot
+//! run it: there, and only there, the ladder runs `curve` ([`start_curve`]), from
+//! [`START_CELLS`] points (doubled until every point of the outline is kept) to
+//! [`CURVE_MAX_POINTS`], at `curve`'s default step. Its solves are compared by the
+//! distance between their fronts ([`fronts::difference`]: the points of two `curve`
+//! solves do not correspond), and accepted by the same Richardson estimate and rules;
+//! `curve` converges at second order (`tests/curve.rs`), which the observed order then
+//! shows. Its step is set by the motion (no vertex moves more than half an edge it
+//! bounds), so it halves with the spacing as the hyperbolic limit of IMEX-SSP2 does, and
+//! the same time check applies, measured by the same distance.
 
-use super::{solve, RunRecord, RunSpec, Scheme};
+use super::{fronts, solve, RunRecord, RunSpec, Scheme};
+use crate::geometry::{OutlinePore, Substrate};
 use crate::model::SecretionLaw;
 use crate::numerics::reconstruction::Limiter;
 use crate::numerics::{Front, Integrator};
@@ -62,6 +74,11 @@ use std::sync::atomic::AtomicBool;
 pub const START_CELLS: usize = 128;
 /// Last grid of the ladder: past it the run is returned with `auto_met = false`.
 pub const MAX_CELLS: usize = 32768;
+/// Most points of a `curve` ladder: its step falls with the spacing, so a solve costs
+/// about 4× the one on half the points (the hourglass of `experiments/outlines/` to 10
+/// days: 0.7, 2.4, 10, 42 s at 1024 to 8192 points; the C-shaped pore to its closure at
+/// 13.6 days: 0.6, 2.8, 15 s at 256, 512, 1024).
+pub const CURVE_MAX_POINTS: usize = 8192;
 const SAFETY: f64 = 0.8;
 /// A grid is accepted when the estimate is within this fraction of the tolerance: the
 /// observed order wanders between grids (1.1 to 1.5 on the trench), so the estimate
@@ -87,7 +104,8 @@ pub const TIME_HALVINGS: usize = 2;
 #[derive(Clone, Debug, PartialEq)]
 pub struct AutoInfo {
     pub tolerance: f64,
-    /// `kt/imex-ssp2, 512 cells (3 sectors of 171), safety 0.8`.
+    /// `kt/imex-ssp2, 512 cells (3 sectors of 171), safety 0.8`; on an outline that is
+    /// not star-shaped `curve/strang-trbdf2-ssprk3, 512 points, safety 0.8`.
     pub choice: String,
     pub reason: String,
     /// Estimated interface-position error of the returned solve (mm).
@@ -118,12 +136,67 @@ pub fn difference(coarse: &RunRecord, fine: &RunRecord) -> (f64, f64) {
     (mean_worst, max_worst)
 }
 
+/// How two solves of a ladder are compared.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Compare {
+    /// `kt`: cell by cell, each cell of the coarse grid against the two it splits into
+    /// ([`difference`]), and on one grid cell by cell ([`same_grid_difference`]).
+    Cells,
+    /// `curve`: by the distance between the fronts ([`fronts::difference`]), whose points
+    /// do not correspond between solves.
+    Fronts,
+}
+
+impl Compare {
+    /// The largest difference between a solve and one on twice its cells or points.
+    fn grids(self, coarse: &RunRecord, fine: &RunRecord) -> f64 {
+        match self {
+            // The largest difference over the interface: a mean would not see a notch at
+            // a kink (a few cells lagging by tenths of a mm on the slope front).
+            Compare::Cells => difference(coarse, fine).1,
+            Compare::Fronts => fronts::difference(coarse, fine),
+        }
+    }
+    /// The largest difference between two solves on one grid.
+    fn same_grid(self, a: &RunRecord, b: &RunRecord) -> f64 {
+        match self {
+            Compare::Cells => same_grid_difference(a, b),
+            Compare::Fronts => fronts::difference(a, b),
+        }
+    }
+    /// What the grid is made of, as the reasons say.
+    fn unit(self) -> &'static str {
+        match self {
+            Compare::Cells => "cells",
+            Compare::Fronts => "points",
+        }
+    }
+    /// The difference between two grids' solves, as the reasons write it.
+    fn between_grids(self) -> &'static str {
+        match self {
+            Compare::Cells => "|r_N - r_2N|",
+            Compare::Fronts => "d(front_N, front_2N)",
+        }
+    }
+    /// The difference between two steps' solves on one grid, as the reasons write it.
+    fn between_steps(self) -> &'static str {
+        match self {
+            Compare::Cells => "max |r(dt) - r(dt/2)|",
+            Compare::Fronts => "max d(front(dt), front(dt/2))",
+        }
+    }
+}
+
 /// Run `spec` (a [`Scheme::Auto`] one) by the ladder above; `None` if cancelled.
 pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     let Scheme::Auto { tolerance } = spec.numerics.scheme else {
         return solve(spec, cancel);
     };
-    let mut ladder = Ladder::new(start(spec), tolerance);
+    let first = match &spec.substrate {
+        Substrate::Outline(o) => start_curve(spec, o),
+        Substrate::Trench(_) | Substrate::Pore(_) => start(spec),
+    };
+    let mut ladder = Ladder::new(first, tolerance);
     loop {
         ladder.s.numerics.cells = ladder.cells;
         let rec = solve(&ladder.s, cancel)?;
@@ -156,6 +229,9 @@ struct Ladder {
     /// The difference and observed order of the comparison before.
     prev_diff: Option<f64>,
     prev_order: Option<f64>,
+    compare: Compare,
+    /// The ladder's last grid.
+    max_cells: usize,
 }
 
 impl Ladder {
@@ -173,6 +249,8 @@ impl Ladder {
             coarse_half: None,
             prev_diff: None,
             prev_order: None,
+            compare: start.compare,
+            max_cells: start.max_cells,
         }
     }
 
@@ -180,7 +258,7 @@ impl Ladder {
         format!(
             "{}:{}:{}:{:.3}:{diff:.3e}",
             self.cells,
-            rec.numerics.integrator.name(),
+            rec.numerics.stepping(),
             rec.outcome.name(),
             rec.wall_seconds
         )
@@ -197,7 +275,8 @@ impl Ladder {
         if rec.status.flicker_max > super::FLICKER_FRACTION {
             return Some(ControlFlow::Break(self.flickering(rec)));
         }
-        if rec.outcome.is_failure() && self.s.numerics.integrator != Integrator::SspRk3 {
+        let kt = self.s.numerics.scheme == Scheme::Kt;
+        if rec.outcome.is_failure() && kt && self.s.numerics.integrator != Integrator::SspRk3 {
             self.entries.push(self.entry(&rec, f64::NAN));
             self.reason += &format!(
                 "; imex-ssp2 ended `{}` at {} cells, so ssp-rk3 from there",
@@ -223,12 +302,13 @@ impl Ladder {
     fn flickering(&mut self, rec: RunRecord) -> RunRecord {
         self.entries.push(self.entry(&rec, f64::NAN));
         let why = format!(
-            "{}; the concave-only law flickers at {:.0} % of the cells at {} cells \
+            "{}; the concave-only law flickers at {:.0} % of the {unit} at {} {unit} \
              (straight sides): the result depends on the time step, so no grid meets a \
              tolerance; returned as solved, not met",
             self.reason,
             100.0 * rec.status.flicker_max,
-            self.cells
+            self.cells,
+            unit = self.compare.unit(),
         );
         self.finish(rec, f64::NAN, false, &why)
     }
@@ -237,15 +317,25 @@ impl Ladder {
     fn first_of_pair(&mut self, rec: RunRecord) -> ControlFlow<RunRecord> {
         self.entries.push(self.entry(&rec, f64::NAN));
         let cells = self.cells;
-        if rec.outcome.is_failure() && 2 * cells <= MAX_CELLS {
+        if rec.outcome.is_failure() && 2 * cells <= self.max_cells {
             // Both integrators failed on this grid: a coarse-grid failure (the
             // stability maps show IMEX oscillating on coarse grids only), so refine.
-            self.reason += &format!(
-                "; ssp-rk3 ended `{}` at {cells} cells, so {} from {} cells",
-                rec.outcome.name(),
-                self.first_choice.name(),
-                2 * cells
-            );
+            // `curve` has one stepping, and fails on coarse grids where a closing void
+            // has too few points (the C-shaped pore and the hourglass oscillate as
+            // they close at 128 points, not at 256).
+            self.reason += &match self.compare {
+                Compare::Cells => format!(
+                    "; ssp-rk3 ended `{}` at {cells} cells, so {} from {} cells",
+                    rec.outcome.name(),
+                    self.first_choice.name(),
+                    2 * cells
+                ),
+                Compare::Fronts => format!(
+                    "; ended `{}` at {cells} points, so from {} points",
+                    rec.outcome.name(),
+                    2 * cells
+                ),
+            };
             self.s.numerics.integrator = self.first_choice;
             self.cells *= 2;
             return ControlFlow::Continue(());
@@ -268,9 +358,8 @@ impl Ladder {
         cancel: &AtomicBool,
     ) -> Option<ControlFlow<RunRecord>> {
         let (cells, first, tolerance) = (self.cells, self.first, self.tolerance);
-        // The largest difference over the interface: a mean would not see a notch at a
-        // kink (a few cells lagging by tenths of a mm on the slope front).
-        let (_, diff) = difference(coarse, &rec);
+        let (compare, unit) = (self.compare, self.compare.unit());
+        let diff = compare.grids(coarse, &rec);
         self.entries.push(self.entry(&rec, diff));
         let Richardson {
             observed,
@@ -280,12 +369,14 @@ impl Ladder {
         } = self.richardson(diff);
         if let Some(rule) = accepted.filter(|_| !rec.outcome.is_failure()) {
             let why = format!(
-                "{}; grid doubled from {first} cells until {rule}, p = {order:.2}",
-                self.reason
+                "{}; grid doubled from {first} {unit} until {}, p = {order:.2}",
+                self.reason,
+                rule.text(compare)
             );
             let coarse_half = self.coarse_half.take();
-            let refinable = 2 * cells <= MAX_CELLS;
+            let refinable = 2 * cells <= self.max_cells;
             let checked = time_check(
+                compare,
                 &self.s,
                 Budget {
                     space: estimate,
@@ -309,14 +400,14 @@ impl Ladder {
                 return Some(ControlFlow::Break(done));
             }
             self.reason += &format!(
-                "; at {cells} cells space ({estimate:.2e}) and time ({time:.2e}) together exceed \
+                "; at {cells} {unit} space ({estimate:.2e}) and time ({time:.2e}) together exceed \
                  the tolerance, so the grid goes on"
             );
             // This grid at half the step: the next grid's time check from below.
             self.coarse_half = checked.half;
-        } else if 2 * cells > MAX_CELLS || rec.outcome.is_failure() {
+        } else if 2 * cells > self.max_cells || rec.outcome.is_failure() {
             let why = format!(
-                "{}; grid doubled from {first} cells: not met by the last grid of the \
+                "{}; grid doubled from {first} {unit}: not met by the last grid of the \
                  ladder, p = {order:.2}",
                 self.reason
             );
@@ -343,9 +434,9 @@ impl Ladder {
             (Some(a), Some(b)) if (a - b).abs() <= ORDER_AGREEMENT
         );
         let accepted = if estimate <= ACCEPT * self.tolerance {
-            Some("|r_N - r_2N| / (2^p - 1) <= tolerance / 2")
+            Some(Rule::HalfTolerance)
         } else if estimate <= self.tolerance && asymptotic {
-            Some("|r_N - r_2N| / (2^p - 1) <= tolerance with p steady over the last four grids")
+            Some(Rule::SteadyOrder)
         } else {
             None
         };
@@ -365,7 +456,28 @@ struct Richardson {
     /// The order the estimate assumes: the observed one, clamped.
     order: f64,
     estimate: f64,
-    accepted: Option<&'static str>,
+    accepted: Option<Rule>,
+}
+
+/// By which rule a grid was accepted.
+#[derive(Clone, Copy)]
+enum Rule {
+    /// The estimate within [`ACCEPT`] × the tolerance.
+    HalfTolerance,
+    /// Within the tolerance, the observed order steady ([`ORDER_AGREEMENT`]).
+    SteadyOrder,
+}
+
+impl Rule {
+    fn text(self, compare: Compare) -> String {
+        let d = compare.between_grids();
+        match self {
+            Rule::HalfTolerance => format!("{d} / (2^p - 1) <= tolerance / 2"),
+            Rule::SteadyOrder => {
+                format!("{d} / (2^p - 1) <= tolerance with p steady over the last four grids")
+            }
+        }
+    }
 }
 
 /// Where the ladder starts: the method the charts and stability maps choose for the
@@ -375,6 +487,8 @@ struct Start {
     first_choice: Integrator,
     reason: String,
     cells: usize,
+    compare: Compare,
+    max_cells: usize,
 }
 
 fn start(spec: &RunSpec) -> Start {
@@ -449,6 +563,55 @@ fn start(spec: &RunSpec) -> Start {
         first_choice,
         reason,
         cells,
+        compare: Compare::Cells,
+        max_cells: MAX_CELLS,
+    }
+}
+
+/// Where the ladder starts on an outline that is not star-shaped about its centroid:
+/// `curve`, the one scheme that runs it, on [`START_CELLS`] points (or the auto spec's
+/// grid) doubled until the outline's every point is kept, at `curve`'s default step.
+/// A star-shaped outline never comes here: it is read as a pore shape, which [`start`]
+/// gives to `kt`.
+fn start_curve(spec: &RunSpec, outline: &OutlinePore) -> Start {
+    let mut s = spec.clone();
+    let mut numerics = super::Numerics::new(Scheme::Curve, spec.numerics.cells);
+    // What ends a run is the manifest's, as for every scheme; the rest is `curve`'s own.
+    numerics.max_steps = spec.numerics.max_steps;
+    numerics.closure_fraction = spec.numerics.closure_fraction;
+    numerics.cell_error_limit = spec.numerics.cell_error_limit;
+    numerics.safety = SAFETY;
+    let mut cells = spec.numerics.cells.max(crate::numerics::MIN_CELLS);
+    while outline.outline.resampled(cells).is_none() {
+        cells *= 2;
+    }
+    numerics.cells = cells;
+    let first_choice = numerics.integrator;
+    s.numerics = numerics;
+    let [x, y] = outline.outline.centroid();
+    let reason = format!(
+        "curve/{}: the outline is not star-shaped about its centroid ({x:.6}, {y:.6}), so no \
+         R(θ) describes it and kt cannot run it; front tracking on a polygon, second order \
+         (tests/curve.rs)",
+        s.numerics.stepping()
+    );
+    Start {
+        spec: s,
+        first_choice,
+        reason,
+        cells,
+        compare: Compare::Fronts,
+        max_cells: CURVE_MAX_POINTS,
+    }
+}
+
+/// The first solve of the ladder `spec` (a [`Scheme::Auto`] one) would run, where it is
+/// not `kt` (an outline that is not star-shaped: `curve`): what `plan`'s cost model
+/// estimates; `None` where it is `kt`, whose model takes the auto spec as it is.
+pub(super) fn first_curve_solve(spec: &RunSpec) -> Option<RunSpec> {
+    match &spec.substrate {
+        Substrate::Outline(o) if spec.numerics.scheme.is_auto() => Some(start_curve(spec, o).spec),
+        _ => None,
     }
 }
 
@@ -496,6 +659,7 @@ struct Budget {
 /// tolerance, the accepted grid itself is solved at half the step ([`same_grid_check`]),
 /// as the ladder would need for the next grid's check anyway.
 fn time_check(
+    compare: Compare,
     spec: &RunSpec,
     budget: Budget,
     coarse: &RunRecord,
@@ -525,26 +689,33 @@ fn time_check(
     };
     let below = if half.outcome.is_failure() {
         format!(
-            "time: {} cells at safety {} ended `{}`",
+            "time: {} {} at safety {} ended `{}`",
             c.numerics.cells,
+            compare.unit(),
             c.numerics.safety,
             half.outcome.name()
         )
     } else if !steps_follow_the_grid(coarse, &half, accepted) {
         format!(
-            "time: the steps do not follow the grid ({} steps on {} cells, {} at half the \
+            "time: the steps do not follow the grid ({} steps on {} {}, {} at half the \
              step, {} on this grid)",
-            coarse.status.steps, c.numerics.cells, half.status.steps, accepted.status.steps
+            coarse.status.steps,
+            c.numerics.cells,
+            compare.unit(),
+            half.status.steps,
+            accepted.status.steps
         )
     } else {
         // A check step up to 1/STEP_MATCH longer than the accepted one's: its error
         // scaled by the ratio, which covers every time order of 1 or more.
         let longer = (half.status.steps as f64 / accepted.status.steps as f64).max(1.0);
-        let diff = same_grid_difference(coarse, &half) * longer;
+        let diff = compare.same_grid(coarse, &half) * longer;
         let found = format!(
-            "time: max |r(dt) - r(dt/2)| = {diff:.2e} on {} cells at safety {} (whose dt/2 \
+            "time: {} = {diff:.2e} on {} {} at safety {} (whose dt/2 \
              is this grid's dt{})",
+            compare.between_steps(),
             c.numerics.cells,
+            compare.unit(),
             c.numerics.safety,
             if was_reused {
                 "; solved by the check there"
@@ -564,7 +735,7 @@ fn time_check(
         }
         format!("{found}: with space above the tolerance")
     };
-    let mut checked = same_grid_check(spec, budget, accepted, cancel)?;
+    let mut checked = same_grid_check(compare, spec, budget, accepted, cancel)?;
     checked.seconds += seconds;
     checked.reason = format!("{below}, so on this grid: {}", checked.reason);
     Some(checked)
@@ -603,6 +774,7 @@ fn steps_follow_the_grid(coarse: &RunRecord, half: &RunRecord, accepted: &RunRec
 /// each step's local error by its share of the tolerance, which on the cosine at D = 1
 /// (256 cells) takes 21× the steps for a global error the uncontrolled run already has.
 fn same_grid_check(
+    compare: Compare,
     spec: &RunSpec,
     budget: Budget,
     accepted: &RunRecord,
@@ -637,7 +809,7 @@ fn same_grid_check(
                 reason,
             });
         }
-        diff = same_grid_difference(last.as_ref().unwrap_or(accepted), &rec);
+        diff = compare.same_grid(last.as_ref().unwrap_or(accepted), &rec);
         found.push(format!("{diff:.2e} at safety {}", s.numerics.safety));
         if half.is_none() {
             half = Some(rec.clone());
@@ -652,7 +824,8 @@ fn same_grid_check(
     }
     let met = space + diff <= tolerance;
     let reason = format!(
-        "max |r(dt) - r(dt/2)| = {}{}",
+        "{} = {}{}",
+        compare.between_steps(),
         found.join(", then "),
         if met {
             ", within the tolerance with the space estimate"
@@ -692,9 +865,14 @@ fn finish(
     let n = &rec.numerics;
     let copies = n.cells / rec.sector_cells.max(1);
     rec.wall_seconds = total;
-    rec.auto = Some(AutoInfo {
-        tolerance,
-        choice: format!(
+    let choice = match n.scheme {
+        Scheme::Curve => format!(
+            "curve/{}, {} points, safety {}",
+            n.stepping(),
+            n.cells,
+            n.safety
+        ),
+        _ => format!(
             "{}/{}+{}, {} cells ({copies} sectors of {}), safety {}",
             n.front.scheme_label(),
             n.integrator.name(),
@@ -703,6 +881,10 @@ fn finish(
             rec.sector_cells,
             n.safety
         ),
+    };
+    rec.auto = Some(AutoInfo {
+        tolerance,
+        choice,
         reason: reason.to_string(),
         error_estimate: estimate,
         met,

@@ -14,8 +14,14 @@ pub struct Estimate {
 
 /// Estimate a run's cost without running it: one step of a throwaway solver gives the
 /// initial stability limit. Closing pores and forming cusps shrink the step later, so
-/// this is a lower bound, good for ranking and balancing runs.
+/// this is a lower bound, good for ranking and balancing runs. An `auto` run costs at
+/// least its ladder's first solve: the auto spec itself where that is `kt` (it starts
+/// from `kt`'s numerics), the `curve` solve it starts with on an outline that is not
+/// star-shaped (which `kt` cannot build).
 pub fn estimate(spec: &RunSpec) -> Estimate {
+    if let Some(first) = super::auto::first_curve_solve(spec) {
+        return estimate(&first);
+    }
     let (mut solver, _) = build(spec);
     let policy = match spec.numerics.dt {
         Some(dt) => StepPolicy::Fixed { dt },

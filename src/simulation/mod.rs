@@ -6,12 +6,14 @@
 //! Rooms: [`settings`] (the spec and its defaults), [`factory`] (scheme and layout for a
 //! spec), [`symmetry`] (sector reduction), [`run`](mod@run) (the time loop), [`outcome`]
 //! (the checks after each step), [`diagnostics`] (what an output records), [`result`]
-//! (the run record), [`cost`] (the cost model), [`auto`] (the search for a method and grid).
+//! (the run record), [`cost`] (the cost model), [`auto`] (the search for a method and grid),
+//! [`fronts`] (the distance between two tracked fronts, which `auto` compares `curve`'s by).
 
 pub mod auto;
 mod cost;
 mod diagnostics;
 mod factory;
+pub mod fronts;
 mod outcome;
 mod result;
 pub mod run;
