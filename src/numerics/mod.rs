@@ -181,6 +181,16 @@ crate::named! {
     }
 }
 
+/// `Σ cells e^{−A(t − time)}` over the events up to `t`: the cells that have left the
+/// interface by then, decayed (what [`Solver::cells_left`] tracks step by step).
+pub fn cells_left(events: &[FrontEvent], depletion_rate: f64, t: f64) -> f64 {
+    events
+        .iter()
+        .filter(|e| e.time <= t)
+        .map(|e| e.cells * (-depletion_rate * (t - e.time)).exp())
+        .sum()
+}
+
 /// One change of the front's topology: when, where, the cells that left the interface
 /// with it, and the tissue area it added at once (a closed void's last area; at a pinch,
 /// minus the area both fronts had covered, which the bisection to the first meeting

@@ -50,9 +50,16 @@ pub fn check_run(r: &StoredRun) -> RunCheck {
         } else {
             nt
         };
+        // A tracked front with fewer points than the grid is padded with NaN there.
+        let padding = |i: usize| {
+            want == nt * ns
+                && r.front
+                    .as_ref()
+                    .is_some_and(|f| f.component.get(i).is_some_and(|&c| c < 0))
+        };
         if v.len() != want {
             problems.push(format!("{name} holds {} values, expected {want}", v.len()));
-        } else if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        } else if let Some(i) = (0..v.len()).find(|&i| !v[i].is_finite() && !padding(i)) {
             problems.push(format!(
                 "{name} has a non-finite value ({}) at index {i}",
                 v[i]
@@ -68,15 +75,22 @@ pub fn check_run(r: &StoredRun) -> RunCheck {
         // The grid is uniform: Δs from the stored cell centres.
         let ds = r.s[1] - r.s[0];
         let n0 = n[0];
+        let events = r.front.as_ref().map_or(&[][..], |f| &f.events[..]);
         for k in 0..nt {
+            // The cells a front that changed its topology left behind count as kept.
+            let left = crate::numerics::cells_left(events, a, r.time[k]);
             let exact = n0 * (-a * r.time[k]).exp();
-            let err = (n[k] - exact).abs() / exact;
+            let err = (n[k] + left - exact).abs() / exact;
             cell_error = cell_error.max(err);
             if (err - stored_err[k]).abs() > 1e-9 * err.max(1e-300) + 1e-15 {
                 problems.push(format!("stored cell_number_error {:.3e} at t = {} differs from the recomputed {err:.3e}", stored_err[k], r.time[k]));
                 break;
             }
-            let from_eta: f64 = eta[k * ns..(k + 1) * ns].iter().sum::<f64>() * ds;
+            let from_eta: f64 = eta[k * ns..(k + 1) * ns]
+                .iter()
+                .filter(|v| v.is_finite())
+                .sum::<f64>()
+                * ds;
             if (from_eta - n[k]).abs() > 1e-10 * n[k].abs() {
                 problems.push(format!(
                     "N from the stored eta is {from_eta:.12e}, stored N is {:.12e} at t = {}",

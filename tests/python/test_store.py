@@ -190,6 +190,10 @@ def test_a_front_that_pinches_stores_its_voids_and_events(tool, tmp_path):
     assert float(ds["cell_number_error"].max()) < 1e-12
     with h5py.File(tmp_path / "h.h5", "r") as f:
         assert f.attrs["layout_version"] == 3
+    # `check` recomputes the balance with the stored events.
+    out = tool("check", "h.h5").stdout
+    assert "result: ok" in out
+    assert float(re.search(r"worst cell-number error (\S+)", out).group(1)) < 1e-12
 
 
 def test_a_reduced_run_stores_the_whole_interface(tool, tmp_path):
