@@ -152,7 +152,12 @@ fn write_summary(f: &Group, runs: &[StoredRun]) -> Result<()> {
         .create(ID)?;
     dimscale::attach(&ds, &run, 0)?;
     describe(&ds, "", "run id: the group runs/<id>")?;
-    let (numbers, names) = summary_columns();
+    let (mut numbers, mut names) = summary_columns();
+    // A geometry key none of the runs' shapes takes (a radius in a sweep of trenches) is
+    // no column; with no runs at all, every column is there, empty.
+    let present = |name: &&str| runs.is_empty() || runs.iter().any(|r| r.attr(name).is_some());
+    numbers.retain(present);
+    names.retain(present);
     for name in &numbers {
         let v: Vec<f64> = runs
             .iter()
