@@ -112,19 +112,8 @@ pub fn distance_to_polyline(q: [f64; 2], p: &[[f64; 2]], closed: bool) -> f64 {
     }
     let segments = if closed { n } else { n - 1 };
     (0..segments)
-        .map(|i| distance_to_segment(q, p[i], p[(i + 1) % n]))
+        .map(|i| crate::geometry::outline::distance_to_segment(q, p[i], p[(i + 1) % n]))
         .fold(f64::INFINITY, f64::min)
-}
-
-fn distance_to_segment(q: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        (((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (q[0] - a[0] - t * dx).hypot(q[1] - a[1] - t * dy)
 }
 
 #[cfg(test)]

@@ -255,6 +255,24 @@ fn dot(x: [f64; 2], o: [f64; 2], y: [f64; 2]) -> f64 {
     (x[0] - o[0]) * (y[0] - o[0]) + (x[1] - o[1]) * (y[1] - o[1])
 }
 
+/// The point of segment `[a, b]` nearest to `p` (`a` when the segment is a point).
+pub fn nearest_on_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    [a[0] + t * dx, a[1] + t * dy]
+}
+
+/// The distance from `p` to segment `[a, b]`.
+pub fn distance_to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let f = nearest_on_segment(p, a, b);
+    (p[0] - f[0]).hypot(p[1] - f[1])
+}
+
 /// Whether closed segments a0a1 and b0b1 share a point.
 pub(crate) fn segments_meet(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]) -> bool {
     let (d1, d2) = (orient(b0, b1, a0), orient(b0, b1, a1));

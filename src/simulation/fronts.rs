@@ -188,14 +188,7 @@ impl Edges {
 
 /// Distance from `p` to the segment `[a, b]` (a point when `a == b`).
 fn to_segment(p: [f64; 2], [a, b]: [[f64; 2]; 2]) -> f64 {
-    let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
-    let len2 = ex * ex + ey * ey;
-    let t = if len2 > 0.0 {
-        (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (a[0] + t * ex - p[0]).hypot(a[1] + t * ey - p[1])
+    crate::geometry::outline::distance_to_segment(p, a, b)
 }
 
 #[cfg(test)]

@@ -117,14 +117,7 @@ pub fn near_pair(s: &CurveState, within: f64, scratch: &mut Scratch) -> Option<(
 fn closest(a0: [f64; 2], a1: [f64; 2], b0: [f64; 2], b1: [f64; 2]) -> (f64, [f64; 2]) {
     // The closest points of two segments that do not cross include an end of one.
     let foot = |p: [f64; 2], q0: [f64; 2], q1: [f64; 2]| {
-        let d = [q1[0] - q0[0], q1[1] - q0[1]];
-        let dd = d[0] * d[0] + d[1] * d[1];
-        let t = if dd > 0.0 {
-            (((p[0] - q0[0]) * d[0] + (p[1] - q0[1]) * d[1]) / dd).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let f = [q0[0] + t * d[0], q0[1] + t * d[1]];
+        let f = crate::geometry::outline::nearest_on_segment(p, q0, q1);
         (
             (p[0] - f[0]).hypot(p[1] - f[1]),
             [0.5 * (p[0] + f[0]), 0.5 * (p[1] + f[1])],
