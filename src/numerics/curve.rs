@@ -621,12 +621,3 @@ fn split(s: &mut CurveState, j: usize, len: &[f64]) {
     s.y.insert(at, mid[1]);
     s.m.insert(at, take_a + take_b);
 }
-
-/// Where two edges of the polygon that are not neighbours meet (the midpoint of the first
-/// of them), if any: the front meeting itself.
-pub fn first_crossing(s: &CurveState) -> Option<[f64; 2]> {
-    topology::crossing_pair(s).map(|(i, _)| {
-        let j = if i + 1 == s.len() { 0 } else { i + 1 };
-        [0.5 * (s.x[i] + s.x[j]), 0.5 * (s.y[i] + s.y[j])]
-    })
-}

@@ -216,7 +216,7 @@ pub struct Tracked {
     /// `A_T`, the tissue area produced since the start.
     pub tissue_area: f64,
     /// Which void each point is on (0, 1, … in the order the front was cut).
-    pub component: Vec<u32>,
+    pub component: Vec<i32>,
 }
 
 /// One cell as the health check sees it: thickness, slope, projected density, density

@@ -124,7 +124,7 @@ pub(super) fn measure_tracked(
         v.resize(width.max(v.len()), f64::NAN);
         v
     };
-    let mut component: Vec<i32> = points.component.iter().map(|&c| c as i32).collect();
+    let mut component = points.component;
     component.resize(width.max(component.len()), NO_POINT);
     let snapshot = Snapshot {
         t,

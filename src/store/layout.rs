@@ -119,7 +119,9 @@ pub const FINAL: &str = "_final";
 /// Root summary variables over `run` that are results (the parameters' columns are the
 /// registry's, [`crate::experiment::registry::summary_columns`]): numbers, then names.
 const RESULT_NUMBERS: &[&str] = &["steps", "wall_seconds", "outcome_time", "max_cell_error"];
-const RESULT_NAMES: &[&str] = &["outcome"];
+const RESULT_NAMES: &[&str] = &[OUTCOME];
+/// How a run ended ([`crate::simulation::Outcome`]'s name): its attribute and summary column.
+pub const OUTCOME: &str = "outcome";
 
 /// Root summary variables over `run`: numbers, then strings; parameters first.
 pub fn summary_columns() -> (Vec<&'static str>, Vec<&'static str>) {

@@ -119,7 +119,7 @@ impl StoredRun {
         };
         let flicker_time = num("secretion_flicker_time");
         Results {
-            outcome: text("outcome"),
+            outcome: text(crate::store::layout::OUTCOME),
             outcome_time: num("outcome_time"),
             detail: text("outcome_detail"),
             status: SolverStatus {
@@ -231,7 +231,10 @@ fn result_attrs(rec: &RunRecord) -> Vec<(String, Attr)> {
             "symmetry_copies".into(),
             Attr::Int((rec.numerics.cells / rec.sector_cells.max(1)) as i64),
         ),
-        ("outcome".into(), Attr::Text(rec.outcome.name().into())),
+        (
+            crate::store::layout::OUTCOME.into(),
+            Attr::Text(rec.outcome.name().into()),
+        ),
         ("outcome_time".into(), Attr::Num(rec.outcome_time)),
         ("outcome_detail".into(), Attr::Text(rec.detail.clone())),
         ("steps".into(), Attr::Int(st.steps as i64)),

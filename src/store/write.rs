@@ -158,35 +158,29 @@ fn write_summary(f: &Group, runs: &[StoredRun]) -> Result<()> {
     let present = |name: &&str| runs.is_empty() || runs.iter().any(|r| r.attr(name).is_some());
     numbers.retain(present);
     names.retain(present);
-    for name in &numbers {
-        let v: Vec<f64> = runs
-            .iter()
-            .map(|r| r.attr(name).and_then(Attr::as_f64).unwrap_or(f64::NAN))
-            .collect();
-        let ds = f
-            .new_dataset_builder()
-            .with_data(ArrayView1::from(&v[..]))
-            .create(*name)?;
-        dimscale::attach(&ds, &run, 0)?;
-    }
     // Parameters that vary, and the outcome, are the stacked series' coordinates.
     let (parameters, parameter_names) = crate::experiment::registry::summary_columns();
     let mut varying = Vec::new();
-    for name in numbers.iter().filter(|n| parameters.contains(n)) {
+    for name in numbers {
         let v: Vec<f64> = runs
             .iter()
             .map(|r| r.attr(name).and_then(Attr::as_f64).unwrap_or(f64::NAN))
             .collect();
-        if v.iter().any(|x| x.to_bits() != v[0].to_bits()) {
-            varying.push(*name);
+        if parameters.contains(&name) && v.iter().any(|x| x.to_bits() != v[0].to_bits()) {
+            varying.push(name);
         }
+        let ds = f
+            .new_dataset_builder()
+            .with_data(ArrayView1::from(&v[..]))
+            .create(name)?;
+        dimscale::attach(&ds, &run, 0)?;
     }
     for name in names {
         let v: Vec<VarLenUnicode> = runs
             .iter()
             .map(|r| text(r.attr(name).and_then(Attr::as_text).unwrap_or("")))
             .collect();
-        if name == "outcome" || (parameter_names.contains(&name) && v.iter().any(|x| x != &v[0])) {
+        if name == OUTCOME || (parameter_names.contains(&name) && v.iter().any(|x| x != &v[0])) {
             varying.push(name);
         }
         let ds = f

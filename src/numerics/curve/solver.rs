@@ -30,9 +30,10 @@ pub struct CurveSolver {
     before: Option<Vec<Curve>>,
     events: Vec<FrontEvent>,
     events_before: usize,
-    /// Cells that have left the interface, decayed to now; and before the last step.
-    left: f64,
-    left_before: f64,
+    /// The time reached, and before the last step (what the cells that left the
+    /// interface at the events have decayed to: [`crate::numerics::cells_left`]).
+    time: f64,
+    time_before: f64,
     ds: f64,
     points: usize,
     centre: [f64; 2],
@@ -53,8 +54,8 @@ impl CurveSolver {
             before: None,
             events: Vec::new(),
             events_before: 0,
-            left: 0.0,
-            left_before: 0.0,
+            time: 0.0,
+            time_before: 0.0,
             ds: std::f64::consts::TAU / n as f64,
             points: n,
             centre,
@@ -97,9 +98,7 @@ impl CurveSolver {
             StepPolicy::Fixed { dt } => dt,
         }
         .min(max_dt);
-        for c in &mut self.parts {
-            c.take_step(StepPolicy::Fixed { dt }, dt);
-        }
+        self.step_all(dt);
         StepInfo {
             dt,
             dt_limit: limit,
@@ -153,7 +152,6 @@ impl CurveSolver {
                 None => parts.push(c),
                 Some(u) => {
                     for p in &u.pinches {
-                        self.left += p.removed;
                         self.events.push(FrontEvent {
                             time: t,
                             kind: FrontEventKind::Pinch,
@@ -207,7 +205,6 @@ impl CurveSolver {
                 let s = c.state();
                 let n = s.len() as f64;
                 let cells = s.cells();
-                self.left += cells;
                 self.events.push(FrontEvent {
                     time: t,
                     kind: FrontEventKind::Closed,
@@ -231,13 +228,6 @@ impl CurveSolver {
         }
     }
 
-    fn decay_left(&mut self, dt: f64) {
-        let a = self.parts[0].phys.depletion_rate;
-        if a != 0.0 && self.left != 0.0 {
-            self.left *= (-a * dt).exp();
-        }
-    }
-
     /// The smallest area radius of the voids: what closes the run.
     fn min_area_radius(&self) -> f64 {
         self.parts
@@ -256,18 +246,16 @@ impl Solver for CurveSolver {
     fn step(&mut self, t: f64, policy: StepPolicy, max_dt: f64) -> StepInfo {
         self.before = None;
         self.events_before = self.events.len();
-        self.left_before = self.left;
+        self.time_before = t;
         let mut info = self.advance(policy, max_dt);
         let mut changed = false;
         if self.crosses() {
             self.before = Some(self.as_before_step());
             info.dt = self.shorten_to_meeting(info.dt);
-            self.decay_left(info.dt);
             self.cut_crossings(t + info.dt);
             changed = true;
-        } else {
-            self.decay_left(info.dt);
         }
+        self.time = t + info.dt;
         if self.parts.len() > 1 && self.parts.iter().any(|c| self.closed(c)) {
             if self.before.is_none() {
                 self.before = Some(self.as_before_step());
@@ -288,7 +276,7 @@ impl Solver for CurveSolver {
             None => self.undo_parts(),
         }
         self.events.truncate(self.events_before);
-        self.left = self.left_before;
+        self.time = self.time_before;
         self.update_r();
     }
 
@@ -380,14 +368,15 @@ impl Solver for CurveSolver {
             t.y.extend_from_slice(&s.y);
             t.kappa.extend(s.curvature());
             t.component
-                .extend(std::iter::repeat(k as u32).take(s.len()));
+                .extend(std::iter::repeat(k as i32).take(s.len()));
             t.tissue_area -= s.area();
         }
         Some(t)
     }
 
     fn cells_left(&self) -> f64 {
-        self.left
+        let a = self.parts[0].phys.depletion_rate;
+        crate::numerics::cells_left(&self.events, a, self.time)
     }
 
     fn front_events(&self) -> &[FrontEvent] {
