@@ -16,8 +16,7 @@
 //! the reference's time error is far below what is compared here.
 //!
 //! Measured with `cargo test --release --test curve_agreement -- --nocapture`,
-//! 2026-12-14; the `#[ignore]`d test is the criterion where `curve` does not meet
-//! it yet (`-- --ignored` runs it).
+//! 2026-12-14.
 mod common;
 use common::*;
 use std::f64::consts::PI;
@@ -204,69 +203,35 @@ fn pointed_star() -> Substrate {
 }
 
 /// Where the outline has corners that are convex for the tissue (reflex for the void:
-/// the cross's four inner corners, the star's five), `curve` keeps them sharp (the
-/// bisector rule makes a mitre; docs/numerics.md lists rounding them as not done yet)
-/// where the exact front, and `kt`, round them into arcs. What holds there today: the
-/// tissue area and the cells agree (the area law is exact in both), and the distances
-/// shrink under refinement, slowly; the mean distance and L do not reach 1e-4 at the
-/// resolutions of the other shapes (the `#[ignore]`d test below).
+/// the cross's four inner corners, the star's five), the exact front, and `kt`, open
+/// them into arcs at once; `curve` moves such a vertex at `kf ρ` along its bisector
+/// (onto Huygens' arc, not the mitre) and splits the edges beside it on the arc. The
+/// issue's criterion (mean distance and A_T, L, N within 1e-4) from 1024 points, the
+/// largest distance shrinking.
 ///
 /// Measured against `kt` at 4096 cells (cross: mirror halves; star: whole). Cross at 6
-/// days, 256, 512, 1024, 2048 points: mean distance 1.9e-3, 1.7e-3, 1.5e-3, 1.2e-3 mm;
-/// largest 1.7e-2, 1.5e-2, 1.4e-2, 1.2e-2 mm, at the inner corners (4096 points:
-/// 8.7e-4 and 8.4e-3, measured once); L 1.9e-2, 1.6e-2, 1.2e-2, 8.8e-3; A_T within
-/// 1.4e-11, N within 7.1e-15. Star at 8 days, 256, 512, 1024 points: mean 3.8e-4,
-/// 2.9e-4, 2.3e-4 mm (4096: 9.5e-5, once); largest 5.3e-3, 4.6e-3, 3.8e-3 mm; L 3.4e-3,
-/// 2.5e-3, 1.8e-3 (4096: 5.6e-4); A_T within 4.9e-12, N within 2.1e-15. The cross's
-/// reference moves by 4.3e-5 mm (mean) from 2048 cells and 1.3e-4 from 1024 to 8192
-/// (its arm tips' corners; measured once), the star's by 1.3e-5 from 2048.
+/// days, 256, 512, 1024, 2048 points: mean distance 1.8e-4, 8.4e-5, 7.0e-5, 7.0e-5 mm
+/// (the last two at the reference's own level: it moves by 4.3e-5 mm, mean, from 2048
+/// cells, and by 1.3e-4 from 1024 to 8192 at its arm tips' corners); largest 1.3e-3,
+/// 5.0e-4, 2.3e-4, 2.0e-4 mm; L 9.7e-4, 2.2e-4, 1.1e-5, 5.5e-5; A_T within 1.4e-11, N
+/// within 5.9e-15. Star at 8 days, 256, 512, 1024 points: mean 1.2e-4, 3.7e-5, 1.4e-5
+/// mm; largest 8.4e-4, 3.7e-4, 1.6e-4 mm; L 7.4e-4, 2.4e-4, 7.6e-5; A_T within
+/// 4.8e-12, N within 1.5e-15. (With the mitre at those corners, before: cross mean
+/// 1.9e-3 … 1.2e-3 mm, largest 1.7e-2 … 1.2e-2, L 1.9e-2 … 8.8e-3; star mean 3.8e-4 …
+/// 2.3e-4.) The cross's reference moves by 4.3e-5 mm (mean) from 2048 cells, the star's
+/// by 1.3e-5.
 #[test]
-fn where_the_tissue_has_convex_corners_what_agrees() {
-    for (label, sub, end, kt_cells, sym, points) in [
-        (
-            "cross",
-            cross(),
-            6.0,
-            4096,
-            true,
-            vec![256, 512, 1024, 2048],
-        ),
-        (
-            "star",
-            pointed_star(),
-            8.0,
-            4096,
-            false,
-            vec![256, 512, 1024],
-        ),
+fn the_cross_and_a_pointed_star_agree_with_converged_kt() {
+    for (label, sub, end, sym, points) in [
+        ("cross", cross(), 6.0, true, vec![256, 512, 1024, 2048]),
+        ("star", pointed_star(), 8.0, false, vec![256, 512, 1024]),
     ] {
-        let kt = kt_reference(&sub, kt_cells, end, sym);
+        let kt = kt_reference(&sub, 4096, end, sym);
         let a = against(label, &sub, &kt, &points, end);
         for a in &a {
             assert!(a.tissue_area < 1e-6 && a.cells < 5e-14, "{label}: {a:?}");
         }
-        assert!(
-            a.windows(2)
-                .all(|w| w[1].max < w[0].max && w[1].mean < w[0].mean),
-            "{label}: the distances shrink: {a:?}"
-        );
-    }
-}
-
-/// The criterion on the cross and the star of the test above, at 1024 points:
-/// mean distance and L within 1e-4. Fails today (measured: cross mean 1.5e-3 mm, L
-/// 1.2e-2; star mean 2.3e-4 mm, L 1.8e-3): `curve` keeps their tissue-convex corners
-/// sharp.
-#[test]
-#[ignore = "curve keeps corners that are convex for the tissue sharp (docs/numerics.md, curve: not done yet); run with -- --ignored"]
-fn the_cross_and_a_pointed_star_agree_with_converged_kt() {
-    for (label, sub, end, sym) in [
-        ("cross", cross(), 6.0, true),
-        ("star", pointed_star(), 8.0, false),
-    ] {
-        let kt = kt_reference(&sub, 4096, end, sym);
-        let a = against(label, &sub, &kt, &[1024], end);
-        assert_agrees(label, &a, 0, 1e-4, 1e-4);
+        assert_agrees(label, &a, 2, 1e-4, 1e-4);
     }
 }
 
@@ -332,16 +297,15 @@ fn orders(d: &[(f64, f64)]) -> Vec<f64> {
 /// pockets pinch off at 1.6), the hourglass at 5 days (its neck pinches at 6.4).
 ///
 /// Measured (mean distance of each to the next; orders):
-/// - C, 256 … 2048 points: 3.5e-4, 6.6e-5, 2.2e-5 mm; orders 2.38, 1.60 (4096: 4.8e-6,
-///   order 2.18, measured once; the largest distances 6.6e-3, 6.1e-4, 1.7e-4 mm);
-/// - wavy square, 512 … 4096 points (it has 384): 7.8e-5, 2.2e-5, 6.7e-6 mm; orders
-///   1.83, 1.71 (largest 4.8e-4, 1.3e-4, 7.6e-5 mm);
-/// - hourglass, 256 … 2048 points: 4.5e-4, 1.2e-4, 5.9e-5 mm; orders 1.94, 1.02. The
-///   order falls because of the neck's four mouths, corners convex for the tissue that
-///   `curve` keeps sharp (see above): there the largest distance stays at 1.4e-3 …
-///   2.1e-3 mm from 1024 to 8192 points (measured once; the mean from 2048 to 4096 is
-///   3.9e-5, from 4096 to 8192 5.0e-5). Farther than 0.2 mm from those corners the order
-///   is 2.14, 1.90 (256 … 2048; 1.99, 1.59 on to 8192).
+/// - C, 256 … 2048 points: 3.3e-4, 7.1e-5, 2.1e-5 mm; orders 2.20, 1.77 (the largest
+///   distances 3.8e-3, 6.3e-4, 1.9e-4 mm);
+/// - wavy square, 512 … 4096 points (it has 384): 9.7e-5, 2.4e-5, 8.5e-6 mm; orders
+///   2.00, 1.52 (largest 4.4e-4, 1.4e-4, 9.7e-5 mm);
+/// - hourglass, 256 … 2048 points: 4.4e-4, 9.1e-5, 2.6e-5 mm; orders 2.28, 1.82 (largest
+///   1.9e-3, 8.2e-4, 3.5e-4 mm, at the neck's four mouths, corners convex for the
+///   tissue: they opened into fans, and converge; with the mitre they kept before the
+///   largest stayed at 1.4e-3 … 2.1e-3 mm from 1024 to 8192 points and the orders were
+///   1.94, 1.02). Farther than 0.2 mm from those corners the orders are 2.17, 1.96.
 #[test]
 fn the_non_star_pores_converge() {
     // Corners of the hourglass's neck.
@@ -351,7 +315,7 @@ fn the_non_star_pores_converge() {
     for (label, end, points, within) in [
         ("c-shape", 10.0, [256, 512, 1024, 2048], 2e-4),
         ("wavy-square", 1.0, [512, 1024, 2048, 4096], 7e-5),
-        ("hourglass", 5.0, [256, 512, 1024, 2048], 6e-4),
+        ("hourglass", 5.0, [256, 512, 1024, 2048], 3e-4),
     ] {
         let runs = ladder(label, end, &points);
         let d = successive(&runs, &[], 0.0);
@@ -367,9 +331,7 @@ fn the_non_star_pores_converge() {
                 pairs(&away)
             );
             assert!(oa.iter().all(|&o| o > 1.6), "{label}: {oa:?}");
-            assert!(o.iter().all(|&o| o > 0.7), "{label}: {o:?}");
-        } else {
-            assert!(o.iter().all(|&o| o > 1.4), "{label}: {o:?}");
         }
+        assert!(o.iter().all(|&o| o > 1.4), "{label}: {o:?}");
     }
 }

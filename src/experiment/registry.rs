@@ -842,6 +842,12 @@ pub const PARAMS: &[Param] = &[
 pub const AUTO_REVISION: &str =
     "4: hamilton-jacobi front unless concave-only, maximum-norm estimate, time check from the grid below";
 
+/// What `scheme: curve` does, as it enters the id of the runs it computes (those of
+/// `scheme: curve`, and of `auto` on an outline that only `curve` runs). Absent from the
+/// ids of its first version, so those keep theirs.
+pub const CURVE_REVISION: &str =
+    "2: tissue-convex corners on Huygens' arc, splits on the arc between right turns";
+
 /// Id entries that are no manifest key: the resolved output times, and revisions of a
 /// method whose numbers changed.
 pub const DERIVED: &[(u8, &str, IdText)] = &[
@@ -860,6 +866,11 @@ pub const DERIVED: &[(u8, &str, IdText)] = &[
     }),
     (23, "geometry.file_fnv1a", |s| {
         traced(s).map(|t| format!("{:016x}", t.digest))
+    }),
+    (24, "numerics.curve", |s| {
+        let scheme = s.numerics.scheme;
+        let outline = matches!(s.substrate, crate::geometry::Substrate::Outline(_));
+        (scheme == Scheme::Curve || (scheme.is_auto() && outline)).then(|| CURVE_REVISION.into())
     }),
 ];
 
@@ -1149,7 +1160,7 @@ time: {end: 0.01, output_interval: 0.005}
             .chain(DERIVED.iter().map(|d| d.0))
             .collect();
         slots.sort();
-        assert_eq!(slots, (1..=23).collect::<Vec<u8>>());
+        assert_eq!(slots, (1..=24).collect::<Vec<u8>>());
         for p in params().filter(|p| matches!(p.id, Id::UnlessDefault)) {
             assert!(matches!(p.default, Fallback::Value(_)), "{}", p.key);
             assert!(matches!(p.stored, Stored::UnlessDefault(_)), "{}", p.key);

@@ -10,21 +10,32 @@
 //!   (`M e^{−A dt}`): `N = Σ M_i` is conserved to round-off. Crowding needs no term of its
 //!   own: a concave stretch of the polygon shortens as it advances, its dual cells with
 //!   it, and `ρ = M/h` rises.
-//! - **Area**: a vertex moves along the bisector of its two edges' normals by
+//! - **Area**: where the tissue is concave (the polygon turns left), a vertex moves
+//!   along the bisector of its two edges' normals by
 //!   `w_i = s_i (n_{i−1} + n_i) / (1 + n_{i−1}·n_i)`, `s_i = kf ρ_i`, so that each of its
-//!   two edges sees it advance by exactly `s_i` along that edge's normal. The void then
-//!   shrinks at `dA/dt = −Σ_i ℓ_i (s_i + s_{i+1})/2 = −Σ_i h_i s_i = −kf N`: the tissue
-//!   area law `dA_T/dt = kf N` holds for the semi-discrete scheme, as in the continuum.
-//! - **Corners**: that same rule is Huygens' construction at a corner of the polygon: the
+//!   two edges sees it advance by exactly `s_i` along that edge's normal. Were every
+//!   vertex so moved, the void would shrink at `dA/dt = −Σ_i h_i s_i`: the tissue area
+//!   law `dA_T/dt = ∫ kf ρ ds` of the continuum. Tissue-convex vertices move otherwise
+//!   (below): under the concave-only law they do not move at all (`kf = 0` there), so
+//!   the semi-discrete law holds; under the constant law each step is projected onto
+//!   `dA_T/dt = kf N` (see `Curve::motion`), which then holds to round-off.
+//! - **Corners**: at a tissue-concave corner that rule is Huygens' construction: the
 //!   vertex follows the bisector at `s / cos(θ/2)` (θ its turning angle) and the two sides
-//!   stay straight, which is where the exact front puts a kink. The cells running into it
-//!   gather in the corner's dual cell, which shrinks with its two edges.
+//!   stay straight, which is where the exact front puts a kink (a shock). The cells
+//!   running into it gather in the corner's dual cell, which shrinks with its two edges.
+//!   Where the tissue is convex (the polygon turns right) the exact front has no kink: a
+//!   corner opens at once into an arc about it (a fan), on which the cells thin out. The
+//!   mitre would keep such a corner sharp and ahead of the arc; there a vertex moves by
+//!   `s_i` along its bisector instead, onto the arc, and the edges beside it, which
+//!   lengthen, are split on the arc (below) until the fan is resolved.
 //!
 //! The vertex count stays fixed: an edge shorter than [`MERGE`] × the mean spacing has
 //! its two vertices merged (cells added, the new vertex where the neighbouring edges'
 //! lines meet, moved along the line that keeps the polygon's area), and the longest edge
-//! is split at its midpoint (which keeps the area; each new half-edge takes the density
-//! of the vertex it touches). Both keep `N` to round-off.
+//! is split: the new vertex on the arc its ends' curvatures describe (the mean of the
+//! two between right turns; the smaller between left turns, and the chord beside a
+//! kink), each new half-edge at the density of the vertex it touches. Both keep `N` to
+//! round-off; the area a split on an arc adds is given back by the projection above.
 //!
 //! Time: Strang splitting of diffusion (TR-BDF2, implicit, so D sets no step limit) and
 //! the front's motion (SSP-RK3, the cells riding on their vertices), the step limited so
@@ -50,6 +61,9 @@ pub const MERGE: f64 = 0.3;
 pub const SPLIT: f64 = 2.0;
 /// See [`SPLIT`].
 pub const TRADE: f64 = 0.7;
+/// A left turn sharper than this (radians, about 29°) at a vertex is a corner the
+/// points do not resolve as a curve: a split beside two of them stays on the chord.
+pub const KINK_TURN: f64 = 0.5;
 
 /// Vertex velocities at one state, and the edges' tangents and lengths they came from.
 #[derive(Clone, Debug, Default)]
@@ -266,7 +280,14 @@ impl Curve {
         self.motion(sigma);
         self.diffusion.advance(&mut self.state, d, 0.5 * dt);
         self.deplete(dt);
-        self.remeshes += remesh(&mut self.state, &mut self.rates.len);
+        let area = self.state.area();
+        let pairs = remesh(&mut self.state, &mut self.rates.len);
+        if pairs > 0 {
+            // A split on an arc moves its new vertex off the chord; the area it adds is
+            // given back uniformly, so remeshing keeps the area law.
+            project_area(&mut self.state, area, &mut self.rates);
+        }
+        self.remeshes += pairs;
         StepInfo {
             dt,
             dt_limit: limit,
@@ -452,17 +473,25 @@ fn rates(s: &CurveState, phys: &Physics, flat: f64, out: &mut Rates) -> f64 {
         let im = if i == 0 { n - 1 } else { i - 1 };
         let h = 0.5 * (len[im] + len[i]);
         let dot = tx[im] * tx[i] + ty[im] * ty[i];
+        let cross = tx[im] * ty[i] - ty[im] * tx[i];
         let kf = if curvature {
-            let cross = tx[im] * ty[i] - ty[im] * tx[i];
             law.kf(phys.kf0, -cross.atan2(dot) / h, flat)
         } else {
             phys.kf0
         };
-        // w = s (n_{i−1} + n_i) / (1 + n_{i−1}·n_i), s = kf ρ.
+        // Tissue-concave (left turn): w = s (n_{i−1} + n_i) / (1 + n_{i−1}·n_i), the
+        // mitre. Tissue-convex (right turn): w = s (n_{i−1} + n_i) / |n_{i−1} + n_i|,
+        // speed s along the bisector, which puts the vertex on Huygens' arc about the
+        // corner instead of ahead of it.
         // A cusp (antiparallel edges, as a cut can leave for a step) gets the largest
         // finite speed rather than a division by zero: the step limit then keeps its
         // vertex within its edges.
-        let scale = kf * s.m[i] / h / (1.0 + dot).max(f64::EPSILON);
+        let den = if cross < 0.0 {
+            (2.0 * (1.0 + dot)).sqrt()
+        } else {
+            1.0 + dot
+        };
+        let scale = kf * s.m[i] / h / den.max(f64::EPSILON);
         out.wx[i] = -scale * (ty[im] + ty[i]);
         out.wy[i] = scale * (tx[im] + tx[i]);
     }
@@ -477,13 +506,25 @@ fn rates(s: &CurveState, phys: &Physics, flat: f64, out: &mut Rates) -> f64 {
 /// then moves by the same distance along its normal), by the one distance that brings
 /// the area to `target`: the motion projected back onto the area law (Hairer, Lubich
 /// & Wanner, *Geometric Numerical Integration*, §IV.4). The distance is of the order of
-/// the step's time error; one Newton step leaves its square.
+/// the step's time error (or of a split's sagitta); Newton steps until what is left is
+/// round-off (each leaves about the square of the last).
 fn project_area(s: &mut CurveState, target: f64, r: &mut Rates) {
-    let n = s.len();
-    let excess = s.area() - target;
-    if excess == 0.0 {
-        return;
+    let tiny = 4.0 * f64::EPSILON * target.abs();
+    for _ in 0..PROJECTION_STEPS {
+        let excess = s.area() - target;
+        if excess.abs() <= tiny {
+            return;
+        }
+        project_once(s, excess, r);
     }
+}
+
+/// Newton steps [`project_area`] takes at most: two reach round-off from any excess a
+/// step or a split leaves; the third is a margin.
+const PROJECTION_STEPS: usize = 3;
+
+fn project_once(s: &mut CurveState, excess: f64, r: &mut Rates) {
+    let n = s.len();
     edge_lengths_into(s, &mut r.len);
     let length: f64 = r.len.iter().sum();
     // Moving every edge inwards by δ takes δ L off the area (to first order in δ).
@@ -613,7 +654,31 @@ fn split(s: &mut CurveState, j: usize, len: &[f64]) {
     let dual = |i: usize| 0.5 * (len[(i + n - 1) % n] + len[i]);
     let l = len[j];
     let (take_a, take_b) = (0.25 * l * s.m[a] / dual(a), 0.25 * l * s.m[b] / dual(b));
-    let mid = [0.5 * (s.x[a] + s.x[b]), 0.5 * (s.y[a] + s.y[b])];
+    let mut mid = [0.5 * (s.x[a] + s.x[b]), 0.5 * (s.y[a] + s.y[b])];
+    // The new vertex goes on the arc the ends' curvatures describe, the sagitta κ ℓ²/8
+    // off the chord: on the chord it would stay behind the front (or ahead) for good.
+    // Where the tissue is concave (left turns) κ is the smaller of the two ends'
+    // (minmod): next to a kink, whose turn is all at its vertex, the side's own
+    // curvature, not the kink's; between two turns sharper than [`KINK_TURN`] (two
+    // corners of a coarse polygon) the chord. Where it is convex (right turns) the front
+    // has no kinks (a corner opens into a fan at once): their mean.
+    let (ta, tb) = (
+        turning(s, (a + n - 1) % n, a, b),
+        turning(s, a, b, (b + 1) % n),
+    );
+    let (ka, kb) = (ta / dual(a), tb / dual(b));
+    let resolved = ta.max(tb) <= KINK_TURN;
+    if ka * kb > 0.0 && (ka < 0.0 || resolved) {
+        let kappa = if ka < 0.0 {
+            0.5 * (ka + kb)
+        } else {
+            ka.min(kb)
+        };
+        let sagitta = -kappa * l * l / 8.0;
+        let normal = [-(s.y[b] - s.y[a]) / l, (s.x[b] - s.x[a]) / l];
+        mid[0] += sagitta * normal[0];
+        mid[1] += sagitta * normal[1];
+    }
     s.m[a] -= take_a;
     s.m[b] -= take_b;
     let at = j + 1;

@@ -14,7 +14,7 @@
 //! between them (loops no wider on average than that distance) are tissue. Without this
 //! the cut would leave a slit of zero width, whose two sides are antiparallel edges.
 
-use super::{edge_lengths_into, merge, split, CurveState};
+use super::{edge_lengths_into, merge, project_area, split, CurveState, Rates};
 
 /// Fronts closer than this fraction of the mean spacing have met (see the module's
 /// documentation): far below any distance the scheme resolves, far above round-off.
@@ -233,7 +233,8 @@ pub struct Pinch {
     /// Cells on the loops dropped at its cuts (clockwise, slivers, fewer than three
     /// points): they leave the interface.
     pub removed: f64,
-    /// The signed area of those loops: what the tissue area changes by at once.
+    /// The signed area of those loops and of the slivers of void closed between fronts
+    /// that touched: what the tissue area changes by at once.
     pub area: f64,
 }
 
@@ -275,14 +276,18 @@ pub fn untangle(s: &CurveState) -> Option<Untangled> {
     let mut todo: Vec<(CurveState, usize)> = cut(s, a, b, at).into_iter().map(|l| (l, 0)).collect();
     let mut loops = Vec::new();
     // Each cut leaves loops of fewer points than it took, so this ends.
+    let mut rates = Rates::default();
     while let Some((mut l, pinch)) = todo.pop() {
-        drop_short(&mut l, within);
+        // The loop's area as cut: the loops' areas add up to the polygon's exactly.
         let area = l.area();
-        if l.len() < 3 || area <= within * l.length() {
+        drop_short(&mut l, within);
+        if l.len() < 3 || l.area() <= within * l.length() {
             pinches[pinch].removed += l.cells();
             pinches[pinch].area += area;
             continue;
         }
+        // Dropping a vertex moves the area by about `within` × an edge: given back.
+        project_area(&mut l, area, &mut rates);
         match near_pair(&l, within, &mut scratch) {
             None => loops.push(l),
             Some((a, b)) => {
@@ -302,7 +307,11 @@ pub fn untangle(s: &CurveState) -> Option<Untangled> {
                     }
                 };
                 cuts.push((p, k));
-                todo.extend(cut(&l, a, b, p).into_iter().map(|l| (l, k)));
+                // Edges that only touch (within the contact distance) do not pass
+                // through `p`: the sliver of void between them becomes tissue here.
+                let pieces = cut(&l, a, b, p);
+                pinches[k].area += l.area() - pieces.iter().map(CurveState::area).sum::<f64>();
+                todo.extend(pieces.into_iter().map(|l| (l, k)));
             }
         }
     }
@@ -343,8 +352,11 @@ pub fn share_points(loops: &mut [CurveState], total: usize) {
     let lengths: Vec<f64> = loops.iter().map(CurveState::length).collect();
     let targets = crate::geometry::outline::shares(&lengths, total - MIN_LOOP_POINTS * k);
     let mut len = Vec::new();
+    let mut rates = Rates::default();
     for (l, extra) in loops.iter_mut().zip(targets) {
         let target = MIN_LOOP_POINTS + extra;
+        // A split on an arc leaves the chord (see `split`): the area is given back.
+        let area = l.area();
         while l.len() < target {
             edge_lengths_into(l, &mut len);
             let j = longest(&len);
@@ -355,6 +367,7 @@ pub fn share_points(loops: &mut [CurveState], total: usize) {
             let j = shortest(&len);
             merge(l, j);
         }
+        project_area(l, area, &mut rates);
     }
 }
 
