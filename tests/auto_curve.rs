@@ -37,11 +37,12 @@ fn non_star(label: &str, tolerance: f64, end: f64) -> RunSpec {
 /// The C-shaped pore (an annular sector over 270°) to 10 days, before it closes: `auto`
 /// climbs `curve`'s ladder and returns a solve whose true error, its front's largest
 /// distance to one on 4 × the points at half the step over the outputs, is within the
-/// tolerance and within the estimate. Measured (2026-12-14): differences 2.0e-2, 5.8e-3,
-/// 1.4e-3 mm from 128 to 1024 points (observed order 1.81, 2.01), 1024 accepted with
-/// space 4.8e-4 and time 4.2e-4 mm (from 512 points at safety 0.4), estimate 9.0e-4
-/// against a true error of 2.8e-4 mm. The reference's own error is some 3e-5 (space at
-/// second order, a sixteenth of 1024's; time an eighth of the step).
+/// tolerance and within the estimate. Measured (2026-12-14, `curve` revision 2):
+/// differences 2.0e-2, 4.2e-3, 1.5e-3, 2.6e-4 mm from 128 to 2048 points (observed
+/// orders 2.27, 1.52, 2.48), 2048 accepted with time 1.7e-4 mm (from 1024 points at
+/// safety 0.4), estimate 2.2e-4 against a true error of 8.5e-5 mm. The reference's own
+/// error is some 1e-5 (space at second order, a sixteenth of 2048's; time an eighth of
+/// the step).
 #[test]
 fn auto_runs_curve_on_a_pore_that_is_not_star_shaped_and_meets_its_tolerance() {
     let tolerance = 1e-3;
