@@ -149,6 +149,7 @@ test: lint $(VENV)/.installed
 bench: deps $(VENV)/.installed
 	$(CARGO) bench --locked --bench step
 	$(CARGO) bench --locked --bench sweep
+	$(CARGO) bench --locked --bench curve
 	$(VENV)/bin/python scripts/bench_table.py
 	$(VENV)/bin/python scripts/splice_results.py results/bench.md
 

@@ -1,7 +1,8 @@
 """The benchmarks' tables for docs/performance.md, from criterion's estimates of the last
-`cargo bench --bench step` and `--bench sweep` (`make bench`): nanoseconds per cell per
-Runge–Kutta stage (criterion's throughput elements), and the sweep's wall times and HDF5
-share; means over criterion's samples.
+`cargo bench --bench step`, `--bench sweep` and `--bench curve` (`make bench`):
+nanoseconds per cell per Runge–Kutta stage (criterion's throughput elements), the
+sweep's wall times and HDF5 share, and `curve` against `kt`; means over criterion's
+samples.
 
 Writes results/bench.md."""
 import json
@@ -48,11 +49,43 @@ def sweep_rows(seconds):
             f"({100 * whole / two:.1f} % on the critical path) |"]
 
 
+CURVE_STEP = {"curve": "`curve` (Strang step: two TR-BDF2 diffusions, three SSP-RK3 motion stages, "
+              "area projection, remesh check)", "kt-ssp-rk3": "`kt` SSP-RK3 (three stages)",
+              "kt-hj-ssp-rk3": "`kt` Hamilton–Jacobi front, SSP-RK3"}
+
+
+def curve_rows(ns, seconds):
+    """`cargo bench --bench curve`: one step per point on the square, each method's whole
+    run at the coarsest grid within 1e-4 mm of converged `kt` (criterion's group names
+    the method and grid; the ratio is `curve`'s time over it), and a traced void's run."""
+    sizes = sorted({size for (group, _, size) in ns if group == "step/square-pore"})
+    if not sizes:
+        return ["| measure | result |", "|---|---|", "| curve | not measured: run `cargo bench --bench curve` |"]
+    rows = ["| one step on the square, ns per point per step | " + " | ".join(map(str, sizes)) + " |",
+            "|---|" + "---|" * len(sizes)]
+    for method, label in CURVE_STEP.items():
+        cells = [ns.get(("step/square-pore", method, n)) for n in sizes]
+        rows.append(f"| {label} | " + " | ".join("—" if v is None else f"{v:.1f}" for v in cells) + " |")
+    prefix = "accuracy/square-1e-4/"
+    runs = {k[len(prefix):]: v for k, v in seconds.items() if k.startswith(prefix)}
+    own = next((v for k, v in runs.items() if k.startswith("curve/")), None)
+    rows += ["", "| whole run on the square to 13 days within 1e-4 mm, method/grid | criterion mean | `curve` / it |",
+             "|---|---|---|"]
+    for name, v in sorted(runs.items(), key=lambda kv: kv[1]):
+        ratio = "—" if own is None else f"{own / v:.2f}"
+        rows.append(f"| `{name}` | {v * 1e3:.2f} ms | {ratio} |")
+    void = seconds.get("run/void-outline/curve-100")
+    if void is not None:
+        rows.append(f"| traced void of 95 points, `curve` at 100 points, to its closure | {void * 1e3:.1f} ms | |")
+    return rows
+
+
 def main():
     ns, seconds, measured = estimates()
     if not ns:
         raise SystemExit(f"no criterion estimates under {CRITERION}: run `cargo bench --bench step` first")
-    sizes = sorted({size for (group, _, size) in ns if not group.startswith("run/")})
+    steps = {f"{scheme}/{scene}" for scheme in SCHEMES for scene in SCENES}
+    sizes = sorted({size for (group, _, size) in ns if group in steps})
     columns = [(scene, size) for scene in SCENES for size in sizes]
     step = ["| ns per cell per stage | " + " | ".join(f"{SCENES[s]} {n}" for s, n in columns) + " |",
             "|---|" + "---|" * len(columns)]
@@ -65,7 +98,8 @@ def main():
         runs.append(f"| {label} ({scene}) | {'—' if v is None else f'{v:.2f}'} |")
     lines = ["# Kernel benchmarks", "",
              f"Computed by `scripts/bench_table.py` from criterion's estimates (`make bench`), measured {measured}.", "",
-             *block("step", step), "", *block("run", runs), "", *block("sweep", sweep_rows(seconds))]
+             *block("step", step), "", *block("run", runs), "", *block("sweep", sweep_rows(seconds)),
+             "", *block("curve", curve_rows(ns, seconds))]
     out = Path(RESULTS) / "bench.md"
     out.parent.mkdir(exist_ok=True)
     out.write_text("\n".join(lines) + "\n")
