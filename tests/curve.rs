@@ -315,3 +315,35 @@ fn a_manifest_runs_curve_on_a_pore() {
     assert!(worst < 5e-13, "{worst:.1e}");
     assert!(rec.max_cell_error() < 1e-14);
 }
+
+/// A coarse polygon of many corners is no oscillation: the cross (12 corners) at 128
+/// points, where each corner is resolved by up to three vertices whose densities
+/// alternate (the runs counted `oscillating` at 27 % of the points before extrema were
+/// counted only in runs of four or more).
+#[test]
+fn a_coarse_cross_runs_to_its_end_without_being_called_oscillating() {
+    let cross = tissuegrowth::geometry::Substrate::Pore(
+        PoreShape::cross(0.75, 0.5).expect("a valid cross"),
+    );
+    for (d, a) in [(0.005, 0.1), (1e-4, 0.0), (0.005, 0.0), (1e-4, 0.1)] {
+        let r = run(&spec(
+            cross.clone(),
+            physics(d, a),
+            Scheme::Curve,
+            128,
+            21.0,
+            1.0,
+        ));
+        assert!(
+            matches!(
+                r.outcome,
+                tissuegrowth::simulation::Outcome::Completed
+                    | tissuegrowth::simulation::Outcome::PoreClosed
+            ),
+            "D = {d}, A = {a}: {:?} {}",
+            r.outcome,
+            r.detail
+        );
+        assert!(r.max_cell_error() < 1e-13, "D = {d}, A = {a}");
+    }
+}

@@ -846,7 +846,7 @@ pub const AUTO_REVISION: &str =
 /// `scheme: curve`, and of `auto` on an outline that only `curve` runs). Absent from the
 /// ids of its first version, so those keep theirs.
 pub const CURVE_REVISION: &str =
-    "2: tissue-convex corners on Huygens' arc, splits on the arc between right turns";
+    "2: tissue-convex corners on Huygens' arc, splits on the arc, zigzags in runs of four";
 
 /// Id entries that are no manifest key: the resolved output times, and revisions of a
 /// method whose numbers changed.

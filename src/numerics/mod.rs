@@ -527,7 +527,7 @@ impl Health {
 /// Whether `b` is a strict extremum between `a` and `c` by more than round-off. Written
 /// without short-circuits, so a pass over many cells needs no branches.
 #[inline(always)]
-fn extremum(a: f64, b: f64, c: f64) -> bool {
+pub(crate) fn extremum(a: f64, b: f64, c: f64) -> bool {
     let tol = ZIGZAG_TOLERANCE * a.abs().max(b.abs()).max(c.abs());
     let (l, r) = (b - a, c - b);
     ((l > tol) & (r < -tol)) | ((l < -tol) & (r > tol))

@@ -318,8 +318,6 @@ impl Solver for CurveSolver {
         let mut health = if let [only] = self.parts.as_slice() {
             check(&only.state.m, &only.state.dual_lengths())
         } else {
-            // Each void is periodic on its own; the zigzag count across the seam between
-            // two is off by at most two points, far below its threshold.
             let (mut m, mut h) = (Vec::with_capacity(self.points), Vec::new());
             for s in self.parts() {
                 m.extend_from_slice(&s.m);
@@ -328,6 +326,9 @@ impl Solver for CurveSolver {
             check(&m, &h)
         };
         health.finite &= finite;
+        // Each void is periodic on its own.
+        let zigzags: usize = self.parts().map(|s| zigzag_points(&s.density())).sum();
+        health.zigzag_fraction = zigzags as f64 / self.points as f64;
         health
     }
 
@@ -381,5 +382,62 @@ impl Solver for CurveSolver {
 
     fn front_events(&self) -> &[FrontEvent] {
         &self.events
+    }
+}
+
+/// Strict extrema of ρ that follow one another over at least this many points are an
+/// oscillation on a polygon. A corner is resolved by one to three vertices, whose dual
+/// cells differ after merges, and makes up to three in a row; a grid-scale zigzag makes
+/// them all along a stretch.
+pub const ZIGZAG_RUN: usize = 4;
+
+/// The points of a closed polygon's densities `rho` that lie in runs of at least
+/// [`ZIGZAG_RUN`] successive strict extrema (by more than round-off, as for `kt`).
+fn zigzag_points(rho: &[f64]) -> usize {
+    let n = rho.len();
+    if n < 3 {
+        return 0;
+    }
+    let at = |i: usize| rho[i % n];
+    let marked: Vec<bool> = (0..n)
+        .map(|i| crate::numerics::extremum(at(i + n - 1), rho[i], at(i + 1)))
+        .collect();
+    let Some(start) = marked.iter().position(|m| !m) else {
+        return n;
+    };
+    // From the point after an unmarked one round to it, so that no run wraps unseen.
+    let (mut count, mut run) = (0, 0);
+    for k in 1..=n {
+        if marked[(start + k) % n] {
+            run += 1;
+        } else {
+            if run >= ZIGZAG_RUN {
+                count += run;
+            }
+            run = 0;
+        }
+    }
+    count
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_corner_is_no_zigzag_and_a_grid_scale_oscillation_is() {
+        // Peaks of three at two corners of a smooth density: no run of four.
+        let corners = [
+            1.0, 1.0, 1.2, 1.1, 1.2, 1.0, 1.0, 1.0, 1.3, 1.25, 1.3, 1.0, 1.0, 1.0,
+        ];
+        assert_eq!(zigzag_points(&corners), 0);
+        // Alternating over six points (wrapping round the seam), and everywhere.
+        let mut stretch = vec![1.0; 12];
+        for (k, i) in [10, 11, 0, 1, 2, 3].into_iter().enumerate() {
+            stretch[i] = if k % 2 == 0 { 1.1 } else { 0.9 };
+        }
+        assert_eq!(zigzag_points(&stretch), 6);
+        let everywhere: Vec<f64> = (0..10).map(|i| 1.0 + 0.1 * (i % 2) as f64).collect();
+        assert_eq!(zigzag_points(&everywhere), 10);
     }
 }
