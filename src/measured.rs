@@ -120,3 +120,111 @@ pub struct Estimate {
     /// Each distinct point run, in order: `[A, D, v0, objective]` (NaN: left out).
     pub trace: Vec<[f64; 4]>,
 }
+
+/// One end of a profile-likelihood interval.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum IntervalEnd {
+    /// Where the profile crosses the threshold (linear between the points either side).
+    At(f64),
+    /// The profile stays below the threshold as far as it was walked: up to the
+    /// parameter's bound (`at_bound`), or to the last point (`at_bound` false: the walk's
+    /// point budget ran out, or beyond it the model could not be compared). `last` is the
+    /// parameter's value there. There is no number for this end.
+    Open { at_bound: bool, last: f64 },
+}
+
+impl IntervalEnd {
+    /// The end's value, NaN when open.
+    pub fn value(self) -> f64 {
+        match self {
+            IntervalEnd::At(v) => v,
+            IntervalEnd::Open { .. } => f64::NAN,
+        }
+    }
+    pub fn is_open(self) -> bool {
+        matches!(self, IntervalEnd::Open { .. })
+    }
+}
+
+/// The profile likelihood of one free parameter: at each point the parameter is fixed
+/// and the other free parameters re-optimised.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Profile {
+    /// `depletion_rate`, `diffusivity` or `v0`, its symbol and unit.
+    pub name: &'static str,
+    pub symbol: &'static str,
+    pub unit: &'static str,
+    /// The parameter's values, increasing (the estimate's among them).
+    pub values: Vec<f64>,
+    /// −2 log L at each, the others re-optimised (NaN: not comparable).
+    pub neg2_log_likelihood: Vec<f64>,
+    /// The other free parameters' re-optimised values, by name.
+    pub others: Vec<(&'static str, Vec<f64>)>,
+    pub sigma_area: Vec<f64>,
+    pub sigma_distance: Vec<f64>,
+    /// Whether each point's re-optimisation converged (always, with nothing else free).
+    pub converged: Vec<bool>,
+    /// The estimate's value of the parameter.
+    pub estimate: f64,
+    /// The 95 % interval.
+    pub lower: IntervalEnd,
+    pub upper: IntervalEnd,
+    /// Distinct parameter points the profile asked for (its re-optimisations').
+    pub evaluations: usize,
+}
+
+/// A held-out area and what the fit predicts for it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Predicted {
+    pub shape: String,
+    pub day: f64,
+    /// Measured tissue area A_T (mm²).
+    pub measured: f64,
+    /// The model's at the estimate.
+    pub at_estimate: f64,
+    /// The range of the model's over the parameter sets inside the profiles' 95 %
+    /// intervals (the confidence band), and that widened by the observation noise
+    /// (± z σ̂_A: the prediction interval).
+    pub confidence: (f64, f64),
+    pub prediction: (f64, f64),
+}
+
+impl Predicted {
+    pub fn inside(&self) -> bool {
+        self.prediction.0 <= self.measured && self.measured <= self.prediction.1
+    }
+}
+
+/// Predictions of the held-out areas.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Prediction {
+    /// The day held out.
+    pub day: f64,
+    pub rows: Vec<Predicted>,
+    /// σ̂_A at the estimate (mm²) and the normal quantile the noise is widened by.
+    pub sigma_area: f64,
+    pub z: f64,
+    /// Parameter sets the band is the range over (the estimate, the profile points
+    /// inside the intervals and the interpolated ends).
+    pub parameter_sets: usize,
+}
+
+/// A fit's uncertainty: the profiles and intervals, the held-out predictions, and how the
+/// runs were reused.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Uncertainty {
+    /// χ²₁(0.95): an interval is where −2 log L is within this of its minimum.
+    pub threshold: f64,
+    /// −2 log L at the estimate, and the least over the estimate and every profile
+    /// point (below the estimate's only if a profile found a better point).
+    pub estimate_value: f64,
+    pub minimum: f64,
+    pub profiles: Vec<Profile>,
+    pub prediction: Option<Prediction>,
+    /// Pore runs asked for, made, and served by the cache over the whole fit (estimate,
+    /// profiles and predictions).
+    pub runs_asked: usize,
+    pub runs_computed: usize,
+    pub cache_hits: usize,
+    pub seconds: f64,
+}

@@ -120,6 +120,7 @@ fn the_estimate_lands_far_closer_to_an_off_grid_truth_than_the_grids_best_point(
         let s = Settings {
             objective,
             free: None,
+            ..Settings::default()
         };
         let e = estimate_of(&f, &s);
         // The grid's own A and D, over its extent, D on a log scale (its spacing).
@@ -182,6 +183,7 @@ fn v0_is_recovered_from_data_made_at_another_initial_density() {
         &Settings {
             objective: Objective::Likelihood,
             free: Some(free),
+            ..Settings::default()
         },
     );
     assert_eq!(e.free[2].start, 0.016);
@@ -206,6 +208,7 @@ fn bounds_that_exclude_the_truth_hold_the_estimate_on_them() {
         &Settings {
             objective: Objective::Likelihood,
             free: Some(free.clone()),
+            ..Settings::default()
         },
     );
     // The truth's A = 0.087 is above the range: the estimate sits on its upper bound.

@@ -138,6 +138,14 @@ pub(super) struct FitArgs {
     /// `fit.free` [default: those the grid varies, over its extent].
     #[arg(long, value_name = "NAME:LOWER:UPPER[:SCALE]")]
     pub(super) free: Vec<String>,
+    /// Points of each free parameter's profile likelihood, for its 95 % interval (0:
+    /// none) [default: the manifest's `fit.profile.points`, else 15].
+    #[arg(long)]
+    pub(super) profile_points: Option<usize>,
+    /// Leave the measured areas (and traced interfaces) of this day out of the fit and
+    /// predict the areas with intervals [default: the manifest's `fit.hold_out.day`].
+    #[arg(long)]
+    pub(super) hold_out_day: Option<f64>,
     /// Only the grid: no estimate.
     #[arg(long)]
     pub(super) grid_only: bool,

@@ -92,10 +92,18 @@ fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
     // cost a sweep.
     let fs = settings::overridden(
         settings::from_manifest(&m)?,
-        a.objective.as_deref(),
-        &a.free,
+        &settings::CommandLine {
+            objective: a.objective.as_deref(),
+            free: &a.free,
+            profile_points: a.profile_points,
+            hold_out_day: a.hold_out_day,
+        },
     )?;
     let measured = tissuegrowth::fit::data::load(&a.data, &a.interface)?;
+    let (fitted, held) = match &fs.hold_out {
+        Some(h) => settings::split(measured.clone(), h)?,
+        None => (measured.clone(), Vec::new()),
+    };
     let mut opts = sweep_options(
         a.output,
         &format!("{}.h5", m.name),
@@ -117,11 +125,15 @@ fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
         jobs: opts.jobs,
         cancel: Arc::clone(&opts.cancel),
     };
-    let map = tissuegrowth::fit::error_map(&runs, &measured, &fo)?;
+    // Every row, the held-out ones too, must have a run that reaches its day.
+    tissuegrowth::fit::measured_shapes(&runs, &measured)?;
+    let map = tissuegrowth::fit::error_map(&runs, &fitted, &fo)?;
     let estimate = if a.grid_only {
         Ok(None)
     } else {
-        tissuegrowth::fit::estimate::estimate(&m.runs, &runs, &measured, &map, &fs, &fo)
+        tissuegrowth::fit::profile::estimate_with_uncertainty(
+            &m.runs, &runs, &fitted, &held, &map, &fs, &fo,
+        )
     };
     // Stopped during the estimate: the grid's maps are kept all the same.
     let interrupted = opts.cancel.load(std::sync::atomic::Ordering::Relaxed);
@@ -132,13 +144,24 @@ fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
         }
         other => other?,
     };
-    tissuegrowth::store::write_fit(&out, &map, estimate.as_ref(), &measured)?;
+    let (estimate, uncertainty) = match estimate {
+        Some((e, u)) => (Some(e), u),
+        None => (None, None),
+    };
+    tissuegrowth::store::write_fit(
+        &out,
+        &map,
+        estimate.as_ref(),
+        uncertainty.as_ref(),
+        &measured,
+    )?;
     emit(&fit_summary(
         &m,
         &report,
         &map,
         estimate.as_ref(),
-        fs.objective,
+        uncertainty.as_ref(),
+        &fs,
         &out,
     ));
     Ok(if interrupted {

@@ -3,9 +3,9 @@
 
 use tissuegrowth::experiment::registry;
 use tissuegrowth::experiment::Manifest;
-use tissuegrowth::fit::settings::{Free, Objective};
+use tissuegrowth::fit::settings::{Free, Objective, Settings};
 use tissuegrowth::fit::ErrorMap;
-use tissuegrowth::measured::Estimate;
+use tissuegrowth::measured::{Estimate, IntervalEnd, Profile, Uncertainty};
 use tissuegrowth::runner::Report;
 use tissuegrowth::simulation::{estimate, Outcome, SchemeName};
 use tissuegrowth::store::{Series, StoredRun};
@@ -17,9 +17,11 @@ pub(super) fn fit_summary(
     rep: &Report,
     map: &ErrorMap,
     estimate: Option<&Estimate>,
-    objective: Objective,
+    uncertainty: Option<&Uncertainty>,
+    settings: &Settings,
     out: &std::path::Path,
 ) -> String {
+    let objective = settings.objective;
     let (na, nd) = (map.depletion_rate.len(), map.diffusivity.len());
     let mut s = format!(
         "fit          {}: {na} × {nd} grid (A × D), shapes {}, {} runs ({} computed, {} reused)\n",
@@ -58,6 +60,12 @@ pub(super) fn fit_summary(
         {
             s += "  note           the concave-only law's answer moves with the time step on straight sides: the estimate is rough at the scale it resolves (docs/fitting.md)\n";
         }
+        if objective == Objective::Epsilon && settings.profile_points > 0 {
+            s += "  intervals      none: eps is not a likelihood, so no chi-square threshold applies (objective likelihood for profiles)\n";
+        }
+    }
+    if let Some(u) = uncertainty {
+        s += &uncertainty_lines(u);
     }
     s += &format!("output       {} (group /fit)\n", out.display());
     s
@@ -116,6 +124,125 @@ fn estimate_lines(e: &Estimate) -> String {
             "NOT converged (evaluation budget spent)"
         },
         e.seconds
+    );
+    s
+}
+
+/// `v` to `digits` significant digits: plain between 1e-3 and 1e4, else in e-notation.
+fn sig(v: f64, digits: usize) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return format!("{v}");
+    }
+    let e = v.abs().log10().floor() as i32;
+    if (-3..4).contains(&e) {
+        let decimals = (digits as i32 - 1 - e).max(0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.*e}", digits.saturating_sub(1))
+    }
+}
+
+/// Significant digits that resolve a tenth of an interval's width at `v` (at least 2).
+fn digits_for(v: f64, width: f64) -> usize {
+    if !(width.is_finite() && width > 0.0 && v != 0.0) {
+        return 3;
+    }
+    ((v.abs() / width).log10().ceil() as i64 + 2).clamp(2, 8) as usize
+}
+
+/// `A = 0.31 1/day [0.27, 0.36]`, an open end said as such.
+pub(super) fn interval_line(p: &Profile) -> String {
+    let width = p.upper.value() - p.lower.value();
+    let width = if width.is_finite() {
+        width
+    } else {
+        [p.lower.value(), p.upper.value()]
+            .iter()
+            .filter(|v| v.is_finite())
+            .map(|v| 2.0 * (v - p.estimate).abs())
+            .fold(f64::NAN, f64::min)
+    };
+    let n = digits_for(p.estimate, width);
+    let end = |e: IntervalEnd, side: &str| match e {
+        IntervalEnd::At(v) => sig(v, n),
+        IntervalEnd::Open {
+            at_bound: true,
+            last,
+        } => {
+            format!("open: within the threshold up to its {side} bound {last}")
+        }
+        IntervalEnd::Open {
+            at_bound: false,
+            last,
+        } => {
+            format!(
+                "open: within the threshold as far as the profile went, {}",
+                sig(last, n)
+            )
+        }
+    };
+    format!(
+        "{} = {} {} [{}, {}]",
+        p.symbol,
+        sig(p.estimate, n),
+        p.unit,
+        end(p.lower, "lower"),
+        end(p.upper, "upper")
+    )
+}
+
+/// The intervals, the held-out predictions and how the runs were reused.
+fn uncertainty_lines(u: &Uncertainty) -> String {
+    let mut s = String::new();
+    if !u.profiles.is_empty() {
+        s += &format!(
+            "intervals    95 % profile likelihood (-2 log L within {:.3} of its minimum {:.6e})\n",
+            u.threshold, u.minimum
+        );
+        for p in &u.profiles {
+            s += &format!(
+                "  {}   ({} points, {} parameter points run)\n",
+                interval_line(p),
+                p.values.len(),
+                p.evaluations
+            );
+        }
+        if u.minimum < u.estimate_value {
+            s += &format!(
+                "  note           a profile found -2 log L = {:.6e}, {:.3e} below the estimate's: the search stopped short of the optimum\n",
+                u.minimum,
+                u.estimate_value - u.minimum
+            );
+        }
+    }
+    if let Some(p) = &u.prediction {
+        let inside = p.rows.iter().filter(|r| r.inside()).count();
+        s += &format!(
+            "held out     day {}: {} of {} measured areas inside their 95 % prediction intervals (band over {} parameter sets, +/- {:.3} sigma_area = {:.3e} mm^2)\n",
+            p.day,
+            inside,
+            p.rows.len(),
+            p.parameter_sets,
+            p.z,
+            p.sigma_area
+        );
+        for r in &p.rows {
+            s += &format!(
+                "  {:<14} A_T measured {:.5} predicted {:.5} [{:.5}, {:.5}] prediction [{:.5}, {:.5}] mm^2{}\n",
+                r.shape,
+                r.measured,
+                r.at_estimate,
+                r.confidence.0,
+                r.confidence.1,
+                r.prediction.0,
+                r.prediction.1,
+                if r.inside() { "" } else { "  OUTSIDE" }
+            );
+        }
+    }
+    s += &format!(
+        "runs         {} pore runs asked for by the estimate, profiles and predictions: {} made, {} from the cache; uncertainty {:.2} s\n",
+        u.runs_asked, u.runs_computed, u.cache_hits, u.seconds
     );
     s
 }

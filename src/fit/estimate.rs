@@ -4,13 +4,14 @@
 //! run of that shape at the grid's best point with the free parameters changed (in
 //! memory: they are not stored), and compared with the data exactly as the grid's runs.
 
+use super::data::AreaPoint;
+use super::evaluate::Evaluator;
 use super::optimise::{self, nelder_mead};
 use super::settings::{Bounded, Free, Objective, Scale, Settings};
 use super::{compared_traces, shape_of, Comparison, FitError, FitOptions, PointErrors};
 use crate::experiment::{registry, PlannedRun};
 use crate::measured::{ErrorMap, Estimate, FreeEstimate};
 use crate::store::StoredRun;
-use rayon::prelude::*;
 use std::collections::HashMap;
 
 /// The free parameters: the settings', or the grid's (those it varies, over its extent,
@@ -51,16 +52,17 @@ pub fn spacing_of(values: &[f64]) -> Scale {
     }
 }
 
-/// The runs whose parameters the search changes: for each measured shape, the manifest's
-/// run at the grid point `at` (indices into the map's A and D).
+/// The runs whose parameters the search changes: for each pore of `pores`, the
+/// manifest's run at the grid point `at` (indices into the map's A and D).
 fn templates<'a>(
     planned: &'a [PlannedRun],
     runs: &[StoredRun],
     map: &ErrorMap,
     at: (usize, usize),
+    pores: &[String],
 ) -> Result<Vec<&'a PlannedRun>, FitError> {
     let (a, d) = (map.depletion_rate[at.0], map.diffusivity[at.1]);
-    map.shapes
+    pores
         .iter()
         .map(|shape| {
             let stored = runs
@@ -107,17 +109,6 @@ pub fn estimate(
     s: &Settings,
     o: &FitOptions,
 ) -> Result<Option<Estimate>, FitError> {
-    let free = free_parameters(s, map);
-    if free.is_empty() {
-        return Ok(None);
-    }
-    let started = std::time::Instant::now();
-    let grid_best = match s.objective {
-        Objective::Epsilon => map.best,
-        Objective::Likelihood => map.best_likelihood,
-    }
-    .ok_or_else(|| FitError("no grid point to start the estimate from".into()))?;
-    let templates = templates(planned, runs, map, grid_best)?;
     let traces = compared_traces(data, o);
     let comparison = Comparison {
         data,
@@ -125,18 +116,57 @@ pub fn estimate(
         traces: &traces,
         kappa_window: o.kappa_window,
     };
-    let physics0 = &templates[0].spec.physics;
+    let Some(mut ev) = evaluator(planned, runs, map, s, o, &comparison, &[])? else {
+        return Ok(None);
+    };
+    search(&mut ev, map, s).map(Some)
+}
+
+/// The model at the free parameters' points for `comparison` (and for the `held` rows),
+/// from the runs at the grid's best point; `None` when nothing is free.
+pub(crate) fn evaluator<'a>(
+    planned: &'a [PlannedRun],
+    runs: &[StoredRun],
+    map: &ErrorMap,
+    s: &Settings,
+    o: &'a FitOptions,
+    comparison: &'a Comparison<'a>,
+    held: &'a [AreaPoint],
+) -> Result<Option<Evaluator<'a>>, FitError> {
+    let free = free_parameters(s, map);
+    if free.is_empty() {
+        return Ok(None);
+    }
+    let grid_best = match s.objective {
+        Objective::Epsilon => map.best,
+        Objective::Likelihood => map.best_likelihood,
+    }
+    .ok_or_else(|| FitError("no grid point to start the estimate from".into()))?;
+    let mut pores = map.shapes.clone();
+    for h in held {
+        if !pores.contains(&h.shape) {
+            pores.push(h.shape.clone());
+        }
+    }
+    let templates = templates(planned, runs, map, grid_best, &pores)?;
+    Evaluator::new(pores, templates, free, comparison, held, o.jobs, &o.cancel).map(Some)
+}
+
+/// The estimate: the objective minimised from the grid's best point.
+pub(crate) fn search(
+    ev: &mut Evaluator,
+    map: &ErrorMap,
+    s: &Settings,
+) -> Result<Estimate, FitError> {
+    let started = std::time::Instant::now();
+    let free = ev.free().to_vec();
+    let physics0 = ev.template_physics().clone();
     let start: Vec<f64> = free
         .iter()
-        .map(|b| b.free.of(physics0).clamp(b.lower, b.upper))
+        .map(|b| b.free.of(&physics0).clamp(b.lower, b.upper))
         .collect();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(o.jobs.max(1))
-        .build()
-        .map_err(|e| FitError(format!("cannot start the estimate's threads: {e}")))?;
-
-    // Every distinct point once: the projection onto the bounds and the restart ask for
-    // some twice.
+    // Every distinct point once, in the order first asked for (the projection onto the
+    // bounds and the restart ask for some twice; the evaluator runs them once anyway).
     let mut seen: HashMap<Vec<u64>, (f64, Option<PointErrors>)> = HashMap::new();
     let mut trace: Vec<[f64; 4]> = Vec::new();
     let mut run_at = |values: &[f64]| -> (f64, Option<PointErrors>) {
@@ -144,31 +174,17 @@ pub fn estimate(
         if let Some(hit) = seen.get(&key) {
             return *hit;
         }
-        let made: Option<Vec<StoredRun>> = pool.install(|| {
-            templates
-                .par_iter()
-                .map(|t| {
-                    let mut p = (*t).clone();
-                    for (b, &v) in free.iter().zip(values) {
-                        b.free.set(&mut p.spec.physics, v);
-                    }
-                    crate::simulation::run_cancellable(&p.spec, &o.cancel)
-                        .map(|rec| StoredRun::new(&p, &rec))
-                })
-                .collect::<Option<Vec<StoredRun>>>()
-        });
         // Interrupted: no value, and nothing remembered (the search then ends at once,
         // each further point failing as fast).
-        let Some(made) = made else {
+        let Some(errors) = ev.errors(values) else {
             return (f64::NAN, None);
         };
-        let aligned: Vec<Option<&StoredRun>> = made.iter().map(Some).collect();
-        let errors = comparison.compare(&aligned).ok();
+        let errors = errors.ok();
         let value = errors.map_or(f64::NAN, |e| objective_of(s.objective, map.alpha, &e));
         let physics = |f: Free| {
             free.iter()
                 .position(|b| b.free == f)
-                .map_or_else(|| f.of(physics0), |i| values[i])
+                .map_or_else(|| f.of(&physics0), |i| values[i])
         };
         trace.push([
             physics(Free::DepletionRate),
@@ -207,7 +223,7 @@ pub fn estimate(
     );
     let best = to_values(&m.x);
     let (value, errors) = run_at(&best);
-    if o.cancel.load(std::sync::atomic::Ordering::Relaxed) {
+    if ev.cancelled() {
         return Err(FitError(
             "the estimate was interrupted; the grid's maps are stored".into(),
         ));
@@ -219,9 +235,9 @@ pub fn estimate(
     let at = |f: Free| {
         free.iter()
             .position(|b| b.free == f)
-            .map_or_else(|| f.of(physics0), |i| best[i])
+            .map_or_else(|| f.of(&physics0), |i| best[i])
     };
-    Ok(Some(Estimate {
+    Ok(Estimate {
         objective: s.objective.name(),
         free: free
             .iter()
@@ -250,11 +266,11 @@ pub fn estimate(
         converged: m.converged,
         seconds: started.elapsed().as_secs_f64(),
         trace,
-    }))
+    })
 }
 
 /// The value the search minimises.
-fn objective_of(o: Objective, alpha: f64, e: &PointErrors) -> f64 {
+pub(crate) fn objective_of(o: Objective, alpha: f64, e: &PointErrors) -> f64 {
     match o {
         Objective::Epsilon => alpha * e.pta + e.kappa,
         Objective::Likelihood => e.residuals.neg2_log_likelihood(),

@@ -12,9 +12,11 @@
 
 pub mod data;
 pub mod estimate;
+pub mod evaluate;
 pub mod likelihood;
 pub mod objective;
 pub mod optimise;
+pub mod profile;
 pub mod settings;
 
 use crate::experiment::registry;
@@ -247,10 +249,7 @@ fn measured_rows(data: &Measurements) -> Vec<MeasuredRow<'_>> {
 /// The measured shapes, sorted, once every measured row is known to have a run that
 /// reaches its day. A run that stopped early because its pore closed is handled per grid
 /// point instead.
-pub(crate) fn measured_shapes(
-    runs: &[StoredRun],
-    data: &Measurements,
-) -> Result<Vec<String>, FitError> {
+pub fn measured_shapes(runs: &[StoredRun], data: &Measurements) -> Result<Vec<String>, FitError> {
     let mut run_shapes: Vec<String> = runs.iter().map(shape_of).collect();
     run_shapes.sort();
     run_shapes.dedup();
@@ -364,34 +363,81 @@ impl Comparison<'_> {
     /// The discrepancies of one point's runs, one per measured shape in the order of
     /// `shapes`, summed over the shapes; or why the point is left out.
     pub(crate) fn compare(&self, runs: &[Option<&StoredRun>]) -> Result<PointErrors, Excluded> {
-        let mut e = PointErrors {
-            pta: 0.0,
-            kappa: 0.0,
-            residuals: Residuals::default(),
-        };
-        for (shape, run) in self.shapes.iter().zip(runs) {
-            let model = ModelRun::new(run.ok_or(Excluded::Missing)?);
-            if model.failed() {
-                return Err(Excluded::Failed);
-            }
-            let areas: Vec<(f64, f64)> = self
-                .data
-                .areas
+        combine(
+            self.shapes
                 .iter()
-                .filter(|p| &p.shape == shape)
-                .map(|p| (p.day, p.area))
-                .collect();
-            e.pta += epsilon_pta(&model, &areas);
-            e.residuals.add(area_residuals(&model, &areas));
-            for t in self.traces.iter().filter(|t| &t.shape == shape) {
-                e.kappa += epsilon_kappa(&model, t.day, &t.points, self.kappa_window)?;
-            }
-            for t in self.data.traces.iter().filter(|t| &t.shape == shape) {
-                e.residuals.add(front_residuals(&model, t.day, &t.points)?);
-            }
-        }
-        Ok(e)
+                .zip(runs)
+                .map(|(shape, run)| self.compare_shape(shape, *run)),
+        )
     }
+
+    /// The discrepancies of one shape's run with its data, each part apart (so that
+    /// [`combine`] sums them in one order whether the runs are compared together or one
+    /// at a time).
+    pub(crate) fn compare_shape(
+        &self,
+        shape: &str,
+        run: Option<&StoredRun>,
+    ) -> Result<ShapeErrors, Excluded> {
+        let model = ModelRun::new(run.ok_or(Excluded::Missing)?);
+        if model.failed() {
+            return Err(Excluded::Failed);
+        }
+        let areas: Vec<(f64, f64)> = self
+            .data
+            .areas
+            .iter()
+            .filter(|p| p.shape == shape)
+            .map(|p| (p.day, p.area))
+            .collect();
+        let mut kappa = Vec::new();
+        for t in self.traces.iter().filter(|t| t.shape == shape) {
+            kappa.push(epsilon_kappa(&model, t.day, &t.points, self.kappa_window)?);
+        }
+        let mut fronts = Vec::new();
+        for t in self.data.traces.iter().filter(|t| t.shape == shape) {
+            fronts.push(front_residuals(&model, t.day, &t.points)?);
+        }
+        Ok(ShapeErrors {
+            pta: epsilon_pta(&model, &areas),
+            area: area_residuals(&model, &areas),
+            kappa,
+            fronts,
+        })
+    }
+}
+
+/// One shape's discrepancies, each part as computed.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct ShapeErrors {
+    pta: f64,
+    area: Residuals,
+    kappa: Vec<f64>,
+    fronts: Vec<Residuals>,
+}
+
+/// The sum over shapes, in their order (the first shape left out leaves the point out).
+pub(crate) fn combine<S: std::borrow::Borrow<ShapeErrors>>(
+    parts: impl Iterator<Item = Result<S, Excluded>>,
+) -> Result<PointErrors, Excluded> {
+    let mut e = PointErrors {
+        pta: 0.0,
+        kappa: 0.0,
+        residuals: Residuals::default(),
+    };
+    for part in parts {
+        let part = part?;
+        let part = part.borrow();
+        e.pta += part.pta;
+        e.residuals.add(part.area);
+        for k in &part.kappa {
+            e.kappa += k;
+        }
+        for f in &part.fronts {
+            e.residuals.add(*f);
+        }
+    }
+    Ok(e)
 }
 
 /// The weight α of ε_PTA and the rule that set it.

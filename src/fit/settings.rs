@@ -9,6 +9,8 @@
 //!     depletion_rate: {lower: 0.02, upper: 0.3}
 //!     diffusivity: {lower: 1e-6, upper: 1e-2, scale: log}
 //!     v0: {lower: 0.004, upper: 0.064, scale: log}
+//!   profile: {points: 15}          # per free parameter; 0: no profiles
+//!   hold_out: {day: 14}            # not fitted: predicted, with intervals
 //! ```
 //!
 //! `v0 = kf0·rho0` is the initial normal speed: under every secretion law the interface
@@ -18,6 +20,7 @@
 
 use crate::experiment::locate::locate;
 use crate::experiment::{registry, show, Manifest, SceneError};
+use crate::measured::{AreaPoint, Measurements};
 use crate::model::Physics;
 use serde_yaml_ng::{Mapping, Value};
 
@@ -49,6 +52,15 @@ crate::named! {
 }
 
 impl Free {
+    /// The symbol reports print it with (`A = 0.31 1/day [0.27, 0.36]`).
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Free::DepletionRate => "A",
+            Free::Diffusivity => "D",
+            Free::V0 => "v0",
+        }
+    }
+
     /// The unit of its values.
     pub fn unit(self) -> &'static str {
         match self {
@@ -176,12 +188,32 @@ impl Bounded {
     }
 }
 
+/// Profile points per free parameter unless the settings say otherwise.
+pub const DEFAULT_PROFILE_POINTS: usize = 15;
+/// Fewest profile points a profile may ask for (0 asks for none): two each side of the
+/// estimate, so that a threshold crossing can be bracketed.
+pub const MIN_PROFILE_POINTS: usize = 5;
+
+/// Observations left out of the fit and predicted from it: every measured area (and
+/// traced interface) on one day.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HoldOut {
+    pub day: f64,
+    /// Where it was set: the manifest's file and the key's (line, column), or the
+    /// command line's flag, for errors about it.
+    pub file: String,
+    pub position: Option<(usize, usize)>,
+}
+
 /// A fit's settings. `free: None` lets the grid choose: the parameters it varies, over
 /// its extent, on the scale its values are evenly spaced on.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
     pub objective: Objective,
     pub free: Option<Vec<Bounded>>,
+    /// Points of each free parameter's profile likelihood (0: no profiles).
+    pub profile_points: usize,
+    pub hold_out: Option<HoldOut>,
 }
 
 impl Default for Settings {
@@ -189,12 +221,26 @@ impl Default for Settings {
         Settings {
             objective: Objective::Likelihood,
             free: None,
+            profile_points: DEFAULT_PROFILE_POINTS,
+            hold_out: None,
         }
     }
 }
 
-const FIT_KEYS: &[&str] = &["objective", "free"];
+const FIT_KEYS: &[&str] = &["objective", "free", "profile", "hold_out"];
 const BOUND_KEYS: &[&str] = &["lower", "upper", "scale"];
+const PROFILE_KEYS: &[&str] = &["points"];
+const HOLD_OUT_KEYS: &[&str] = &["day"];
+
+/// A profile's point count: 0 (none) or at least [`MIN_PROFILE_POINTS`].
+pub fn check_profile_points(n: usize) -> Result<usize, String> {
+    if n != 0 && n < MIN_PROFILE_POINTS {
+        return Err(format!(
+            "a profile needs at least {MIN_PROFILE_POINTS} points (or 0 for none), got {n}"
+        ));
+    }
+    Ok(n)
+}
 
 /// The settings of a manifest's `fit:` section (the defaults where it has none).
 pub fn from_manifest(m: &Manifest) -> Result<Settings, SceneError> {
@@ -241,6 +287,34 @@ pub fn from_manifest(m: &Manifest) -> Result<Settings, SceneError> {
                     .map_err(|e: crate::names::UnknownName| err(&["fit", k], e.to_string()))?;
             }
             "free" => s.free = Some(free_section(v, &err)?),
+            "profile" => {
+                let points = one_key(v, &["fit", k], PROFILE_KEYS, &err)?;
+                let n = points
+                    .as_u64()
+                    .ok_or_else(|| {
+                        err(
+                            &["fit", k, "points"],
+                            format!("expected a whole number of points, got {}", show(points)),
+                        )
+                    })
+                    .and_then(|n| {
+                        check_profile_points(n as usize).map_err(|e| err(&["fit", k, "points"], e))
+                    })?;
+                s.profile_points = n;
+            }
+            "hold_out" => {
+                let day = one_key(v, &["fit", k], HOLD_OUT_KEYS, &err)?;
+                let at = &["fit", k, "day"];
+                let d = day.as_f64().filter(|d| d.is_finite() && *d >= 0.0);
+                let Some(d) = d else {
+                    return Err(err(at, format!("expected a day ≥ 0, got {}", show(day))));
+                };
+                s.hold_out = Some(HoldOut {
+                    day: d,
+                    file: m.file.clone(),
+                    position: locate(&m.text, at),
+                });
+            }
             other => {
                 return Err(err(
                     &["fit", other],
@@ -253,6 +327,34 @@ pub fn from_manifest(m: &Manifest) -> Result<Settings, SceneError> {
         }
     }
     Ok(s)
+}
+
+/// The one key `keys[0]` of a mapping `{key: value}` (the only key its section has).
+fn one_key<'v>(
+    v: &'v Value,
+    path: &[&str],
+    keys: &[&str],
+    err: &dyn Fn(&[&str], String) -> SceneError,
+) -> Result<&'v Value, SceneError> {
+    let Value::Mapping(m) = v else {
+        return Err(err(
+            path,
+            format!("expected {{{}: …}}, got {}", keys.join(", "), show(v)),
+        ));
+    };
+    for (key, _) in m {
+        let key = key.as_str().unwrap_or("");
+        if !keys.contains(&key) {
+            let mut at = path.to_vec();
+            at.push(key);
+            return Err(err(
+                &at,
+                format!("unknown key `{key}`; expected one of {}", keys.join(", ")),
+            ));
+        }
+    }
+    m.get(keys[0])
+        .ok_or_else(|| err(path, format!("missing key `{}`", keys[0])))
 }
 
 /// `free: {name: {lower, upper, scale}, …}`.
@@ -339,6 +441,51 @@ fn bounds(
         .map_err(|(at, message)| err(&["fit", "free", k, at], message))
 }
 
+/// The data split by `h`: what the fit compares (every row but the held-out day's) and
+/// the held-out areas it predicts (the day's traced interfaces are held out and not
+/// predicted). Refused, naming where the day was set, when no measured area is on the
+/// day or nothing would be left to fit.
+pub fn split(
+    data: Measurements,
+    h: &HoldOut,
+) -> Result<(Measurements, Vec<AreaPoint>), SceneError> {
+    let err = |message: String| SceneError {
+        file: h.file.clone(),
+        position: h.position,
+        key: "fit.hold_out.day".into(),
+        message,
+    };
+    let (held, areas): (Vec<AreaPoint>, Vec<AreaPoint>) =
+        data.areas.into_iter().partition(|a| a.day == h.day);
+    if held.is_empty() {
+        let mut days: Vec<f64> = areas.iter().map(|a| a.day).collect();
+        days.sort_by(f64::total_cmp);
+        days.dedup();
+        let days: Vec<String> = days.iter().map(f64::to_string).collect();
+        return Err(err(format!(
+            "no measured area of {} is on day {} to hold out (its days: {})",
+            data.areas_file,
+            h.day,
+            days.join(", ")
+        )));
+    }
+    let traces: Vec<_> = data.traces.into_iter().filter(|t| t.day != h.day).collect();
+    if areas.is_empty() && traces.is_empty() {
+        return Err(err(format!(
+            "holding out day {} leaves no measured area or traced interface to fit",
+            h.day
+        )));
+    }
+    Ok((
+        Measurements {
+            areas,
+            traces,
+            ..data
+        },
+        held,
+    ))
+}
+
 /// One `--free NAME:LOWER:UPPER[:SCALE]` of the command line.
 pub fn parse_free_arg(text: &str) -> Result<Bounded, String> {
     let parts: Vec<&str> = text.split(':').map(str::trim).collect();
@@ -363,9 +510,37 @@ pub fn parse_free_arg(text: &str) -> Result<Bounded, String> {
         .map_err(|(_, m)| format!("--free {text}: {m}"))
 }
 
+/// What the command line says about a fit, over the manifest's `fit:` section.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CommandLine<'a> {
+    pub objective: Option<&'a str>,
+    pub free: &'a [String],
+    pub profile_points: Option<usize>,
+    pub hold_out_day: Option<f64>,
+}
+
 /// The settings of the command line over the manifest's: `--objective` replaces its
-/// objective and any `--free` its whole list; a parameter named twice is refused.
-pub fn overridden(
+/// objective, any `--free` its whole list, `--profile-points` and `--hold-out-day` their
+/// keys; a parameter named twice is refused.
+pub fn overridden(s: Settings, c: &CommandLine) -> Result<Settings, String> {
+    let mut s = overridden_free(s, c.objective, c.free)?;
+    if let Some(n) = c.profile_points {
+        s.profile_points = check_profile_points(n).map_err(|e| format!("--profile-points: {e}"))?;
+    }
+    if let Some(day) = c.hold_out_day {
+        if !(day.is_finite() && day >= 0.0) {
+            return Err(format!("--hold-out-day: expected a day ≥ 0, got {day}"));
+        }
+        s.hold_out = Some(HoldOut {
+            day,
+            file: "--hold-out-day".into(),
+            position: None,
+        });
+    }
+    Ok(s)
+}
+
+fn overridden_free(
     mut s: Settings,
     objective: Option<&str>,
     free: &[String],
@@ -469,14 +644,37 @@ mod tests {
         assert!(parse_free_arg("v0:1:2:cubic")
             .unwrap_err()
             .contains("unknown scale"));
+        let free = ["v0:1:2".to_string(), "v0:1:3".to_string()];
         let s = overridden(
             Settings::default(),
-            Some("epsilon"),
-            &["v0:1:2".into(), "v0:1:3".into()],
+            &CommandLine {
+                objective: Some("epsilon"),
+                free: &free,
+                ..CommandLine::default()
+            },
         );
         assert!(s.unwrap_err().contains("v0 twice"));
-        assert!(overridden(Settings::default(), Some("chi2"), &[])
+        let chi2 = CommandLine {
+            objective: Some("chi2"),
+            ..CommandLine::default()
+        };
+        assert!(overridden(Settings::default(), &chi2)
             .unwrap_err()
             .contains("unknown objective \"chi2\""));
+        let few = CommandLine {
+            profile_points: Some(3),
+            ..CommandLine::default()
+        };
+        assert!(overridden(Settings::default(), &few)
+            .unwrap_err()
+            .contains("at least 5 points"));
+        let none = CommandLine {
+            profile_points: Some(0),
+            hold_out_day: Some(14.0),
+            ..CommandLine::default()
+        };
+        let s = overridden(Settings::default(), &none).unwrap();
+        assert_eq!(s.profile_points, 0);
+        assert_eq!(s.hold_out.map(|h| h.day), Some(14.0));
     }
 }

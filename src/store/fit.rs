@@ -7,8 +7,9 @@
 use super::dimscale;
 use super::layout::*;
 use super::record::Attr;
-use super::write::{describe, io, put_attr, replace_whole};
-use crate::measured::{ErrorMap, Estimate, Measurements};
+use super::write::{describe, io, put_attr, replace_whole, text};
+use crate::measured::{ErrorMap, Estimate, IntervalEnd, Measurements, Prediction, Uncertainty};
+use hdf5::types::VarLenUnicode;
 use hdf5::{Dataset, File, Group, H5Type, Result};
 use ndarray::{Array2, ArrayView1};
 use std::path::Path;
@@ -17,13 +18,22 @@ use std::path::Path;
 /// parameter point run.
 const FIT_SEARCH: &str = "search";
 const FIT_EVALUATION: &str = "evaluation";
+/// The group of the profiles within `/fit` (one subgroup per free parameter, named by
+/// it), and their dimension.
+const FIT_PROFILE: &str = "profile";
+const FIT_PROFILE_POINT: &str = "profile_point";
+/// The group of the held-out predictions within `/fit`, and its dimension: one entry per
+/// held-out area.
+const FIT_PREDICTION: &str = "prediction";
+const FIT_HELD_OUT: &str = "held_out";
 
-/// Store `map`, the `estimate` if there is one, and the data they were computed from
-/// (verbatim) as `/fit` of `path`.
+/// Store `map`, the `estimate` and its `uncertainty` if there are, and the data they
+/// were computed from (verbatim) as `/fit` of `path`.
 pub fn write_fit(
     path: &Path,
     map: &ErrorMap,
     estimate: Option<&Estimate>,
+    uncertainty: Option<&Uncertainty>,
     data: &Measurements,
 ) -> Result<()> {
     replace_whole(path, |tmp| {
@@ -42,6 +52,9 @@ pub fn write_fit(
             for (k, v) in estimate_attrs(e) {
                 put_attr(&g, &k, &v)?;
             }
+        }
+        if let Some(u) = uncertainty {
+            write_uncertainty(&g, u)?;
         }
         f.close()
     })
@@ -271,4 +284,223 @@ fn estimate_attrs(e: &Estimate) -> Vec<(String, Attr)> {
         out.push((format!("{}_start", f.name), Attr::Num(f.start)));
     }
     out
+}
+
+/// A dimension of `n` entries (its coordinate the index) in `g`.
+fn index_scale(g: &Group, name: &str, n: usize, long: &str) -> Result<Dataset> {
+    let index: Vec<i64> = (0..n as i64).collect();
+    let scale = g
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(&index))
+        .create(name)?;
+    dimscale::set_scale(&scale, name)?;
+    describe(&scale, "1", long)?;
+    Ok(scale)
+}
+
+/// `v` as dataset `name` of `g` over `scale`.
+fn column<T: H5Type>(
+    g: &Group,
+    scale: &Dataset,
+    name: &str,
+    v: &[T],
+    units: &str,
+    long: &str,
+) -> Result<()> {
+    let ds = g
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(v))
+        .create(name)?;
+    describe(&ds, units, long)?;
+    dimscale::attach(&ds, scale, 0)
+}
+
+/// The profiles in `/fit/profile/<name>` over `profile_point`, the intervals as `/fit`'s
+/// attributes (`lower_<name>`, `upper_<name>`: NaN where open, `lower_<name>_open`,
+/// `upper_<name>_open`: 1 where open), the predictions in `/fit/prediction` over
+/// `held_out`, and how the runs were reused.
+fn write_uncertainty(fit: &Group, u: &Uncertainty) -> Result<()> {
+    let flag = |e: IntervalEnd| Attr::Int(i64::from(e.is_open()));
+    let mut attrs = vec![
+        ("runs_asked".to_string(), Attr::Int(u.runs_asked as i64)),
+        ("runs_computed".into(), Attr::Int(u.runs_computed as i64)),
+        ("cache_hits".into(), Attr::Int(u.cache_hits as i64)),
+        ("uncertainty_seconds".into(), Attr::Num(u.seconds)),
+    ];
+    if !u.profiles.is_empty() {
+        attrs.push(("profile_threshold".into(), Attr::Num(u.threshold)));
+        attrs.push(("profile_minimum".into(), Attr::Num(u.minimum)));
+        let profiles = fit.create_group(FIT_PROFILE)?;
+        for p in &u.profiles {
+            attrs.push((format!("lower_{}", p.name), Attr::Num(p.lower.value())));
+            attrs.push((format!("upper_{}", p.name), Attr::Num(p.upper.value())));
+            attrs.push((format!("lower_{}_open", p.name), flag(p.lower)));
+            attrs.push((format!("upper_{}_open", p.name), flag(p.upper)));
+            let g = profiles.create_group(p.name)?;
+            let scale = index_scale(
+                &g,
+                FIT_PROFILE_POINT,
+                p.values.len(),
+                "a point of the profile, in increasing value of the parameter",
+            )?;
+            column(&g, &scale, "value", &p.values, p.unit, p.name)?;
+            column(
+                &g,
+                &scale,
+                "neg2_log_likelihood",
+                &p.neg2_log_likelihood,
+                "1",
+                "-2 log L with the parameter fixed and the other free parameters re-optimised (NaN: not comparable)",
+            )?;
+            let rise: Vec<f64> = p
+                .neg2_log_likelihood
+                .iter()
+                .map(|v| v - u.minimum)
+                .collect();
+            column(
+                &g,
+                &scale,
+                "delta_neg2_log_likelihood",
+                &rise,
+                "1",
+                "-2 log L above its minimum; the 95 % interval is where it is below profile_threshold",
+            )?;
+            for (name, v) in &p.others {
+                column(&g, &scale, name, v, "", "re-optimised at the point")?;
+            }
+            column(
+                &g,
+                &scale,
+                "sigma_area",
+                &p.sigma_area,
+                "mm^2",
+                "sigma_A at the point",
+            )?;
+            column(
+                &g,
+                &scale,
+                "sigma_distance",
+                &p.sigma_distance,
+                "mm",
+                "sigma_x at the point",
+            )?;
+            let converged: Vec<u8> = p.converged.iter().map(|&c| u8::from(c)).collect();
+            column(
+                &g,
+                &scale,
+                "converged",
+                &converged,
+                "1",
+                "1: the re-optimisation converged",
+            )?;
+            let open_reason = |e: IntervalEnd| match e {
+                IntervalEnd::At(_) => "closed",
+                IntervalEnd::Open { at_bound: true, .. } => {
+                    "open: within the threshold up to the bound"
+                }
+                IntervalEnd::Open {
+                    at_bound: false, ..
+                } => "open: within the threshold as far as the profile went",
+            };
+            for (k, v) in [
+                ("parameter", Attr::Text(p.name.to_string())),
+                ("units", Attr::Text(p.unit.to_string())),
+                ("estimate", Attr::Num(p.estimate)),
+                ("lower", Attr::Num(p.lower.value())),
+                ("upper", Attr::Num(p.upper.value())),
+                ("lower_open", flag(p.lower)),
+                ("upper_open", flag(p.upper)),
+                ("lower_end", Attr::Text(open_reason(p.lower).into())),
+                ("upper_end", Attr::Text(open_reason(p.upper).into())),
+                ("threshold", Attr::Num(u.threshold)),
+                ("minimum", Attr::Num(u.minimum)),
+                ("evaluations", Attr::Int(p.evaluations as i64)),
+            ] {
+                put_attr(&g, k, &v)?;
+            }
+        }
+    }
+    if let Some(p) = &u.prediction {
+        attrs.extend(write_prediction(fit, p)?);
+    }
+    for (k, v) in attrs {
+        put_attr(fit, &k, &v)?;
+    }
+    Ok(())
+}
+
+/// The held-out areas and their predictions over `held_out`; `/fit`'s attributes that
+/// sum them up.
+fn write_prediction(fit: &Group, p: &Prediction) -> Result<Vec<(String, Attr)>> {
+    let g = fit.create_group(FIT_PREDICTION)?;
+    let scale = index_scale(&g, FIT_HELD_OUT, p.rows.len(), "a held-out measured area")?;
+    let shapes: Vec<VarLenUnicode> = p.rows.iter().map(|r| text(&r.shape)).collect();
+    column(
+        &g,
+        &scale,
+        "shape",
+        &shapes,
+        "",
+        "the pore (its label, else its shape)",
+    )?;
+    let num =
+        |f: fn(&crate::measured::Predicted) -> f64| -> Vec<f64> { p.rows.iter().map(f).collect() };
+    let columns: [(&str, Vec<f64>, &str); 7] = [
+        ("day", num(|r| r.day), "the day held out"),
+        ("measured", num(|r| r.measured), "measured tissue area A_T"),
+        (
+            "predicted",
+            num(|r| r.at_estimate),
+            "the model's A_T at the estimate",
+        ),
+        (
+            "confidence_lower",
+            num(|r| r.confidence.0),
+            "least model A_T over the parameter sets inside the profiles' 95 % intervals",
+        ),
+        (
+            "confidence_upper",
+            num(|r| r.confidence.1),
+            "greatest model A_T over the parameter sets inside the profiles' 95 % intervals",
+        ),
+        (
+            "prediction_lower",
+            num(|r| r.prediction.0),
+            "confidence_lower - z sigma_area: the 95 % prediction interval's lower end",
+        ),
+        (
+            "prediction_upper",
+            num(|r| r.prediction.1),
+            "confidence_upper + z sigma_area: the 95 % prediction interval's upper end",
+        ),
+    ];
+    for (name, v, long) in &columns {
+        let units = if *name == "day" { "day" } else { "mm^2" };
+        column(&g, &scale, name, v, units, long)?;
+    }
+    let inside: Vec<u8> = p.rows.iter().map(|r| u8::from(r.inside())).collect();
+    column(
+        &g,
+        &scale,
+        "inside",
+        &inside,
+        "1",
+        "1: measured inside the prediction interval",
+    )?;
+    let n_inside = p.rows.iter().filter(|r| r.inside()).count();
+    for (k, v) in [
+        ("hold_out_day", Attr::Num(p.day)),
+        ("sigma_area", Attr::Num(p.sigma_area)),
+        ("z", Attr::Num(p.z)),
+        ("parameter_sets", Attr::Int(p.parameter_sets as i64)),
+        ("n_inside", Attr::Int(n_inside as i64)),
+        ("n_held_out", Attr::Int(p.rows.len() as i64)),
+    ] {
+        put_attr(&g, k, &v)?;
+    }
+    Ok(vec![
+        ("hold_out_day".into(), Attr::Num(p.day)),
+        ("held_out_inside".into(), Attr::Int(n_inside as i64)),
+        ("held_out_count".into(), Attr::Int(p.rows.len() as i64)),
+    ])
 }
