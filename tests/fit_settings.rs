@@ -2,7 +2,10 @@
 //! line and the key, before anything runs. The section is no run's parameter: it leaves
 //! every run id as it was.
 use tissuegrowth::experiment::{parse_manifest, SceneError};
-use tissuegrowth::fit::settings::{from_manifest, Bounded, Free, Objective, Scale, Settings};
+use tissuegrowth::fit::settings::{
+    from_manifest, split, Bounded, Free, Objective, Scale, Settings,
+};
+use tissuegrowth::measured::{AreaPoint, Measurements, Trace};
 
 const GRID: &str = "\
 name: grid
@@ -139,4 +142,121 @@ fn bad_settings_are_refused_with_file_line_and_key() {
         &["unknown key `method`"],
     );
     refused("fit: [v0]\n", "fit", 8, &["expected a mapping"]);
+}
+
+#[test]
+fn the_section_sets_the_profiles_and_the_held_out_day() {
+    let s = settings(&format!(
+        "{GRID}fit:\n  profile: {{points: 21}}\n  hold_out:\n    day: 14\n"
+    ))
+    .unwrap();
+    assert_eq!(s.profile_points, 21);
+    let h = s.hold_out.expect("a held-out day");
+    assert_eq!(
+        (h.day, h.file.as_str(), h.position),
+        (14.0, "m.yaml", Some((11, 5)))
+    );
+    // Without: 15 points, nothing held out; 0 points asks for no profile.
+    assert_eq!(Settings::default().profile_points, 15);
+    assert_eq!(Settings::default().hold_out, None);
+    let s = settings(&format!("{GRID}fit:\n  profile: {{points: 0}}\n")).unwrap();
+    assert_eq!(s.profile_points, 0);
+}
+
+#[test]
+fn bad_profile_and_hold_out_settings_are_refused_with_file_line_and_key() {
+    refused(
+        "fit:\n  profile: {points: 3}\n",
+        "fit.profile.points",
+        9,
+        &["at least 5 points (or 0 for none), got 3"],
+    );
+    refused(
+        "fit:\n  profile: {points: many}\n",
+        "fit.profile.points",
+        9,
+        &["expected a whole number of points"],
+    );
+    refused(
+        "fit:\n  profile: {step: 0.1}\n",
+        "fit.profile.step",
+        9,
+        &["unknown key `step`; expected one of points"],
+    );
+    refused(
+        "fit:\n  profile: 15\n",
+        "fit.profile",
+        9,
+        &["expected {points: …}"],
+    );
+    refused(
+        "fit:\n  hold_out:\n    day: -7\n",
+        "fit.hold_out.day",
+        10,
+        &["expected a day ≥ 0, got -7"],
+    );
+    refused(
+        "fit:\n  hold_out: {shape: circle}\n",
+        "fit.hold_out.shape",
+        9,
+        &["unknown key `shape`; expected one of day"],
+    );
+}
+
+fn measured(days: &[f64]) -> Measurements {
+    Measurements {
+        areas: days
+            .iter()
+            .enumerate()
+            .map(|(i, &day)| AreaPoint {
+                shape: "circle".into(),
+                day,
+                area: 0.1,
+                line: i + 2,
+            })
+            .collect(),
+        traces: vec![Trace {
+            shape: "circle".into(),
+            day: 14.0,
+            points: vec![[0.0, 0.0]; 8],
+            line: 2,
+        }],
+        areas_file: "areas.csv".into(),
+        areas_text: String::new(),
+        interface_file: "interface.csv".into(),
+        interface_text: String::new(),
+    }
+}
+
+#[test]
+fn a_held_out_day_splits_the_data_or_is_refused_where_it_was_set() {
+    let s = settings(&format!("{GRID}fit:\n  hold_out: {{day: 14}}\n")).unwrap();
+    let h = s.hold_out.unwrap();
+    let (fitted, held) = split(measured(&[7.0, 14.0]), &h).unwrap();
+    assert_eq!(
+        fitted.areas.iter().map(|a| a.day).collect::<Vec<_>>(),
+        [7.0]
+    );
+    assert!(
+        fitted.traces.is_empty(),
+        "the day's interfaces are held out too"
+    );
+    assert_eq!(held.len(), 1);
+    assert_eq!((held[0].day, held[0].line), (14.0, 3));
+    // No area on the day: refused at the manifest's key, with the data's days.
+    let e = split(measured(&[7.0, 21.0]), &h).unwrap_err().to_string();
+    assert!(
+        e.starts_with("m.yaml:9:")
+            && e.contains("key `fit.hold_out.day`")
+            && e.contains(
+                "no measured area of areas.csv is on day 14 to hold out (its days: 7, 21)"
+            ),
+        "{e}"
+    );
+    // Nothing left to fit.
+    let e = split(measured(&[14.0]), &h).unwrap_err().to_string();
+    assert!(
+        e.contains("leaves no measured area or traced interface to fit"),
+        "{e}"
+    );
 }
