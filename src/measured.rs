@@ -169,6 +169,10 @@ pub struct Profile {
     /// The 95 % interval.
     pub lower: IntervalEnd,
     pub upper: IntervalEnd,
+    /// A point outside the interval is below the threshold again: the profile is rough
+    /// or has another minimum, and the interval (from the first crossings) is not to be
+    /// trusted as it stands.
+    pub returns_below: bool,
     /// Distinct parameter points the profile asked for (its re-optimisations').
     pub evaluations: usize,
 }

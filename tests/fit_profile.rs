@@ -237,6 +237,11 @@ fn the_profiles_minimum_is_the_estimate_and_the_interval_holds_the_truth() {
         let (lo, hi) = (p.lower.value(), p.upper.value());
         assert!(lo < p.estimate && p.estimate < hi, "{}", show(p));
         assert!(contains(p, truth), "truth {truth} outside {}", show(p));
+        assert!(
+            !p.returns_below,
+            "a smooth profile: {:?}",
+            p.neg2_log_likelihood
+        );
         // Both ends were bracketed by points either side of the threshold.
         let rise = |v: f64| v - u.minimum;
         assert!(rise(p.neg2_log_likelihood[0]) > u.threshold, "{}", show(p));

@@ -206,6 +206,12 @@ fn uncertainty_lines(u: &Uncertainty) -> String {
                 p.values.len(),
                 p.evaluations
             );
+            if p.returns_below {
+                s += &format!(
+                    "  note           {}'s profile falls below the threshold again outside its interval: it is rough (or has another minimum), and the interval's ends are its first crossings, not to be trusted as they stand\n",
+                    p.symbol
+                );
+            }
         }
         if u.minimum < u.estimate_value {
             s += &format!(

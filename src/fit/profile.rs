@@ -8,6 +8,8 @@
 //! probes of the profile's curvature, so that about half the points of a side fall
 //! inside the interval; a side ends once it has its share of points and has crossed
 //! `min + 3.841`, or at the parameter's bound (the interval is then open on that side).
+//! A side that crossed within fewer than half its share (a profile far from quadratic)
+//! gets that many more points between the estimate and the crossing.
 //! The interval's ends are the crossings, linear between the points either side on the
 //! parameter's scale.
 //!
@@ -310,6 +312,42 @@ fn walk(
             }
         }
     }
+    // A side whose crossing came within fewer than half its share of points (the
+    // probes misjudged a profile that is not quadratic): more points between the
+    // estimate and the crossing, so that the interval's end and the predictions' band
+    // rest on points inside it.
+    let inside_wanted = share / 2;
+    for side in [-1.0, 1.0] {
+        let mut outward: Vec<&Point> = out.iter().filter(|p| side * (p.u - c) > 0.0).collect();
+        outward.sort_by(|a, b| (side * a.u).total_cmp(&(side * b.u)));
+        let Some(k) = outward
+            .iter()
+            .position(|p| p.value.is_nan() || p.value - at_best >= CHI2_1_95)
+        else {
+            continue;
+        };
+        if k >= inside_wanted || outward[k].value.is_nan() {
+            continue;
+        }
+        let (cross, have): (f64, Vec<f64>) =
+            (outward[k].u, outward[..k].iter().map(|p| p.u).collect());
+        let h = (cross - c).abs() / (inside_wanted + 1) as f64;
+        let mut warm = best_u.clone();
+        for j in 1..=inside_wanted {
+            let u = c + side * h * j as f64;
+            if have.iter().any(|&v| (v - u).abs() < 0.25 * h) {
+                continue;
+            }
+            let p = point_at(ev, i, u, &warm, h, best, &best_u, &mut asked)?;
+            warm = free
+                .iter()
+                .zip(&p.values)
+                .map(|(b, &v)| b.to_unit(v))
+                .collect();
+            warm[i] = u;
+            out.push(p);
+        }
+    }
     out.sort_by(|a, b| a.u.total_cmp(&b.u));
     out.dedup_by(|a, b| a.u == b.u);
     Ok((out, asked.len()))
@@ -366,6 +404,15 @@ fn summarise(
     };
     let lower = end((0..centre).rev().collect(), 0.0);
     let upper = end((centre + 1..points.len()).collect(), 1.0);
+    // Points outside the interval but below the threshold: the profile came back down
+    // past an end (rough, or a second minimum), and the end is where it first crossed.
+    let (lo, hi) = (
+        lower.value().max(f64::NEG_INFINITY),
+        upper.value().min(f64::INFINITY),
+    );
+    let returns_below = points
+        .iter()
+        .any(|p| !(lo..=hi).contains(&p.values[i]) && rise(p) < CHI2_1_95);
     let others = free
         .iter()
         .enumerate()
@@ -391,6 +438,7 @@ fn summarise(
         estimate: e.free[i].value,
         lower,
         upper,
+        returns_below,
         evaluations,
     };
     (profile, sets)

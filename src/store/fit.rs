@@ -412,6 +412,7 @@ fn write_uncertainty(fit: &Group, u: &Uncertainty) -> Result<()> {
                 ("upper_open", flag(p.upper)),
                 ("lower_end", Attr::Text(open_reason(p.lower).into())),
                 ("upper_end", Attr::Text(open_reason(p.upper).into())),
+                ("returns_below", Attr::Int(i64::from(p.returns_below))),
                 ("threshold", Attr::Num(u.threshold)),
                 ("minimum", Attr::Num(u.minimum)),
                 ("evaluations", Attr::Int(p.evaluations as i64)),
