@@ -83,12 +83,28 @@ pub fn estimate_with_uncertainty(
     if !profiling && held.is_empty() {
         return Ok(Some((e, None)));
     }
+    match uncertainty(&mut ev, &e, held, s) {
+        Ok(u) => Ok(Some((e, Some(u)))),
+        // Interrupted during the profiles or predictions: the estimate is kept.
+        Err(_) if ev.cancelled() => Ok(Some((e, None))),
+        Err(err) => Err(err),
+    }
+}
+
+/// The profiles of the estimate `e` (when asked for), and the predictions of `held`.
+fn uncertainty(
+    ev: &mut Evaluator,
+    e: &Estimate,
+    held: &[AreaPoint],
+    s: &Settings,
+) -> Result<Uncertainty, FitError> {
+    let profiling = s.objective == Objective::Likelihood && s.profile_points > 0;
     let started = std::time::Instant::now();
     let best: Vec<f64> = e.free.iter().map(|f| f.value).collect();
     let mut walked = Vec::new();
     if profiling {
         for i in 0..best.len() {
-            walked.push(walk(&mut ev, i, &best, e.value, s.profile_points)?);
+            walked.push(walk(ev, i, &best, e.value, s.profile_points)?);
         }
     }
     let minimum = walked
@@ -100,30 +116,27 @@ pub fn estimate_with_uncertainty(
     let mut profiles = Vec::new();
     let mut sets: Vec<Set> = vec![Set::One(best.clone())];
     for (i, (points, evaluations)) in walked.iter().enumerate() {
-        let (profile, inside) = summarise(&free, i, points, *evaluations, &e, minimum);
+        let (profile, inside) = summarise(&free, i, points, *evaluations, e, minimum);
         profiles.push(profile);
         sets.extend(inside);
     }
     let prediction = if held.is_empty() {
         None
     } else {
-        Some(predict(&mut ev, &sets, e.sigma_area)?)
+        Some(predict(ev, &sets, e.sigma_area)?)
     };
     let stats = ev.stats();
-    Ok(Some((
-        e.clone(),
-        Some(Uncertainty {
-            threshold: CHI2_1_95,
-            estimate_value: e.value,
-            minimum,
-            profiles,
-            prediction,
-            runs_asked: stats.asked,
-            runs_computed: stats.computed,
-            cache_hits: stats.hits,
-            seconds: started.elapsed().as_secs_f64(),
-        }),
-    )))
+    Ok(Uncertainty {
+        threshold: CHI2_1_95,
+        estimate_value: e.value,
+        minimum,
+        profiles,
+        prediction,
+        runs_asked: stats.asked,
+        runs_computed: stats.computed,
+        cache_hits: stats.hits,
+        seconds: started.elapsed().as_secs_f64(),
+    })
 }
 
 /// The values of the unit point `u`, the estimate's own values where `u` is the
@@ -137,7 +150,7 @@ fn values_of(free: &[Bounded], u: &[f64], best: &[f64], best_u: &[f64]) -> Vec<f
 }
 
 fn interrupted() -> FitError {
-    FitError("the profiles were interrupted; the grid's maps are stored".into())
+    FitError("the profiles were interrupted".into())
 }
 
 /// −2 log L at `values` (NaN: not comparable), or `None` when interrupted.

@@ -181,8 +181,12 @@ def offgrid(binary, tmp_path_factory):
     fits = {}
     for grid in ["offgrid-grid", "offgrid-finer-grid"]:
         out = tmp / f"{grid}.h5"
+        # The profiles (tests/fit_profile.rs, test_fit_uncertainty.py) on the coarse grid
+        # only: they are most of a fit's time.
+        profiles = [] if grid == "offgrid-grid" else ["--profile-points", "0"]
         proc = subprocess.run([binary, "fit", OFFGRID / f"{grid}.yaml", "--data", areas,
-                               "--interface", interface, "-o", out, "-q"], capture_output=True, text=True)
+                               "--interface", interface, "-o", out, "-q", *profiles],
+                              capture_output=True, text=True)
         assert proc.returncode == 0, proc.stderr
         fits[grid] = (xr.open_dataset(out, group="fit", engine="h5netcdf"),
                       xr.open_dataset(out, engine="h5netcdf"))
@@ -314,7 +318,7 @@ def test_with_noise_of_the_assumed_kind_the_estimate_holds_and_the_noise_levels_
     out = tmp_path / "fit.h5"
     shutil.copy(source, out)  # the grid's runs are reused
     proc = subprocess.run([binary, "fit", OFFGRID / "offgrid-grid.yaml", "--data", tmp_path / "areas.csv",
-                           "--interface", tmp_path / "interface.csv", "-o", out, "-q"],
+                           "--interface", tmp_path / "interface.csv", "-o", out, "-q", "--profile-points", "0"],
                           capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     with h5py.File(out, "r") as f:
