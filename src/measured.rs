@@ -158,8 +158,8 @@ pub struct Profile {
     pub values: Vec<f64>,
     /// −2 log L at each, the others re-optimised (NaN: not comparable).
     pub neg2_log_likelihood: Vec<f64>,
-    /// The other free parameters' re-optimised values, by name.
-    pub others: Vec<(&'static str, Vec<f64>)>,
+    /// The other free parameters' re-optimised values: (name, unit, values).
+    pub others: Vec<(&'static str, &'static str, Vec<f64>)>,
     pub sigma_area: Vec<f64>,
     pub sigma_distance: Vec<f64>,
     /// Whether each point's re-optimisation converged (always, with nothing else free).

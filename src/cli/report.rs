@@ -224,7 +224,7 @@ fn uncertainty_lines(u: &Uncertainty) -> String {
     if let Some(p) = &u.prediction {
         let inside = p.rows.iter().filter(|r| r.inside()).count();
         s += &format!(
-            "held out     day {}: {} of {} measured areas inside their 95 % prediction intervals (band over {} parameter sets, +/- {:.3} sigma_area = {:.3e} mm^2)\n",
+            "held out     day {}: {} of {} measured areas inside their 95 % prediction intervals (band over {} parameter sets, +/- {:.3} sigma_area = {:.3e} mm^2; tissue area A_T, the void area being the pore's area minus it)\n",
             p.day,
             inside,
             p.rows.len(),

@@ -430,7 +430,13 @@ fn summarise(
         .iter()
         .enumerate()
         .filter(|&(j, _)| j != i)
-        .map(|(j, o)| (o.free.name(), points.iter().map(|p| p.values[j]).collect()))
+        .map(|(j, o)| {
+            (
+                o.free.name(),
+                o.free.unit(),
+                points.iter().map(|p| p.values[j]).collect(),
+            )
+        })
         .collect();
     let sigma = |f: fn(&PointErrors) -> f64| -> Vec<f64> {
         points

@@ -365,8 +365,8 @@ fn write_uncertainty(fit: &Group, u: &Uncertainty) -> Result<()> {
                 "1",
                 "-2 log L above its minimum; the 95 % interval is where it is below profile_threshold",
             )?;
-            for (name, v) in &p.others {
-                column(&g, &scale, name, v, "", "re-optimised at the point")?;
+            for (name, unit, v) in &p.others {
+                column(&g, &scale, name, v, unit, "re-optimised at the point")?;
             }
             column(
                 &g,
