@@ -13,7 +13,7 @@ FIT_DATA := --data experiments/data/bidan-synthetic-areas.csv --interface experi
 MANIFESTS := $(filter-out $(FIT_MANIFEST),$(sort $(wildcard experiments/*.yaml))) experiments/outlines/non-star.yaml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep synthetic-data figures report charts stability auto-cost bdf-compare nightly slurm-test test lint pytest bench clean
+.PHONY: all build deps sweep synthetic-data figures movies report charts stability auto-cost bdf-compare nightly slurm-test test lint pytest bench clean
 
 all: build
 
@@ -55,6 +55,16 @@ synthetic-data: build $(VENV)/.installed
 # Figures of the paper from the sweep's files, as PNGs in results/figures/.
 figures: $(VENV)/.installed
 	@set -e; for script in scripts/fig_*.py; do $(VENV)/bin/python $$script; done
+
+# Animations of the paper's scenes, a GIF per run in results/figures/movies/: the interface
+# coloured by cell density over time (scripts/movies.py; a few runs of each manifest). A
+# manifest whose result file is not there yet is run first.
+MOVIES := circle-validation cosine-trench polygon-pores bioscaffold-pores outlines/non-star
+movies: build $(VENV)/.installed
+	@set -e; for m in $(MOVIES); do \
+	  f=results/$$(basename $$m).h5; [ -f $$f ] || $(BIN) run experiments/$$m.yaml --quiet; \
+	  $(VENV)/bin/python scripts/movies.py $$f; \
+	done
 
 # The reproduction table, computed from the sweep's files: results/report.md.
 report: $(VENV)/.installed

@@ -14,9 +14,14 @@ RESULTS = Path(__file__).resolve().parents[1] / "results"
 FIGURES = RESULTS / "figures"
 
 
+def result_file(name):
+    """results/<name>.h5 for a manifest's name; a path to a result file as it is."""
+    return Path(name) if str(name).endswith(".h5") else RESULTS / f"{name}.h5"
+
+
 def summary(name):
-    """The run table of results/<name>.h5, indexed by run id."""
-    return xr.open_dataset(RESULTS / f"{name}.h5", engine="h5netcdf").set_index(run="id")
+    """The run table of results/<name>.h5 (or of the file `name`), indexed by run id."""
+    return xr.open_dataset(result_file(name), engine="h5netcdf").set_index(run="id")
 
 
 def grid(ds, *dims):
@@ -43,7 +48,7 @@ def run_table(name, last=()):
 
 
 def run(name, run_id):
-    return xr.open_dataset(RESULTS / f"{name}.h5", group=f"runs/{run_id}", engine="h5netcdf")
+    return xr.open_dataset(result_file(name), group=f"runs/{run_id}", engine="h5netcdf")
 
 
 def periodic_interp(s_ref, r_ref, period, s):
@@ -61,18 +66,31 @@ def loops(ds, t):
     return [(x[c == k], y[c == k], rho[c == k]) for k in np.unique(c[c >= 0])]
 
 
+def segments(ds, t, closed=False):
+    """The interface at output `t` as line segments and each one's mean rho, for a
+    LineCollection: each void of a `curve` run on its own (closed if `closed`), points
+    that are NaN (a run's padding) dropped."""
+    segs, colours = [], []
+    for x, y, rho in loops(ds, t):
+        keep = np.isfinite(x) & np.isfinite(y) & np.isfinite(rho)
+        x, y, rho = x[keep], y[keep], rho[keep]
+        if closed and len(x):
+            x, y, rho = np.append(x, x[0]), np.append(y, y[0]), np.append(rho, rho[0])
+        pts = np.column_stack([x, y])
+        segs.extend(np.stack([pts[:-1], pts[1:]], axis=1))
+        colours.extend(0.5 * (rho[:-1] + rho[1:]))
+    return segs, colours
+
+
 def coloured_interfaces(ax, ds, norm, cmap="viridis", closed=False, lw=1.2):
     """Every stored interface of a run as a line coloured by rho (each void of a `curve`
     run closed on its own); returns the collection."""
-    segments, colours = [], []
+    segs, colours = [], []
     for t in range(ds.sizes["time"]):
-        for x, y, rho in loops(ds, t):
-            if closed:
-                x, y, rho = np.append(x, x[0]), np.append(y, y[0]), np.append(rho, rho[0])
-            pts = np.column_stack([x, y])
-            segments.extend(np.stack([pts[:-1], pts[1:]], axis=1))
-            colours.extend(0.5 * (rho[:-1] + rho[1:]))
-    lc = LineCollection(segments, cmap=cmap, norm=norm, linewidths=lw)
+        s, c = segments(ds, t, closed)
+        segs.extend(s)
+        colours.extend(c)
+    lc = LineCollection(segs, cmap=cmap, norm=norm, linewidths=lw)
     lc.set_array(np.asarray(colours))
     ax.add_collection(lc)
     ax.autoscale_view()
