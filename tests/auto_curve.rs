@@ -47,7 +47,7 @@ fn auto_runs_curve_on_a_pore_that_is_not_star_shaped_and_meets_its_tolerance() {
     let tolerance = 1e-3;
     let s = non_star("c-shape", tolerance, 10.0);
     assert!(matches!(s.substrate, Substrate::Outline(_)));
-    // `plan` estimates the ladder's first solve, which `kt` could not build.
+    // `plan` estimates the ladder of `curve` solves it usually climbs (kt could not build it).
     let cost = estimate(&s);
     assert!(cost.steps.is_finite() && cost.steps >= 1.0, "{cost:?}");
     assert!(cost.cell_updates.is_finite() && cost.cell_updates > 0.0);

@@ -7,7 +7,8 @@ use tissuegrowth::fit::settings::{Free, Objective};
 use tissuegrowth::fit::ErrorMap;
 use tissuegrowth::measured::Estimate;
 use tissuegrowth::runner::Report;
-use tissuegrowth::simulation::{estimate, Outcome, SchemeName};
+use tissuegrowth::simulation::auto::{ladder_solves, Climb, USUAL_DOUBLINGS, USUAL_TOLERANCE};
+use tissuegrowth::simulation::{estimate, ladder_estimate, Outcome, SchemeName};
 use tissuegrowth::store::{Series, StoredRun};
 
 /// The `fit` report: the grid's minimisers, how α was set, what was left out, the map of
@@ -262,9 +263,14 @@ pub(super) fn check(file: &std::path::Path, runs: &[StoredRun], bound: f64) -> (
     (s, bad == 0)
 }
 
-/// Nanoseconds per cell update assumed for the plan's time estimate (the benchmark's
-/// order of magnitude for `kt`; `fd` is slower per update but takes far fewer steps).
-const NS_PER_CELL_UPDATE: f64 = 10.0;
+/// Seconds as the plan prints them: two decimals, or two digits where that shows 0.00.
+fn secs(x: f64) -> String {
+    if x >= 0.01 || x == 0.0 {
+        format!("{x:.2}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
 
 pub(super) fn plan(m: &Manifest) -> String {
     let mut s = format!("{}: {} runs", m.name, m.runs.len());
@@ -283,14 +289,15 @@ pub(super) fn plan(m: &Manifest) -> String {
         .flat_map(|a| a.sets.iter().map(String::as_str))
         .collect();
     s += &format!(
-        "{:>5}  {:13}  {:9}  {:>6}  {:>11}  {:>9}  parameters\n",
+        "{:>5}  {:13}  {:9}  {:>10}  {:>11}  {:>9}  parameters\n",
         "#", "id", "scheme", "cells", "est. steps", "est. s"
     );
     let mut total = 0.0;
+    // The auto runs' least and most: their first solves, and every grid of their ladders.
+    let (mut autos, mut fewest, mut most) = (0, 0.0, 0.0);
     for (i, r) in m.runs.iter().enumerate() {
         let e = estimate(&r.spec);
-        let secs = e.cell_updates * NS_PER_CELL_UPDATE * 1e-9;
-        total += secs;
+        total += e.seconds;
         let shown: Vec<String> = r
             .params
             .iter()
@@ -307,30 +314,62 @@ pub(super) fn plan(m: &Manifest) -> String {
                 )
             })
             .collect();
-        let scheme = match r.spec.numerics.scheme.tolerance() {
-            // The cost shown is the ladder's first grid: a lower bound.
-            Some(t) => format!("auto {t:.0e}"),
-            None => format!(
-                "{}/{}",
-                r.spec.numerics.scheme.name(),
-                if r.spec.numerics.scheme.finite_volume() {
-                    r.spec.numerics.integrator.name()
+        let (scheme, cells) = match r.spec.numerics.scheme.tolerance() {
+            // The grids its ladder usually climbs, first to accepted.
+            Some(t) => {
+                autos += 1;
+                fewest += ladder_estimate(&r.spec, Climb::First).seconds;
+                most += ladder_estimate(&r.spec, Climb::Last).seconds;
+                let grids: Vec<usize> = ladder_solves(&r.spec, Climb::Usual)
+                    .iter()
+                    .map(|s| s.numerics.cells)
+                    .collect();
+                let (first, last) = (grids[0], grids.iter().copied().max().unwrap_or(0));
+                let cells = if first == last {
+                    first.to_string()
                 } else {
-                    ""
-                }
+                    format!("{first}-{last}")
+                };
+                (format!("auto {t:.0e}"), cells)
+            }
+            None => (
+                format!(
+                    "{}/{}",
+                    r.spec.numerics.scheme.name(),
+                    if r.spec.numerics.scheme.finite_volume() {
+                        r.spec.numerics.integrator.name()
+                    } else {
+                        ""
+                    }
+                ),
+                r.spec.numerics.cells.to_string(),
             ),
         };
         s += &format!(
-            "{i:>5}  {:13}  {:9}  {:>6}  {:>11.3e}  {:>9.2}  {}\n",
+            "{i:>5}  {:13}  {:9}  {cells:>10}  {:>11.3e}  {:>9}  {}\n",
             r.id,
             scheme.trim_end_matches('/'),
-            r.spec.numerics.cells,
             e.steps,
-            secs,
+            secs(e.seconds),
             shown.join(" ")
         );
     }
-    s += &format!("estimated total: {total:.1} s on one core (from each run's initial stability limit: a lower bound)\n");
+    s += &format!(
+        "estimated total: {} s on one core (steps at each solve's initial stability limit; \
+         within a factor of about 3 on the paper's manifests, docs/performance.md)\n",
+        secs(total)
+    );
+    if autos > 0 {
+        s += &format!(
+            "auto: the grids its ladder usually climbs ({USUAL_DOUBLINGS} doublings at \
+             {USUAL_TOLERANCE:.0e} mm, one more per halving of the tolerance; none under the \
+             concave-only law, one on a uniform scene) and its time check; its {autos} runs \
+             cost at least {} s (first solves alone) and at most {} s (every grid of the \
+             ladder)\n",
+            secs(fewest),
+            secs(most)
+        );
+    }
     s
 }
 

@@ -605,14 +605,86 @@ fn start_curve(spec: &RunSpec, outline: &OutlinePore) -> Start {
     }
 }
 
-/// The first solve of the ladder `spec` (a [`Scheme::Auto`] one) would run, where it is
-/// not `kt` (an outline that is not star-shaped: `curve`): what `plan`'s cost model
-/// estimates; `None` where it is `kt`, whose model takes the auto spec as it is.
-pub(super) fn first_curve_solve(spec: &RunSpec) -> Option<RunSpec> {
-    match &spec.substrate {
-        Substrate::Outline(o) if spec.numerics.scheme.is_auto() => Some(start_curve(spec, o).spec),
-        _ => None,
+/// The grid doublings after which the ladder is assumed to accept at [`USUAL_TOLERANCE`],
+/// for `plan`'s estimate, on a scene that is neither uniform nor under the concave-only
+/// law: the paper's 44 such runs of `experiments/auto/` (cosine-length-sweep,
+/// cosine-trench, polygon-pores) accept after 1 to 5 doublings (2, 11, 19, 5, 7 runs;
+/// median 3), and a ladder's cost grows about 4× per doubling (twice the cells, twice the
+/// steps), so their mean cost is that of about 4 (the mean of 4^d is 4^3.9): the estimate
+/// is the mean, which a sweep's total needs. The C-shaped pore's `curve` ladder
+/// (`tests/auto_curve.rs`) accepts after 3.
+pub const USUAL_DOUBLINGS: usize = 4;
+/// The tolerance [`USUAL_DOUBLINGS`] was counted at (mm).
+pub const USUAL_TOLERANCE: f64 = 1e-3;
+
+/// How far up its ladder an `auto` run is assumed to go, for `plan`'s estimate of its
+/// cost ([`ladder_solves`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Climb {
+    /// The first solve alone: the least any ladder costs.
+    First,
+    /// The grids it usually needs ([`usual_doublings`]) and the time check from below.
+    Usual,
+    /// Every grid to the ladder's last, the time check from below and both halvings of
+    /// the step on the last grid: the most, but for a failing integrator's second solves.
+    Last,
+}
+
+/// The doublings of the first grid after which `spec`'s ladder (that of `start`) usually
+/// accepts: none under the concave-only law on a scene that is not uniform (the paper's
+/// 12 such runs flicker and return their first solve); one on a uniform scene (no spatial
+/// error: every circle of the paper accepts 16 cells, its second grid); else
+/// [`USUAL_DOUBLINGS`], and one more per halving of the tolerance below
+/// [`USUAL_TOLERANCE`] (first order, what the ladder itself assumes before it observes an
+/// order) — at most up to the ladder's last grid.
+fn usual_doublings(spec: &RunSpec, tolerance: f64, start: &Start) -> usize {
+    let uniform = start.compare == Compare::Cells
+        && spec.substrate.symmetry() == crate::geometry::Symmetry::Any;
+    if spec.physics.secretion_law == SecretionLaw::ConcaveOnly && !uniform {
+        return 0;
     }
+    if uniform {
+        return 1;
+    }
+    let more = (USUAL_TOLERANCE / tolerance).log2();
+    let doublings = (USUAL_DOUBLINGS as f64 + more).round().max(1.0) as usize;
+    let most = (start.max_cells / start.cells).ilog2() as usize;
+    doublings.min(most)
+}
+
+/// The solves the ladder of `spec` runs if it climbs as `climb` says, each as the spec
+/// [`solve`] is given (what `plan`'s cost model estimates, [`super::cost`]): the grids
+/// from its first, doubling, then the time check from the grid below (that grid at half
+/// the step), and for [`Climb::Last`] the last grid at half and a quarter of the step.
+/// Empty for a spec that is not [`Scheme::Auto`].
+pub fn ladder_solves(spec: &RunSpec, climb: Climb) -> Vec<RunSpec> {
+    let Scheme::Auto { tolerance } = spec.numerics.scheme else {
+        return Vec::new();
+    };
+    let start = match &spec.substrate {
+        Substrate::Outline(o) => start_curve(spec, o),
+        Substrate::Trench(_) | Substrate::Pore(_) => start(spec),
+    };
+    let doublings = match climb {
+        Climb::First => 0,
+        Climb::Usual => usual_doublings(spec, tolerance, &start),
+        Climb::Last => (start.max_cells / start.cells).ilog2() as usize,
+    };
+    let on = |cells: usize, safety: f64| {
+        let mut s = start.spec.clone();
+        s.numerics.cells = cells;
+        s.numerics.safety *= safety;
+        s
+    };
+    let last = start.cells << doublings;
+    let mut solves: Vec<RunSpec> = (0..=doublings).map(|d| on(start.cells << d, 1.0)).collect();
+    if doublings > 0 {
+        solves.push(on(last / 2, 0.5));
+    }
+    if climb == Climb::Last {
+        solves.extend((1..=TIME_HALVINGS).map(|k| on(last, 0.5f64.powi(k as i32))));
+    }
+    solves
 }
 
 /// What the check of the time error found.

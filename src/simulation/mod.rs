@@ -20,7 +20,7 @@ pub mod run;
 mod settings;
 mod symmetry;
 
-pub use cost::{estimate, Estimate};
+pub use cost::{estimate, ladder_estimate, ns_per_cell_update, Estimate};
 pub use diagnostics::{Series, Snapshot};
 pub use outcome::{is_failure, Outcome};
 pub use result::{RunRecord, SolverStatus, FLICKER_CHECK_STEPS, FLICKER_FRACTION};
