@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import FuncAnimation, PillowWriter
 from matplotlib.collections import LineCollection
-from matplotlib.colors import LogNorm
+from matplotlib.colors import LogNorm, Normalize
 
 from tgplot import FIGURES, run, segments, summary
 
@@ -66,7 +66,9 @@ def movie(path, rid, out, fps=4):
     rho = ds.rho.values[frames[:-1] if ended and len(frames) > 1 else frames]
     rho = rho[np.isfinite(rho) & (rho > 0)]
     lo, hi = rho.min(), np.percentile(rho, 99)
-    norm = LogNorm(vmin=min(lo, hi / 1.01), vmax=hi, clip=True)
+    lo = min(lo, hi / 1.01)
+    # Logarithmic where ρ spans a decade or more (crowded corners, closing pores).
+    norm = LogNorm(lo, hi, clip=True) if hi > 10 * lo else Normalize(lo, hi, clip=True)
     fig, ax = plt.subplots(figsize=(5.5, 4.5), constrained_layout=True)
     start, _ = segments(ds, frames[0], closed=not trench)
     t0 = ds.time.values[frames[0]]
