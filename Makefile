@@ -13,7 +13,7 @@ FIT_DATA := --data experiments/data/bidan-synthetic-areas.csv --interface experi
 MANIFESTS := $(filter-out $(FIT_MANIFEST),$(sort $(wildcard experiments/*.yaml))) experiments/outlines/non-star.yaml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep synthetic-data figures movies report charts stability auto-cost bdf-compare nightly slurm-test test lint pytest bench clean
+.PHONY: all build deps sweep synthetic-data figures movies report charts stability auto-cost plan-check bdf-compare nightly slurm-test test lint pytest bench clean
 
 all: build
 
@@ -112,6 +112,12 @@ auto-cost: build $(VENV)/.installed
 	echo "$$out" | grep 'sweep time'
 	$(VENV)/bin/python scripts/auto_cost.py
 	$(VENV)/bin/python scripts/splice_results.py results/auto-cost.md
+
+# How close `plan`'s cost estimate comes to the measured cost: the paper's manifests and
+# experiments/auto/, one run at a time, against it: results/plan-check.md.
+plan-check: build $(VENV)/.installed
+	$(VENV)/bin/python scripts/plan_check.py $(MANIFESTS) $(sort $(wildcard experiments/auto/*.yaml))
+	$(VENV)/bin/python scripts/splice_results.py results/plan-check.md
 
 # Speed against a method-of-lines solve of the same right-hand side: scipy's BDF on a
 # NumPy port of kt's Hamilton–Jacobi front (checked against the binary first) and

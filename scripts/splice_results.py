@@ -30,6 +30,7 @@ MADE_BY = {
     "auto-cost.md": ("make auto-cost", "scripts/auto_cost.py"),
     "bdf-compare.md": ("make bdf-compare", "scripts/bdf_compare.py"),
     "bench.md": ("make bench", "scripts/bench_table.py"),
+    "plan-check.md": ("make plan-check", "scripts/plan_check.py"),
 }
 
 

@@ -355,8 +355,9 @@ pub(super) fn plan(m: &Manifest) -> String {
         );
     }
     s += &format!(
-        "estimated total: {} s on one core (steps at each solve's initial stability limit; \
-         within a factor of about 3 on the paper's manifests, docs/performance.md)\n",
+        "estimated total: {} s on one core (steps at each solve's initial stability limit, \
+         at a cost per update fitted to the paper's manifests; low where pores close: \
+         docs/performance.md)\n",
         secs(total)
     );
     if autos > 0 {
