@@ -192,11 +192,7 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     let Scheme::Auto { tolerance } = spec.numerics.scheme else {
         return solve(spec, cancel);
     };
-    let first = match &spec.substrate {
-        Substrate::Outline(o) => start_curve(spec, o),
-        Substrate::Trench(_) | Substrate::Pore(_) => start(spec),
-    };
-    let mut ladder = Ladder::new(first, tolerance);
+    let mut ladder = Ladder::new(Start::of(spec), tolerance);
     loop {
         ladder.s.numerics.cells = ladder.cells;
         let rec = solve(&ladder.s, cancel)?;
@@ -491,6 +487,28 @@ struct Start {
     max_cells: usize,
 }
 
+impl Start {
+    /// The ladder's start for `spec`: `curve`'s on an outline that is not star-shaped,
+    /// else `kt`'s.
+    fn of(spec: &RunSpec) -> Start {
+        match &spec.substrate {
+            Substrate::Outline(o) => start_curve(spec, o),
+            Substrate::Trench(_) | Substrate::Pore(_) => start(spec),
+        }
+    }
+
+    /// The doublings from the first grid to the ladder's last (the ladder goes on while
+    /// twice the grid is at most `max_cells`).
+    fn doublings(&self) -> usize {
+        (self.max_cells / self.cells).ilog2() as usize
+    }
+}
+
+/// A circle or a flat trench: the scene stays uniform along the interface.
+fn uniform(spec: &RunSpec) -> bool {
+    spec.substrate.symmetry() == crate::geometry::Symmetry::Any
+}
+
 fn start(spec: &RunSpec) -> Start {
     let mut s = spec.clone();
     s.numerics.scheme = Scheme::Kt;
@@ -498,7 +516,7 @@ fn start(spec: &RunSpec) -> Start {
     // A circle or a flat trench stays uniform along the interface: no spatial error, so
     // the integrator's order decides (the charts' circle: SSP-RK3 at 1e-7 mm where
     // IMEX-SSP2 is at 1e-4).
-    let uniform = spec.substrate.symmetry() == crate::geometry::Symmetry::Any;
+    let uniform = uniform(spec);
     let first_choice = if uniform {
         Integrator::SspRk3
     } else {
@@ -638,8 +656,7 @@ pub enum Climb {
 /// [`USUAL_TOLERANCE`] (first order, what the ladder itself assumes before it observes an
 /// order) — at most up to the ladder's last grid.
 fn usual_doublings(spec: &RunSpec, tolerance: f64, start: &Start) -> usize {
-    let uniform = start.compare == Compare::Cells
-        && spec.substrate.symmetry() == crate::geometry::Symmetry::Any;
+    let uniform = start.compare == Compare::Cells && uniform(spec);
     if spec.physics.secretion_law == SecretionLaw::ConcaveOnly && !uniform {
         return 0;
     }
@@ -648,8 +665,7 @@ fn usual_doublings(spec: &RunSpec, tolerance: f64, start: &Start) -> usize {
     }
     let more = (USUAL_TOLERANCE / tolerance).log2();
     let doublings = (USUAL_DOUBLINGS as f64 + more).round().max(1.0) as usize;
-    let most = (start.max_cells / start.cells).ilog2() as usize;
-    doublings.min(most)
+    doublings.min(start.doublings())
 }
 
 /// The solves the ladder of `spec` runs if it climbs as `climb` says, each as the spec
@@ -661,14 +677,11 @@ pub fn ladder_solves(spec: &RunSpec, climb: Climb) -> Vec<RunSpec> {
     let Scheme::Auto { tolerance } = spec.numerics.scheme else {
         return Vec::new();
     };
-    let start = match &spec.substrate {
-        Substrate::Outline(o) => start_curve(spec, o),
-        Substrate::Trench(_) | Substrate::Pore(_) => start(spec),
-    };
+    let start = Start::of(spec);
     let doublings = match climb {
         Climb::First => 0,
         Climb::Usual => usual_doublings(spec, tolerance, &start),
-        Climb::Last => (start.max_cells / start.cells).ilog2() as usize,
+        Climb::Last => start.doublings(),
     };
     let on = |cells: usize, safety: f64| {
         let mut s = start.spec.clone();
