@@ -50,8 +50,18 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
             if max_cell_error.is_nan() || max_cell_error < 0.0 {
                 return Err(format!("--max-cell-error must be ≥ 0, got {max_cell_error}").into());
             }
-            let (_, runs) = tissuegrowth::store::read_file(&file)?;
-            let (text, ok) = check(&file, &runs, max_cell_error);
+            // Run by run: memory is one run's, whatever the file's size.
+            let reader = tissuegrowth::store::Reader::open(&file)?;
+            let checks = reader
+                .ids()?
+                .iter()
+                .map(|id| {
+                    reader
+                        .run(id)
+                        .map(|r| tissuegrowth::store::check::check_run(&r))
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let (text, ok) = check(&file, &checks, max_cell_error);
             emit(&text);
             Ok(if ok { Status::Ok } else { Status::RunFailed })
         }

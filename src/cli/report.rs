@@ -8,6 +8,7 @@ use tissuegrowth::fit::ErrorMap;
 use tissuegrowth::measured::Estimate;
 use tissuegrowth::runner::Report;
 use tissuegrowth::simulation::{estimate, Outcome, SchemeName};
+use tissuegrowth::store::check::RunCheck;
 use tissuegrowth::store::{Series, StoredRun};
 
 /// The `fit` report: the grid's minimisers, how α was set, what was left out, the map of
@@ -205,9 +206,8 @@ fn table(map: &ErrorMap, values: &[f64], best: Option<(usize, usize)>, what: &st
 }
 
 /// The `check` report and whether everything is within bounds.
-pub(super) fn check(file: &std::path::Path, runs: &[StoredRun], bound: f64) -> (String, bool) {
-    use tissuegrowth::store::check::check_run;
-    let checks: Vec<_> = runs.iter().map(check_run).collect();
+pub(super) fn check(file: &std::path::Path, checks: &[RunCheck], bound: f64) -> (String, bool) {
+    let runs = checks;
     let worst =
         checks
             .iter()
@@ -219,11 +219,11 @@ pub(super) fn check(file: &std::path::Path, runs: &[StoredRun], bound: f64) -> (
         runs.len()
     );
     s += &format!("  {:13}  {:16}  {:>11}\n", "run", "outcome", "cell error");
-    for c in &checks {
+    for c in checks {
         s += &format!("  {:13}  {:16}  {:>11.3e}\n", c.id, c.outcome, c.cell_error);
     }
     let mut bad = 0;
-    for c in &checks {
+    for c in checks {
         let mut lines = Vec::new();
         if c.failed() {
             lines.push(format!(
@@ -394,16 +394,11 @@ fn run_summary(r: &StoredRun) -> String {
 
 pub(super) fn summary(m: &Manifest, rep: &Report, out: &std::path::Path) -> String {
     let mut s = String::new();
-    if rep.runs.len() == 1 {
+    if let Some(run) = &rep.single {
         s += &format!("scene        {}\n", m.name);
-        s += &run_summary(&rep.runs[0]);
+        s += &run_summary(run);
     } else {
-        let worst = rep
-            .runs
-            .iter()
-            .map(|r| r.results().max_cell_error)
-            .filter(|e| !e.is_nan())
-            .fold(0.0, f64::max);
+        let worst = rep.worst_cell_error;
         s += &format!("manifest     {} ({} runs)\n", m.name, rep.total);
         s += &format!(
             "computed     {} runs, reused {}\n",

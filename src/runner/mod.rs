@@ -1,13 +1,16 @@
 //! Sweeps: runs of a manifest computed on a rayon pool, handed through a channel to one
 //! writer thread (HDF5 is not thread-safe), with progress, resume and atomic output.
 
+mod kept;
 mod progress;
 pub mod slurm;
 
 use crate::experiment::{Manifest, PlannedRun};
 use crate::simulation::{estimate, run_cancellable};
-use crate::store::{read_file, write_file, write_part, FileInfo, StoreError, StoredRun};
-use progress::Progress;
+use crate::store::journal::{self, journal_path, Entry};
+use crate::store::{write_runs, FileInfo, Reader, StoreError, StoredRun};
+use kept::{Kept, Shelf};
+use progress::{Done, Progress};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -21,7 +24,7 @@ pub struct Options {
     pub out: PathBuf,
     /// Worker threads (rayon pool size).
     pub jobs: usize,
-    /// Recompute every run, ignoring what the file and the parts already hold.
+    /// Recompute every run, ignoring what the file and the journal already hold.
     pub force: bool,
     /// Print nothing while running.
     pub quiet: bool,
@@ -63,20 +66,22 @@ pub fn set_aside_path(out: &Path) -> PathBuf {
 pub struct Report {
     pub total: usize,
     pub computed: usize,
-    /// Runs taken from the existing file or from the parts of an interrupted sweep.
+    /// Runs taken from the existing file or from the journal of an interrupted sweep.
     pub reused: usize,
-    /// Runs not in this manifest that the previous file (or an interrupted sweep's parts)
+    /// Runs not in this manifest that the previous file (or an interrupted sweep's journal)
     /// held: set aside in [`Report::set_aside_in`], or dropped with `--prune`.
     pub not_in_manifest: usize,
     /// The file they were set aside in (`None`: dropped, or there were none).
     pub set_aside_in: Option<PathBuf>,
     /// Runs that ended with a numerical failure: (id, outcome).
     pub failures: Vec<(String, String)>,
+    /// The largest `max_cell_error` of the runs (NaN ones left out; 0 for none).
+    pub worst_cell_error: f64,
     pub wall_seconds: f64,
-    /// Seconds spent writing HDF5 (parts and the final file).
+    /// Seconds spent writing (the journal, its flushes, and the result file).
     pub write_seconds: f64,
-    /// The stored runs, in manifest order.
-    pub runs: Vec<StoredRun>,
+    /// The run, when the manifest has exactly one (its summary is printed).
+    pub single: Option<StoredRun>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -90,6 +95,8 @@ pub enum SweepError {
         ours: String,
         aside: String,
     },
+    #[error("cannot read the journal {reason}; nothing was computed or written: move it away to start afresh")]
+    Journal { reason: String },
     #[error("cannot write {path}: {reason}; the {kept} runs finished so far are kept in {parts}: fix the cause and run the same command again to resume")]
     Write {
         path: String,
@@ -107,7 +114,8 @@ pub enum SweepError {
     Pool { jobs: usize, reason: String },
 }
 
-/// Directory holding the finished runs of an unfinished sweep into `out`.
+/// Directory of the part files in which versions before the journal kept the finished
+/// runs of an unfinished sweep into `out`; a sweep still resumes from them.
 pub fn parts_dir(out: &Path) -> PathBuf {
     let mut name = out
         .file_name()
@@ -117,10 +125,10 @@ pub fn parts_dir(out: &Path) -> PathBuf {
     out.with_file_name(name)
 }
 
-/// Finished runs in the parts directory; a part that cannot be read (cut off by a kill
-/// before its rename) is skipped and its run computed again.
-fn read_parts(dir: &Path) -> HashMap<String, StoredRun> {
-    let mut found = HashMap::new();
+/// The part files in the parts directory, by run id; a part that cannot be read (cut off
+/// by a kill before its rename) is skipped and its run computed again.
+fn read_parts(dir: &Path) -> Vec<(String, Kept)> {
+    let mut found = Vec::new();
     let Ok(entries) = std::fs::read_dir(dir) else {
         return found;
     };
@@ -129,9 +137,9 @@ fn read_parts(dir: &Path) -> HashMap<String, StoredRun> {
         if path.extension().and_then(|e| e.to_str()) != Some("h5") {
             continue;
         }
-        if let Ok((_, runs)) = read_file(&path) {
-            for r in runs {
-                found.insert(r.id.clone(), r);
+        if let Ok(ids) = Reader::open(&path).and_then(|r| r.ids()) {
+            for id in ids {
+                found.push((id, Kept::Part(path.clone())));
             }
         }
     }
@@ -141,22 +149,38 @@ fn read_parts(dir: &Path) -> HashMap<String, StoredRun> {
 /// Run every run of `m` not already stored, then write the result file.
 pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
     let start = Instant::now();
+    let journal = journal_path(&opts.out);
     let parts = parts_dir(&opts.out);
     let Stored {
         runs: mut stored,
         unwanted,
         info: old_info,
-    } = already_stored(m, opts, &parts)?;
+        mut shelf,
+        journal_len,
+    } = already_stored(m, opts, &journal, &parts)?;
     let todo = longest_first(m, &stored);
     let reused = m.runs.len() - todo.len();
-    check_writable(&parts)?;
+    // Opening the journal is the check that the output can be written at all, before
+    // anything is computed.
+    let writer = journal::Writer::open(&journal, journal_len)
+        .map_err(|reason| write_error(&journal, &parts, &journal, reason))?;
     let progress = Progress::new(m.runs.len(), reused, opts.quiet);
-    let (new_runs, mut write_seconds) = compute(&todo, opts, &parts, progress)?;
+    let (new_runs, mut write_seconds) = compute(&todo, opts, writer, &parts, progress)?;
     let computed = new_runs.len();
-    for r in new_runs {
-        stored.insert(r.id.clone(), r);
+    if computed > 0 && shelf.journal.is_none() {
+        shelf.journal = Some(
+            journal::Reader::open(&journal)
+                .map_err(|reason| write_error(&journal, &parts, &journal, reason))?,
+        );
     }
-    let runs: Vec<StoredRun> = m.runs.iter().filter_map(|p| stored.remove(&p.id)).collect();
+    for e in new_runs {
+        stored.insert(e.id.clone(), Kept::Journal(e));
+    }
+    let runs: Vec<(String, Kept)> = m
+        .runs
+        .iter()
+        .filter_map(|p| stored.remove(&p.id).map(|k| (p.id.clone(), k)))
+        .collect();
     let info = file_info(m, opts);
     let t = Instant::now();
     let not_in_manifest = unwanted.len();
@@ -168,12 +192,24 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
             &opts.out,
             old_info.as_ref().unwrap_or(&info),
             unwanted,
-            &parts,
+            &mut shelf,
+            (&journal, &parts),
         )?)
     };
-    write_file(&opts.out, &info, &runs)
-        .map_err(|e| write_error(&parts, &opts.out, e.to_string()))?;
+    let mut facts = Facts::new(runs.len());
+    write_runs(&opts.out, &info, runs.len(), &mut |i, f| {
+        let (id, kept) = &runs[i];
+        shelf.visit(id, kept, &mut |r| {
+            facts.note(i, r);
+            f(r)
+        })
+    })
+    .map_err(|e| write_error(&journal, &parts, &opts.out, e.to_string()))?;
     write_seconds += t.elapsed().as_secs_f64();
+    // The result file is in place (and on disk): what the journal and the parts held
+    // is in it.
+    drop(shelf);
+    let _ = std::fs::remove_file(&journal);
     let _ = std::fs::remove_dir_all(&parts);
     if opts.cancel.load(Ordering::Relaxed) && runs.len() < m.runs.len() {
         return Err(SweepError::Interrupted {
@@ -188,32 +224,84 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         reused,
         not_in_manifest,
         set_aside_in,
-        failures: failures(&runs),
+        failures: facts.failures,
+        worst_cell_error: facts.worst_cell_error,
         wall_seconds: start.elapsed().as_secs_f64(),
         write_seconds,
-        runs,
+        single: facts.single,
     })
 }
 
-/// What an existing output and the parts of an interrupted sweep hold.
-struct Stored {
-    /// The runs of the manifest (none with `force`).
-    runs: HashMap<String, StoredRun>,
-    /// The runs it no longer has.
-    unwanted: Vec<StoredRun>,
-    /// The existing output's description of itself.
-    info: Option<FileInfo>,
+/// What the report says of the runs written, noted as the file is written.
+struct Facts {
+    seen: Vec<bool>,
+    failures: Vec<(String, String)>,
+    worst_cell_error: f64,
+    /// The run, when there is exactly one.
+    single: Option<StoredRun>,
 }
 
-/// The runs of `m` that the existing output and the parts already hold, and those they
-/// hold that `m` no longer has. A file of another manifest is refused unless
-/// `existing.replace`.
-fn already_stored(m: &Manifest, opts: &Options, parts: &Path) -> Result<Stored, SweepError> {
-    let mut found: Vec<StoredRun> = Vec::new();
+impl Facts {
+    fn new(n: usize) -> Self {
+        Facts {
+            seen: vec![false; n],
+            failures: Vec::new(),
+            worst_cell_error: 0.0,
+            single: None,
+        }
+    }
+
+    /// Run `i` (the file reads each run twice: noted once).
+    fn note(&mut self, i: usize, r: &StoredRun) {
+        if std::mem::replace(&mut self.seen[i], true) {
+            return;
+        }
+        let res = r.results();
+        if res.failed() {
+            self.failures.push((r.id.clone(), res.outcome.clone()));
+        }
+        if !res.max_cell_error.is_nan() {
+            self.worst_cell_error = self.worst_cell_error.max(res.max_cell_error);
+        }
+        if self.seen.len() == 1 {
+            self.single = Some(r.clone());
+        }
+    }
+}
+
+/// What an existing output, the journal and the parts of an interrupted sweep hold.
+struct Stored {
+    /// The runs of the manifest (none with `force`), by id.
+    runs: HashMap<String, Kept>,
+    /// The runs it no longer has.
+    unwanted: Vec<(String, Kept)>,
+    /// The existing output's description of itself.
+    info: Option<FileInfo>,
+    /// The files they are in.
+    shelf: Shelf,
+    /// Bytes of the journal that are whole records.
+    journal_len: u64,
+}
+
+/// The runs of `m` that the existing output, the journal and the parts already hold, and
+/// those they hold that `m` no longer has. A file of another manifest is refused unless
+/// `existing.replace`. Damage in the journal is said on standard error; those runs are
+/// computed again.
+fn already_stored(
+    m: &Manifest,
+    opts: &Options,
+    journal: &Path,
+    parts: &Path,
+) -> Result<Stored, SweepError> {
+    // Later sources win: a run in the journal was finished after the file was written.
+    let mut found: Vec<(String, Kept)> = Vec::new();
     let mut info = None;
+    let mut shelf = Shelf::default();
     if opts.out.exists() {
         // Refuse a file that is not ours (or is damaged) before touching anything.
-        let (file_info, runs) = read_file(&opts.out).map_err(SweepError::Existing)?;
+        let reader = Reader::open(&opts.out).map_err(SweepError::Existing)?;
+        let ids = reader.ids().map_err(SweepError::Existing)?;
+        let file_info = reader.info();
         if let Some(theirs) = file_info.as_ref().filter(|i| i.name != m.name) {
             if !opts.existing.replace {
                 return Err(SweepError::OtherManifest {
@@ -225,21 +313,40 @@ fn already_stored(m: &Manifest, opts: &Options, parts: &Path) -> Result<Stored, 
             }
         }
         info = file_info;
-        found.extend(runs);
+        found.extend(ids.into_iter().map(|id| (id, Kept::File(0))));
+        shelf.files.push(reader);
     }
-    found.extend(read_parts(parts).into_values());
+    found.extend(read_parts(parts));
+    let scan = journal::scan(journal).map_err(|reason| SweepError::Journal { reason })?;
+    for p in &scan.problems {
+        eprintln!("tissuegrowth: {p}");
+    }
+    if !scan.entries.is_empty() {
+        shelf.journal =
+            Some(journal::Reader::open(journal).map_err(|reason| SweepError::Journal { reason })?);
+    }
+    found.extend(
+        scan.entries
+            .into_iter()
+            .map(|e| (e.id.clone(), Kept::Journal(e))),
+    );
     let wanted: std::collections::HashSet<&str> = m.runs.iter().map(|r| r.id.as_str()).collect();
     let mut stored = Stored {
         runs: HashMap::new(),
         unwanted: Vec::new(),
         info,
+        shelf,
+        journal_len: scan.good_len,
     };
-    let mut seen = std::collections::HashSet::new();
-    for r in found {
-        if wanted.contains(r.id.as_str()) {
-            stored.runs.insert(r.id.clone(), r);
-        } else if seen.insert(r.id.clone()) {
-            stored.unwanted.push(r);
+    let mut unwanted: HashMap<String, usize> = HashMap::new();
+    for (id, kept) in found {
+        if wanted.contains(id.as_str()) {
+            stored.runs.insert(id, kept);
+        } else if let Some(&k) = unwanted.get(&id) {
+            stored.unwanted[k].1 = kept;
+        } else {
+            unwanted.insert(id.clone(), stored.unwanted.len());
+            stored.unwanted.push((id, kept));
         }
     }
     if opts.force {
@@ -252,22 +359,34 @@ fn already_stored(m: &Manifest, opts: &Options, parts: &Path) -> Result<Stored, 
 fn set_aside(
     out: &Path,
     info: &FileInfo,
-    mut runs: Vec<StoredRun>,
-    parts: &Path,
+    mut runs: Vec<(String, Kept)>,
+    shelf: &mut Shelf,
+    (journal, parts): (&Path, &Path),
 ) -> Result<PathBuf, SweepError> {
     let path = set_aside_path(out);
     if path.exists() {
-        let (_, earlier) = read_file(&path).map_err(SweepError::Existing)?;
-        let new: std::collections::HashSet<String> = runs.iter().map(|r| r.id.clone()).collect();
-        runs.extend(earlier.into_iter().filter(|e| !new.contains(&e.id)));
+        let earlier = Reader::open(&path).map_err(SweepError::Existing)?;
+        let ids = earlier.ids().map_err(SweepError::Existing)?;
+        let new: std::collections::HashSet<String> = runs.iter().map(|r| r.0.clone()).collect();
+        let k = shelf.files.len();
+        runs.extend(
+            ids.into_iter()
+                .filter(|id| !new.contains(id))
+                .map(|id| (id, Kept::File(k))),
+        );
+        shelf.files.push(earlier);
     }
-    write_file(&path, info, &runs).map_err(|e| write_error(parts, &path, e.to_string()))?;
+    write_runs(&path, info, runs.len(), &mut |i, f| {
+        let (id, kept) = &runs[i];
+        shelf.visit(id, kept, f)
+    })
+    .map_err(|e| write_error(journal, parts, &path, e.to_string()))?;
     Ok(path)
 }
 
 /// The runs still to compute, longest first, taken one at a time by whichever worker is
 /// free: the greedy schedule that keeps one slow run from being started last.
-fn longest_first<'m>(m: &'m Manifest, stored: &HashMap<String, StoredRun>) -> Vec<&'m PlannedRun> {
+fn longest_first<'m>(m: &'m Manifest, stored: &HashMap<String, Kept>) -> Vec<&'m PlannedRun> {
     let mut todo: Vec<&PlannedRun> = m
         .runs
         .iter()
@@ -281,42 +400,40 @@ fn longest_first<'m>(m: &'m Manifest, stored: &HashMap<String, StoredRun>) -> Ve
     todo
 }
 
-/// Fail before computing anything when the output cannot be written at all.
-fn check_writable(parts: &Path) -> Result<(), SweepError> {
-    let probe = parts.join(format!(".probe-{}", std::process::id()));
-    std::fs::create_dir_all(parts)
-        .and_then(|_| std::fs::write(&probe, b""))
-        .and_then(|_| std::fs::remove_file(&probe))
-        .map_err(|e| write_error(parts, parts, e.to_string()))
-}
-
-/// A write to `path` failed: the runs finished so far stay in `parts` for a resume.
-fn write_error(parts: &Path, path: &Path, reason: String) -> SweepError {
+/// A write to `path` failed: the runs finished so far stay in the journal (and in the
+/// parts of an earlier version) for a resume.
+fn write_error(journal: &Path, parts: &Path, path: &Path, reason: String) -> SweepError {
+    let mut kept: std::collections::HashSet<String> =
+        read_parts(parts).into_iter().map(|(id, _)| id).collect();
+    if let Ok(scan) = journal::scan(journal) {
+        kept.extend(scan.entries.into_iter().map(|e| e.id));
+    }
     SweepError::Write {
         path: path.display().to_string(),
         reason,
-        kept: read_parts(parts).len(),
-        parts: parts.display().to_string(),
+        kept: kept.len(),
+        parts: journal.display().to_string(),
     }
 }
 
-/// What the writer thread did: the runs it stored as parts, in the order they finished,
-/// whether it stopped on an error, and the seconds it spent writing.
+/// What the writer thread did: the journal's records of the runs it wrote, in the order
+/// they finished, whether it stopped on an error, and the seconds it spent writing.
 struct Written {
-    runs: Vec<StoredRun>,
+    runs: Vec<Entry>,
     result: Result<(), String>,
     seconds: f64,
 }
 
-/// Compute `todo` on `opts.jobs` workers; each finished run is stored as a part as soon
-/// as it arrives, so that an interrupted sweep keeps it. The runs computed and the
-/// seconds spent writing them.
+/// Compute `todo` on `opts.jobs` workers; each finished run is appended to the journal as
+/// soon as it arrives, so that an interrupted sweep keeps it. The journal's records of
+/// the runs computed and the seconds spent writing them.
 fn compute(
     todo: &[&PlannedRun],
     opts: &Options,
+    writer: journal::Writer,
     parts: &Path,
     progress: Progress,
-) -> Result<(Vec<StoredRun>, f64), SweepError> {
+) -> Result<(Vec<Entry>, f64), SweepError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs)
         .build()
@@ -324,8 +441,9 @@ fn compute(
             jobs: opts.jobs,
             reason: e.to_string(),
         })?;
+    let path = writer.path().to_path_buf();
     let (tx, rx) = mpsc::sync_channel::<StoredRun>(2 * opts.jobs.max(1));
-    let writer = spawn_writer(rx, parts.to_path_buf(), progress);
+    let writer = spawn_writer(rx, writer, progress);
     let next = AtomicUsize::new(0);
     pool.scope(|scope| {
         for _ in 0..opts.jobs {
@@ -351,37 +469,66 @@ fn compute(
     });
     written
         .result
-        .map_err(|reason| write_error(parts, parts, reason))?;
+        .map_err(|reason| write_error(&path, parts, &path, reason))?;
     Ok((written.runs, written.seconds))
 }
 
-/// The one thread that writes HDF5 (it is not thread-safe): every run received is
-/// stored as a part of `parts`, until the channel closes or a write fails.
+/// The one thread that writes (HDF5 is not thread-safe, and one appender keeps the
+/// journal whole): every run received is appended to the journal at once, and the
+/// journal flushed to disk in groups ([`journal::Writer::sync_due`]); a run is reported
+/// finished once flushed. Until the channel closes or a write fails.
 fn spawn_writer(
     rx: mpsc::Receiver<StoredRun>,
-    parts: PathBuf,
+    mut journal: journal::Writer,
     progress: Progress,
 ) -> std::thread::JoinHandle<Written> {
     std::thread::spawn(move || {
         let mut done = Vec::new();
+        let mut pending: Vec<Done> = Vec::new();
         let mut write_seconds = 0.0;
-        for r in rx {
+        let flush = |journal: &mut journal::Writer, pending: &mut Vec<Done>, secs: &mut f64| {
             let t = Instant::now();
-            if let Err(e) = write_part(&parts, &r) {
-                return Written {
-                    runs: done,
-                    result: Err(format!("{}: {e}", parts.display())),
-                    seconds: write_seconds,
-                };
+            let synced = journal.sync();
+            *secs += t.elapsed().as_secs_f64();
+            for d in pending.drain(..) {
+                progress.finished(&d);
             }
-            write_seconds += t.elapsed().as_secs_f64();
-            progress.finished(&r);
-            done.push(r);
-        }
+            synced
+        };
+        let result = loop {
+            let next = match journal.sync_due() {
+                None => rx.recv().map_err(|_| mpsc::RecvTimeoutError::Disconnected),
+                Some(due) => rx.recv_timeout(due.saturating_duration_since(Instant::now())),
+            };
+            match next {
+                Ok(r) => {
+                    let t = Instant::now();
+                    match journal.append(&r) {
+                        Ok(entry) => done.push(entry),
+                        Err(e) => break Err(e),
+                    }
+                    write_seconds += t.elapsed().as_secs_f64();
+                    pending.push(Done::of(&r));
+                    if journal.sync_due().is_some_and(|due| due <= Instant::now()) {
+                        if let Err(e) = flush(&mut journal, &mut pending, &mut write_seconds) {
+                            break Err(e);
+                        }
+                    }
+                }
+                Err(mpsc::RecvTimeoutError::Timeout) => {
+                    if let Err(e) = flush(&mut journal, &mut pending, &mut write_seconds) {
+                        break Err(e);
+                    }
+                }
+                Err(mpsc::RecvTimeoutError::Disconnected) => {
+                    break flush(&mut journal, &mut pending, &mut write_seconds);
+                }
+            }
+        };
         progress.close();
         Written {
             runs: done,
-            result: Ok(()),
+            result,
             seconds: write_seconds,
         }
     })
@@ -397,16 +544,6 @@ fn file_info(m: &Manifest, opts: &Options) -> FileInfo {
         shard: opts.shard.map(|(i, n)| format!("{i}/{n}")),
         tool_version: env!("CARGO_PKG_VERSION").into(),
     }
-}
-
-/// Runs that ended with a numerical failure: (id, outcome).
-fn failures(runs: &[StoredRun]) -> Vec<(String, String)> {
-    runs.iter()
-        .filter_map(|r| {
-            let res = r.results();
-            res.failed().then(|| (r.id.clone(), res.outcome))
-        })
-        .collect()
 }
 
 /// The manifest restricted to shard `i` of `n`, balanced by each run's estimated cost.
@@ -459,28 +596,36 @@ pub enum MergeError {
 /// are only read; the output is written atomically, so an interrupted merge is simply
 /// run again.
 pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<usize, MergeError> {
-    let (mut info, mut by_id) = read_shards(inputs, out)?;
+    let (mut info, mut by_id, mut shelf) = read_shards(inputs, out)?;
     let m = crate::experiment::parse_manifest(&info.manifest, &info.manifest_file)
         .map_err(MergeError::Manifest2)?;
     check_complete(&m, &by_id)?;
     let mut runs = Vec::with_capacity(m.runs.len());
     for p in &m.runs {
-        runs.push(by_id.remove(&p.id).map(|(_, r)| r).expect("checked above"));
+        if let Some((_, kept)) = by_id.remove(&p.id) {
+            runs.push((p.id.clone(), kept));
+        }
     }
     if let Some((id, (file, _))) = by_id.into_iter().next() {
         return Err(MergeError::Stray { id, file });
     }
     info.shard = None;
     info.created = crate::store::now_utc();
-    write_file(out, &info, &runs).map_err(|e| MergeError::Write {
+    // The shards are read run by run as the output is written: memory stays that of one
+    // run, whatever the sweep's size.
+    write_runs(out, &info, runs.len(), &mut |i, f| {
+        let (id, kept) = &runs[i];
+        shelf.visit(id, kept, f)
+    })
+    .map_err(|e| MergeError::Write {
         path: shown(out),
         reason: e.to_string(),
     })?;
     Ok(runs.len())
 }
 
-/// Runs by id, each with the shard file it came from.
-type ShardRuns = HashMap<String, (String, StoredRun)>;
+/// Runs by id, each with the shard file it came from and where it is kept there.
+type ShardRuns = HashMap<String, (String, Kept)>;
 
 fn shown(p: &Path) -> String {
     p.display().to_string()
@@ -488,10 +633,11 @@ fn shown(p: &Path) -> String {
 
 /// The file information of the first shard and every run of the shards by id, with the
 /// shard it came from; shards of different manifests or versions, and a run in two
-/// shards, are refused.
-fn read_shards(inputs: &[PathBuf], out: &Path) -> Result<(FileInfo, ShardRuns), MergeError> {
+/// shards, are refused. The shards stay open on the shelf.
+fn read_shards(inputs: &[PathBuf], out: &Path) -> Result<(FileInfo, ShardRuns, Shelf), MergeError> {
     let mut info: Option<(String, FileInfo)> = None;
     let mut by_id: ShardRuns = HashMap::new();
+    let mut shelf = Shelf::default();
     for input in inputs {
         if input
             .canonicalize()
@@ -500,22 +646,26 @@ fn read_shards(inputs: &[PathBuf], out: &Path) -> Result<(FileInfo, ShardRuns), 
         {
             return Err(MergeError::OutputIsInput(shown(out)));
         }
-        let (fi, runs) = read_file(input).map_err(MergeError::Read)?;
-        let fi = fi.ok_or_else(|| MergeError::NoManifest(shown(input)))?;
+        let reader = Reader::open(input).map_err(MergeError::Read)?;
+        let fi = reader
+            .info()
+            .ok_or_else(|| MergeError::NoManifest(shown(input)))?;
         match &info {
             None => info = Some((shown(input), fi)),
             Some((first, f0)) => same_sweep(first, f0, &shown(input), &fi)?,
         }
-        for r in runs {
-            if let Some((other, _)) = by_id.get(&r.id) {
+        let k = shelf.files.len();
+        for id in reader.ids().map_err(MergeError::Read)? {
+            if let Some((other, _)) = by_id.get(&id) {
                 return Err(MergeError::Overlap {
-                    id: r.id.clone(),
+                    id,
                     a: other.clone(),
                     b: shown(input),
                 });
             }
-            by_id.insert(r.id.clone(), (shown(input), r));
+            by_id.insert(id, (shown(input), Kept::File(k)));
         }
+        shelf.files.push(reader);
     }
     let Some((_, info)) = info else {
         return Err(MergeError::Missing {
@@ -524,7 +674,7 @@ fn read_shards(inputs: &[PathBuf], out: &Path) -> Result<(FileInfo, ShardRuns), 
             list: "no input files".into(),
         });
     };
-    Ok((info, by_id))
+    Ok((info, by_id, shelf))
 }
 
 /// Shards `a` and `b` (with their file information) are of one sweep: one manifest,

@@ -1,6 +1,26 @@
 //! Progress of a sweep: a bar on a terminal, one plain line per run otherwise (CI, nohup).
 
 use crate::store::StoredRun;
+
+/// What the progress shows of a finished run.
+pub struct Done {
+    id: String,
+    outcome: String,
+    failed: bool,
+    wall_seconds: f64,
+}
+
+impl Done {
+    pub fn of(r: &StoredRun) -> Self {
+        let res = r.results();
+        Done {
+            id: r.id.clone(),
+            failed: res.failed(),
+            outcome: res.outcome,
+            wall_seconds: res.wall_seconds,
+        }
+    }
+}
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -46,11 +66,10 @@ impl Progress {
         }
     }
 
-    pub fn finished(&self, r: &StoredRun) {
+    pub fn finished(&self, r: &Done) {
         let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
-        let res = r.results();
-        let outcome = &res.outcome;
-        let failed = res.failed();
+        let outcome = &r.outcome;
+        let failed = r.failed;
         let failures = self
             .failures
             .fetch_add(usize::from(failed), Ordering::Relaxed)
@@ -59,7 +78,7 @@ impl Progress {
             bar.set_position(done as u64);
             bar.set_message(format!("failures: {failures}"));
         } else if self.plain {
-            let wall = res.wall_seconds;
+            let wall = r.wall_seconds;
             eprintln!(
                 "[{done}/{}] {} {outcome} in {wall:.2} s ({:.0} s elapsed, {failures} failures)",
                 self.total,

@@ -165,53 +165,97 @@ fn read_front(g: &Group) -> hdf5::Result<Option<StoredFront>> {
     Ok(Some(StoredFront { component, events }))
 }
 
-/// Everything in a file: its root information (where present) and every run, in the
-/// order of the summary (or of the group for a part file).
-pub fn read_file(path: &Path) -> Result<(Option<FileInfo>, Vec<StoredRun>), StoreError> {
-    let file = open(path)?;
-    let g = runs_group(&file, path)?;
-    let err = |what: String, e: hdf5::Error| StoreError::Hdf5 {
-        path: path.display().to_string(),
-        what,
-        reason: e.to_string(),
-    };
-    let mut ids = g
-        .member_names()
-        .map_err(|e| err(format!("members of /{RUNS}"), e))?;
-    if let Ok(ds) = file.dataset(ID) {
-        let order: Vec<String> = ds
-            .read_raw::<VarLenUnicode>()
-            .map_err(|e| err("/id".into(), e))?
-            .iter()
-            .map(|s| s.as_str().to_string())
-            .collect();
-        if order.len() == ids.len() {
-            ids = order;
+/// One of this tool's files open for reading run by run, so that a file of any size is
+/// read with one run in memory at a time.
+pub struct Reader {
+    path: std::path::PathBuf,
+    file: File,
+    runs: Group,
+}
+
+impl Reader {
+    /// Open `path`, checking who wrote it and its layout version.
+    pub fn open(path: &Path) -> Result<Reader, StoreError> {
+        let file = open(path)?;
+        let runs = runs_group(&file, path)?;
+        Ok(Reader {
+            path: path.to_path_buf(),
+            file,
+            runs,
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    fn err(&self, what: String, e: hdf5::Error) -> StoreError {
+        StoreError::Hdf5 {
+            path: self.path.display().to_string(),
+            what,
+            reason: e.to_string(),
         }
     }
-    let runs = ids
-        .iter()
-        .map(|id| {
-            g.group(id)
-                .and_then(|rg| read_run(&rg, id))
-                .map_err(|e| err(format!("run {id}"), e))
+
+    /// The ids of its runs, in the order of the summary (or of the group for a part file).
+    pub fn ids(&self) -> Result<Vec<String>, StoreError> {
+        let mut ids = self
+            .runs
+            .member_names()
+            .map_err(|e| self.err(format!("members of /{RUNS}"), e))?;
+        if let Ok(ds) = self.file.dataset(ID) {
+            let order: Vec<String> = ds
+                .read_raw::<VarLenUnicode>()
+                .map_err(|e| self.err("/id".into(), e))?
+                .iter()
+                .map(|s| s.as_str().to_string())
+                .collect();
+            if order.len() == ids.len() {
+                ids = order;
+            }
+        }
+        Ok(ids)
+    }
+
+    /// The run `id`.
+    pub fn run(&self, id: &str) -> Result<StoredRun, StoreError> {
+        self.runs
+            .group(id)
+            .and_then(|rg| read_run(&rg, id))
+            .map_err(|e| self.err(format!("run {id}"), e))
+    }
+
+    /// Its root information, where it has a manifest (a part file has none).
+    pub fn info(&self) -> Option<FileInfo> {
+        let file = &self.file;
+        text_attr(file, "manifest").map(|manifest| FileInfo {
+            name: text_attr(file, "name").unwrap_or_default(),
+            manifest,
+            manifest_file: text_attr(file, "manifest_file").unwrap_or_default(),
+            axes: text_attr(file, "axes")
+                .unwrap_or_default()
+                .split_whitespace()
+                .filter_map(|a| {
+                    a.split_once('=')
+                        .map(|(k, n)| (k.to_string(), n.parse().unwrap_or(0)))
+                })
+                .collect(),
+            created: text_attr(file, "created").unwrap_or_default(),
+            shard: text_attr(file, "shard"),
+            tool_version: text_attr(file, "tool_version").unwrap_or_default(),
         })
+    }
+}
+
+/// Everything in a file: its root information (where present) and every run, in the
+/// order of the summary (or of the group for a part file). Holds every run in memory:
+/// for small files ([`Reader`] reads run by run).
+pub fn read_file(path: &Path) -> Result<(Option<FileInfo>, Vec<StoredRun>), StoreError> {
+    let r = Reader::open(path)?;
+    let runs = r
+        .ids()?
+        .iter()
+        .map(|id| r.run(id))
         .collect::<Result<Vec<_>, _>>()?;
-    let info = text_attr(&file, "manifest").map(|manifest| FileInfo {
-        name: text_attr(&file, "name").unwrap_or_default(),
-        manifest,
-        manifest_file: text_attr(&file, "manifest_file").unwrap_or_default(),
-        axes: text_attr(&file, "axes")
-            .unwrap_or_default()
-            .split_whitespace()
-            .filter_map(|a| {
-                a.split_once('=')
-                    .map(|(k, n)| (k.to_string(), n.parse().unwrap_or(0)))
-            })
-            .collect(),
-        created: text_attr(&file, "created").unwrap_or_default(),
-        shard: text_attr(&file, "shard"),
-        tool_version: text_attr(&file, "tool_version").unwrap_or_default(),
-    });
-    Ok((info, runs))
+    Ok((r.info(), runs))
 }

@@ -136,60 +136,152 @@ fn write_front(
     describe(&ds, units, long)
 }
 
-/// The per-run summary over the `run` dimension at the root.
-fn write_summary(f: &Group, runs: &[StoredRun]) -> Result<()> {
-    let index: Vec<i64> = (0..runs.len() as i64).collect();
+/// The summary's columns of every run, gathered in a first pass over the runs so that
+/// the file can then be written one run at a time: a few numbers and names per run,
+/// whatever the size of its data.
+struct Summary {
+    ids: Vec<String>,
+    numbers: Vec<Column<f64>>,
+    names: Vec<Column<String>>,
+    /// Each distinct output-time vector once (runs of a sweep mostly share one).
+    times: std::collections::HashSet<Vec<u64>>,
+    /// The last value of each of [`FINAL_OF`]'s series, per run.
+    finals: Vec<Vec<f64>>,
+}
+
+struct Column<T> {
+    name: &'static str,
+    values: Vec<T>,
+    /// Some run has the attribute.
+    present: bool,
+}
+
+/// Where each of [`FINAL_OF`] is among [`SERIES`].
+fn final_series() -> Vec<usize> {
+    FINAL_OF
+        .iter()
+        .map(|name| {
+            SERIES
+                .iter()
+                .position(|(n, _, _)| n == name)
+                .expect("FINAL_OF names series of the layout")
+        })
+        .collect()
+}
+
+impl Summary {
+    fn new(n: usize) -> Self {
+        let (numbers, names) = summary_columns();
+        Summary {
+            ids: Vec::with_capacity(n),
+            numbers: numbers
+                .into_iter()
+                .map(|name| Column {
+                    name,
+                    values: Vec::with_capacity(n),
+                    present: false,
+                })
+                .collect(),
+            names: names
+                .into_iter()
+                .map(|name| Column {
+                    name,
+                    values: Vec::with_capacity(n),
+                    present: false,
+                })
+                .collect(),
+            times: Default::default(),
+            finals: vec![Vec::with_capacity(n); FINAL_OF.len()],
+        }
+    }
+
+    fn push(&mut self, r: &StoredRun, finals: &[usize]) {
+        self.ids.push(r.id.clone());
+        for c in &mut self.numbers {
+            let a = r.attr(c.name);
+            c.present |= a.is_some();
+            c.values.push(a.and_then(Attr::as_f64).unwrap_or(f64::NAN));
+        }
+        for c in &mut self.names {
+            let a = r.attr(c.name);
+            c.present |= a.is_some();
+            c.values
+                .push(a.and_then(Attr::as_text).unwrap_or("").to_string());
+        }
+        if !self.times.contains(&bits(&r.time)) {
+            self.times.insert(bits(&r.time));
+        }
+        for (column, &k) in self.finals.iter_mut().zip(finals) {
+            column.push(r.series[k].last().copied().unwrap_or(f64::NAN));
+        }
+    }
+
+    /// The union of every run's output times, sorted.
+    fn union_of_times(&self) -> Vec<f64> {
+        let mut times: Vec<f64> = self
+            .times
+            .iter()
+            .flat_map(|t| t.iter().map(|&b| f64::from_bits(b)))
+            .collect();
+        times.sort_by(f64::total_cmp);
+        times.dedup();
+        times
+    }
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// The per-run summary over the `run` dimension at the root, and the stacked series'
+/// datasets (filled run by run by [`Stacked`]).
+fn write_summary(f: &Group, sum: &Summary) -> Result<Stacked> {
+    let n = sum.ids.len();
+    let index: Vec<i64> = (0..n as i64).collect();
     let run = f
         .new_dataset_builder()
         .with_data(ArrayView1::from(&index[..]))
         .create(RUN)?;
     dimscale::set_scale(&run, RUN)?;
     describe(&run, "1", "run index")?;
-    let ids: Vec<VarLenUnicode> = runs.iter().map(|r| text(&r.id)).collect();
+    let ids: Vec<VarLenUnicode> = sum.ids.iter().map(|id| text(id)).collect();
     let ds = f
         .new_dataset_builder()
         .with_data(ArrayView1::from(&ids[..]))
         .create(ID)?;
     dimscale::attach(&ds, &run, 0)?;
     describe(&ds, "", "run id: the group runs/<id>")?;
-    let (mut numbers, mut names) = summary_columns();
     // A geometry key none of the runs' shapes takes (a radius in a sweep of trenches) is
     // no column; with no runs at all, every column is there, empty.
-    let present = |name: &&str| runs.is_empty() || runs.iter().any(|r| r.attr(name).is_some());
-    numbers.retain(present);
-    names.retain(present);
+    let present = |p: bool| n == 0 || p;
     // Parameters that vary, and the outcome, are the stacked series' coordinates.
     let (parameters, parameter_names) = crate::experiment::registry::summary_columns();
     let mut varying = Vec::new();
-    for name in numbers {
-        let v: Vec<f64> = runs
-            .iter()
-            .map(|r| r.attr(name).and_then(Attr::as_f64).unwrap_or(f64::NAN))
-            .collect();
-        if parameters.contains(&name) && v.iter().any(|x| x.to_bits() != v[0].to_bits()) {
-            varying.push(name);
+    for c in sum.numbers.iter().filter(|c| present(c.present)) {
+        let v = &c.values;
+        if parameters.contains(&c.name) && v.iter().any(|x| x.to_bits() != v[0].to_bits()) {
+            varying.push(c.name);
         }
         let ds = f
             .new_dataset_builder()
             .with_data(ArrayView1::from(&v[..]))
-            .create(name)?;
+            .create(c.name)?;
         dimscale::attach(&ds, &run, 0)?;
     }
-    for name in names {
-        let v: Vec<VarLenUnicode> = runs
-            .iter()
-            .map(|r| text(r.attr(name).and_then(Attr::as_text).unwrap_or("")))
-            .collect();
-        if name == OUTCOME || (parameter_names.contains(&name) && v.iter().any(|x| x != &v[0])) {
-            varying.push(name);
+    for c in sum.names.iter().filter(|c| present(c.present)) {
+        let v = &c.values;
+        if c.name == OUTCOME || (parameter_names.contains(&c.name) && v.iter().any(|x| x != &v[0]))
+        {
+            varying.push(c.name);
         }
+        let v: Vec<VarLenUnicode> = v.iter().map(|s| text(s)).collect();
         let ds = f
             .new_dataset_builder()
             .with_data(ArrayView1::from(&v[..]))
-            .create(name)?;
+            .create(c.name)?;
         dimscale::attach(&ds, &run, 0)?;
     }
-    write_stacked(f, runs, &run, &varying)
+    write_stacked(f, sum, &run, &varying)
 }
 
 /// Every run's series over (run, time) at the root, `time` the union of the runs'
@@ -198,54 +290,33 @@ fn write_summary(f: &Group, runs: &[StoredRun]) -> Result<()> {
 /// that vary (and the outcome) as its coordinates, so that xarray puts them on `run`.
 fn write_stacked(
     f: &Group,
-    runs: &[StoredRun],
+    sum: &Summary,
     run: &hdf5::Dataset,
     varying: &[&str],
-) -> Result<()> {
-    let mut times: Vec<f64> = runs.iter().flat_map(|r| r.time.iter().copied()).collect();
-    times.sort_by(f64::total_cmp);
-    times.dedup();
+) -> Result<Stacked> {
+    let times = sum.union_of_times();
     let time = f
         .new_dataset_builder()
         .with_data(ArrayView1::from(&times[..]))
         .create(TIME)?;
     dimscale::set_scale(&time, TIME)?;
     describe(&time, "day", "output times of any run")?;
-    // Where each run's outputs fall among them.
-    let columns: Vec<Vec<usize>> = runs
-        .iter()
-        .map(|r| {
-            r.time
-                .iter()
-                .map(|t| times.partition_point(|u| u < t))
-                .collect()
-        })
-        .collect();
     let coordinates = varying.join(" ");
-    for (k, (name, units, long)) in SERIES.iter().enumerate() {
-        let mut a = Array2::from_elem((runs.len(), times.len()), f64::NAN);
-        for (i, (r, cols)) in runs.iter().zip(&columns).enumerate() {
-            for (&j, v) in cols.iter().zip(&r.series[k]) {
-                a[[i, j]] = *v;
-            }
-        }
-        let ds = f.new_dataset_builder().with_data(&a).create(*name)?;
+    let mut datasets = Vec::with_capacity(SERIES.len());
+    for (name, units, long) in SERIES {
+        let ds = f
+            .new_dataset::<f64>()
+            .shape((sum.ids.len(), times.len()))
+            .create(*name)?;
         dimscale::attach(&ds, run, 0)?;
         dimscale::attach(&ds, &time, 1)?;
         describe(&ds, units, long)?;
         if !coordinates.is_empty() {
             put_attr(&ds, "coordinates", &Attr::Text(coordinates.clone()))?;
         }
+        datasets.push(ds);
     }
-    for name in FINAL_OF {
-        let k = SERIES
-            .iter()
-            .position(|(n, _, _)| n == name)
-            .expect("FINAL_OF names series of the layout");
-        let v: Vec<f64> = runs
-            .iter()
-            .map(|r| r.series[k].last().copied().unwrap_or(f64::NAN))
-            .collect();
+    for (name, (v, k)) in FINAL_OF.iter().zip(sum.finals.iter().zip(final_series())) {
         let ds = f
             .new_dataset_builder()
             .with_data(ArrayView1::from(&v[..]))
@@ -254,7 +325,71 @@ fn write_stacked(
         let (_, units, long) = SERIES[k];
         describe(&ds, units, &format!("{long}, at the run's last output"))?;
     }
-    Ok(())
+    Ok(Stacked::new(datasets, times))
+}
+
+/// The stacked series, written a block of runs at a time as the runs go by.
+struct Stacked {
+    datasets: Vec<hdf5::Dataset>,
+    times: Vec<f64>,
+    /// Per series, the rows of the block not yet written.
+    block: Vec<Array2<f64>>,
+    /// The first run of the block, and how many rows of it are filled.
+    first: usize,
+    filled: usize,
+}
+
+/// Bytes of stacked rows held before they are written.
+const STACKED_BLOCK_BYTES: usize = 8 << 20;
+
+impl Stacked {
+    fn new(datasets: Vec<hdf5::Dataset>, times: Vec<f64>) -> Self {
+        let rows = (STACKED_BLOCK_BYTES / (8 * times.len().max(1) * SERIES.len())).max(1);
+        Stacked {
+            block: vec![Array2::from_elem((rows, times.len()), f64::NAN); datasets.len()],
+            datasets,
+            times,
+            first: 0,
+            filled: 0,
+        }
+    }
+
+    fn push(&mut self, r: &StoredRun) -> Result<()> {
+        // Where the run's outputs fall among all output times.
+        let columns: Vec<usize> = r
+            .time
+            .iter()
+            .map(|t| self.times.partition_point(|u| u < t))
+            .collect();
+        for (a, series) in self.block.iter_mut().zip(&r.series) {
+            let mut row = a.row_mut(self.filled);
+            row.fill(f64::NAN);
+            for (&j, v) in columns.iter().zip(series) {
+                row[j] = *v;
+            }
+        }
+        self.filled += 1;
+        if self.filled == self.block[0].nrows() {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<()> {
+        if self.filled == 0 {
+            return Ok(());
+        }
+        let (a, b) = (self.first, self.first + self.filled);
+        for (ds, block) in self.datasets.iter().zip(&self.block) {
+            ds.write_slice(
+                block.slice(ndarray::s![..self.filled, ..]),
+                ndarray::s![a..b, ..],
+            )?;
+        }
+        self.first = b;
+        self.filled = 0;
+        Ok(())
+    }
 }
 
 fn temporary(path: &Path) -> PathBuf {
@@ -291,8 +426,9 @@ pub(super) fn io(e: std::io::Error) -> hdf5::Error {
     hdf5::Error::from(e.to_string())
 }
 
-/// Write one finished run to `dir/<id>.h5`, atomically. Not flushed to disk: a part lost
-/// to a power cut reads as damaged, is skipped on resume and its run computed again.
+/// Write one finished run to `dir/<id>.h5`, atomically, as sweeps did before the journal
+/// (`OUT.h5.parts/`): a sweep still resumes from such parts, and this writes them for the
+/// tests that it does.
 pub fn write_part(dir: &Path, run: &StoredRun) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(io)?;
     let path = dir.join(format!("{}.h5", run.id));
@@ -311,6 +447,16 @@ pub fn write_part(dir: &Path, run: &StoredRun) -> Result<PathBuf> {
 /// Write a whole result file atomically: a new file under a temporary name, then a
 /// rename over `path`, so readers only ever see a complete file.
 pub fn write_file(path: &Path, info: &FileInfo, runs: &[StoredRun]) -> Result<()> {
+    write_runs(path, info, runs.len(), &mut |i, f| f(&runs[i]))
+}
+
+/// Hands run `i` of a file being written to the function given.
+pub type Visit<'a> = dyn FnMut(usize, &mut dyn FnMut(&StoredRun) -> Result<()>) -> Result<()> + 'a;
+
+/// [`write_file`] for runs that are not all in memory: `visit(i, f)` calls `f` with the
+/// `i`-th of `n` runs, and is asked for each run twice (the summary, then the runs), so
+/// that only one run need be in memory at a time.
+pub fn write_runs(path: &Path, info: &FileInfo, n: usize, visit: &mut Visit) -> Result<()> {
     replace_whole(path, |tmp| {
         let f = File::create(tmp)?;
         put_attr(&f, "tool", &Attr::Text(TOOL.into()))?;
@@ -325,17 +471,32 @@ pub fn write_file(path: &Path, info: &FileInfo, runs: &[StoredRun]) -> Result<()
         put_attr(&f, "name", &Attr::Text(info.name.clone()))?;
         put_attr(&f, "manifest", &Attr::Text(info.manifest.clone()))?;
         put_attr(&f, "manifest_file", &Attr::Text(info.manifest_file.clone()))?;
-        put_attr(&f, "run_count", &Attr::Int(runs.len() as i64))?;
+        put_attr(&f, "run_count", &Attr::Int(n as i64))?;
         let axes: Vec<String> = info.axes.iter().map(|(k, n)| format!("{k}={n}")).collect();
         put_attr(&f, "axes", &Attr::Text(axes.join(" ")))?;
         if let Some(shard) = &info.shard {
             put_attr(&f, "shard", &Attr::Text(shard.clone()))?;
         }
-        write_summary(&f, runs)?;
-        let g = f.create_group(RUNS)?;
-        for run in runs {
-            write_run(&g, run)?;
+        let mut sum = Summary::new(n);
+        let finals = final_series();
+        for i in 0..n {
+            visit(i, &mut |r| {
+                sum.push(r, &finals);
+                Ok(())
+            })?;
         }
+        let mut stacked = write_summary(&f, &sum)?;
+        drop(sum);
+        let g = f.create_group(RUNS)?;
+        for i in 0..n {
+            visit(i, &mut |r| {
+                write_run(&g, r)?;
+                stacked.push(r)
+            })?;
+        }
+        stacked.flush()?;
+        drop(stacked);
+        drop(g);
         f.close()
     })
 }

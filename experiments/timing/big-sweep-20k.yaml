@@ -1,0 +1,10 @@
+# The 20000-run variant of big-sweep.yaml (400 diffusivities x 50 depletion rates), a cosine
+# trench on 64 cells to 10 days with 21 outputs; about 1.5 GB of data. Timed by
+# scripts/time_big_sweep.sh (docs/performance.md, "Large sweeps").
+name: big-20k
+geometry: {shape: cosine, mean: 2, amplitude: 0.5, wavenumber: 3}
+physics:
+  diffusivity: {start: 1e-4, stop: 1e-2, count: 400, spacing: log}
+  depletion_rate: {start: 0, stop: 0.2, count: 50}
+numerics: {scheme: kt, integrator: ssp-rk3, cells: 64}
+time: {end: 10, output_interval: 0.5}

@@ -1,0 +1,49 @@
+//! Where the stored runs of a sweep are kept while its result file is written: in
+//! earlier result files, in the journal, or in the part files of earlier versions. Each
+//! run is read back when the file being written asks for it, one at a time.
+
+use crate::store::journal::{self, Entry};
+use crate::store::{Reader, StoredRun};
+use std::path::PathBuf;
+
+/// Where one stored run is.
+#[derive(Clone, Debug)]
+pub enum Kept {
+    /// In the result file `Shelf::files[i]`.
+    File(usize),
+    /// In the journal.
+    Journal(Entry),
+    /// In a part file of an earlier version (`OUT.h5.parts/<id>.h5`).
+    Part(PathBuf),
+}
+
+/// The files stored runs are read from, open.
+#[derive(Default)]
+pub struct Shelf {
+    pub files: Vec<Reader>,
+    pub journal: Option<journal::Reader>,
+    buf: Vec<u8>,
+}
+
+impl Shelf {
+    /// Call `f` with run `id`, read from where `kept` says; an error names the file.
+    pub fn visit(
+        &mut self,
+        id: &str,
+        kept: &Kept,
+        f: &mut dyn FnMut(&StoredRun) -> hdf5::Result<()>,
+    ) -> hdf5::Result<()> {
+        let run = match kept {
+            Kept::File(i) => self.files[*i].run(id).map_err(|e| e.to_string()),
+            Kept::Part(path) => Reader::open(path)
+                .and_then(|r| r.run(id))
+                .map_err(|e| e.to_string()),
+            Kept::Journal(entry) => match &self.journal {
+                Some(j) => j.read(entry, &mut self.buf),
+                None => Err(format!("run {id}: the journal is not open")),
+            },
+        }
+        .map_err(hdf5::Error::from)?;
+        f(&run)
+    }
+}
