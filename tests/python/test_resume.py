@@ -9,6 +9,7 @@ import signal
 import subprocess
 import time
 
+import sys
 from pathlib import Path
 
 import h5py
@@ -31,33 +32,39 @@ def count(pattern, text):
     return int(re.search(pattern, text, re.M).group(1))
 
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
+import journal  # noqa: E402  (scripts/journal.py: the documented format, read independently)
+
+
+def finished_in(path):
+    """The runs a journal holds whole (none if it is not there)."""
+    return journal.finished(path) if path.exists() else []
+
+
 def test_kill_minus_9_mid_sweep_then_resume(binary, tool, tmp_path):
     manifest = tmp_path / "slow.yaml"
     manifest.write_text(SLOW)
-    parts = tmp_path / "slow.h5.parts"
+    log = tmp_path / "slow.h5.journal"
     proc = subprocess.Popen([str(binary), "run", str(manifest), "-o", "slow.h5", "-j", "2"],
                             cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:
-        done = list(parts.glob("*.h5")) if parts.exists() else []
-        if len(done) >= 3 or proc.poll() is not None:
+        if len(finished_in(log)) >= 3 or proc.poll() is not None:
             break
         time.sleep(0.02)
     assert proc.poll() is None, "the sweep finished before it could be killed: make the runs slower"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    # No result file yet (it is only ever written whole), and every finished part reads.
+    # No result file yet (it is only ever written whole), and the journal holds the
+    # finished runs.
     assert not (tmp_path / "slow.h5").exists()
-    finished = sorted(p.stem for p in parts.glob("*.h5"))
+    finished = sorted(finished_in(log))
     assert len(finished) >= 3
-    for p in parts.glob("*.h5"):
-        with h5py.File(p, "r") as f:
-            assert list(f["runs"]) == [p.stem]
 
     out = tool("run", manifest, "-o", "slow.h5", "-j", "2").stdout
     assert count(r"reused (\d+)", out) >= len(finished)
     assert count(r"computed\s+(\d+)", out) == 12 - count(r"reused (\d+)", out)
-    assert not parts.exists()
+    assert not log.exists() and not (tmp_path / "slow.h5.parts").exists()
     with h5py.File(tmp_path / "slow.h5", "r") as f:
         assert len(f["runs"]) == 12
         assert set(finished) <= set(f["runs"])
@@ -116,12 +123,12 @@ def test_a_foreign_file_is_refused_and_left_alone(tool, tmp_path):
 def test_ctrl_c_saves_finished_runs_and_says_how_to_resume(binary, tool, tmp_path):
     manifest = tmp_path / "slow.yaml"
     manifest.write_text(SLOW)
-    parts = tmp_path / "slow.h5.parts"
+    log = tmp_path / "slow.h5.journal"
     proc = subprocess.Popen([str(binary), "run", str(manifest), "-o", "slow.h5", "-j", "2"],
                             cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
-        if parts.exists() and len(list(parts.glob("*.h5"))) >= 2:
+        if len(finished_in(log)) >= 2:
             break
         time.sleep(0.02)
     assert proc.poll() is None, "the sweep finished before it could be interrupted"
@@ -160,11 +167,11 @@ def test_a_full_disk_stops_the_sweep_keeps_finished_runs_and_a_rerun_resumes(bin
         proc = tool("run", manifest, "-o", disk / "slow.h5", "-j", "2", check=False)
         assert proc.returncode == 2, proc.stdout + proc.stderr
         assert "cannot write" in proc.stderr and "run the same command again to resume" in proc.stderr, proc.stderr
-        kept = count(r"the (\d+) runs finished so far are kept", proc.stderr)
+        kept = count(r"the (\d+) runs finished so far are kept in (\S+)", proc.stderr)
         assert kept >= 1
-        for p in (disk / "slow.h5.parts").glob("*.h5"):
-            with h5py.File(p, "r") as f:
-                assert list(f["runs"]) == [p.stem]
+        # The journal holds them whole: a write cut off by the full disk was cut back.
+        assert len(finished_in(disk / "slow.h5.journal")) == kept
+        assert journal.records(disk / "slow.h5.journal")[1] == (disk / "slow.h5.journal").stat().st_size
         assert not (disk / "slow.h5").exists()
         subprocess.run(["mount", "-o", "remount,size=64m", str(disk)], check=True)
         out = tool("run", manifest, "-o", disk / "slow.h5", "-j", "2").stdout
@@ -193,7 +200,7 @@ def test_a_bad_manifest_or_output_path_writes_nothing(tool, tmp_path):
         assert proc.returncode == 2, (words, proc.stdout, proc.stderr)
         assert words in proc.stderr and proc.stderr.count("\n") == 1, (words, proc.stderr)
         assert (tmp_path / "out.h5").read_bytes() == before
-        assert not (tmp_path / "out.h5.parts").exists()
+        assert not (tmp_path / "out.h5.journal").exists()
     manifest.write_text(good)
     proc = tool("run", manifest, "-o", tmp_path / "no" / "such" / "dir" / "out.h5", check=False)
     assert proc.returncode == 2 and "does not exist" in proc.stderr, proc.stderr
