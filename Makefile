@@ -13,7 +13,7 @@ FIT_DATA := --data experiments/data/bidan-synthetic-areas.csv --interface experi
 MANIFESTS := $(filter-out $(FIT_MANIFEST),$(sort $(wildcard experiments/*.yaml))) experiments/outlines/non-star.yaml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep synthetic-data figures report charts stability auto-cost bdf-compare nightly slurm-test test lint pytest bench clean
+.PHONY: all build deps sweep synthetic-data figures report charts stability auto-cost bdf-compare nightly slurm-test test lint pytest bench time-big-sweep clean
 
 all: build
 
@@ -151,6 +151,13 @@ bench: deps $(VENV)/.installed
 	$(CARGO) bench --locked --bench sweep
 	$(VENV)/bin/python scripts/bench_table.py
 	$(VENV)/bin/python scripts/splice_results.py results/bench.md
+
+# Issue 17's large sweep (5000 runs; BIG=experiments/timing/big-sweep-20k.yaml for 20 000)
+# end to end: wall time, the share spent writing, peak RSS, then `check` and `merge` of its
+# file, each with the load average (docs/performance.md, "Large sweeps").
+BIG ?= experiments/timing/big-sweep.yaml
+time-big-sweep: build
+	bash scripts/time_big_sweep.sh $(BIG) $(BIN)
 
 clean:
 	$(CARGO) clean

@@ -43,7 +43,8 @@ fn benches(c: &mut Criterion) {
             b.iter(|| black_box(sweep(&m, &opts).expect("sweep")))
         });
     }
-    // The writing alone: every run as a part and then the whole file, as a sweep does.
+    // The writing alone: every run appended to a journal (flushed once, as a batch of
+    // group commit is) and then the whole file, as a sweep does.
     let stored: Vec<StoredRun> = m
         .runs
         .iter()
@@ -58,12 +59,14 @@ fn benches(c: &mut Criterion) {
         shard: None,
         tool_version: String::new(),
     };
-    let parts = dir.join("parts");
-    g.bench_function("write-parts", |b| {
+    let journal = dir.join("bench.h5.journal");
+    g.bench_function("write-journal", |b| {
         b.iter(|| {
+            let mut w = tissuegrowth::store::journal::Writer::open(&journal, 0).expect("journal");
             for r in &stored {
-                tissuegrowth::store::write_part(&parts, r).expect("part");
+                w.append(r).expect("appended");
             }
+            w.sync().expect("flushed")
         })
     });
     g.bench_function("write-file", |b| {

@@ -35,14 +35,14 @@ def estimates():
 
 def sweep_rows(seconds):
     """The sweep bench: eight equal runs at -j 1 and -j 2, and its HDF5 writing alone."""
-    need = ["sweep/jobs-1", "sweep/jobs-2", "sweep/write-parts", "sweep/write-file"]
+    need = ["sweep/jobs-1", "sweep/jobs-2", "sweep/write-journal", "sweep/write-file"]
     if not all(k in seconds for k in need):
         return ["| measure | result |", "|---|---|", "| sweep | not measured: run `cargo bench --bench sweep` |"]
     one, two, parts, whole = (seconds[k] for k in need)
     return ["| measure | result |", "|---|---|",
             f"| sweep, `-j 1` | {one:.2f} s |",
             f"| sweep, `-j 2` | {two:.2f} s: **{one / two:.2f}× faster** |",
-            f"| writing the 8 parts (concurrent with computing) | {parts * 1e3:.1f} ms |",
+            f"| appending the 8 runs to the journal (concurrent with computing) | {parts * 1e3:.1f} ms |",
             f"| writing the result file (after the last run) | {whole * 1e3:.1f} ms |",
             f"| HDF5 writing as a share of the `-j 2` sweep | {100 * (parts + whole) / two:.1f} % "
             f"({100 * whole / two:.1f} % on the critical path) |"]

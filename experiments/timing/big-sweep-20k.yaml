@@ -2,6 +2,7 @@
 # trench on 64 cells to 10 days with 21 outputs; about 1.5 GB of data. Timed by
 # scripts/time_big_sweep.sh (docs/performance.md, "Large sweeps").
 name: big-20k
+max_runs: 20000
 geometry: {shape: cosine, mean: 2, amplitude: 0.5, wavenumber: 3}
 physics:
   diffusivity: {start: 1e-4, stop: 1e-2, count: 400, spacing: log}

@@ -431,10 +431,11 @@ pub(super) fn summary(m: &Manifest, rep: &Report, out: &std::path::Path) -> Stri
     }
     s += &format!("output       {}\n", out.display());
     s += &format!(
-        "sweep time   {:.3} s wall, {:.3} s writing HDF5 ({:.1} %)\n",
+        "sweep time   {:.3} s wall, {:.3} s writing HDF5 ({:.1} %), {:.3} s journal beside the computing\n",
         rep.wall_seconds,
         rep.write_seconds,
-        100.0 * rep.write_seconds / rep.wall_seconds.max(1e-12)
+        100.0 * rep.write_seconds / rep.wall_seconds.max(1e-12),
+        rep.journal_seconds,
     );
     s
 }

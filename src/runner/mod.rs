@@ -78,7 +78,10 @@ pub struct Report {
     /// The largest `max_cell_error` of the runs (NaN ones left out; 0 for none).
     pub worst_cell_error: f64,
     pub wall_seconds: f64,
-    /// Seconds spent writing (the journal, its flushes, and the result file).
+    /// Seconds the writer thread spent appending to the journal and flushing it, beside
+    /// the computing.
+    pub journal_seconds: f64,
+    /// Seconds spent writing the HDF5 result file (and a set-aside file) after the runs.
     pub write_seconds: f64,
     /// The run, when the manifest has exactly one (its summary is printed).
     pub single: Option<StoredRun>,
@@ -165,7 +168,7 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
     let writer = journal::Writer::open(&journal, journal_len)
         .map_err(|reason| write_error(&journal, &parts, &journal, reason))?;
     let progress = Progress::new(m.runs.len(), reused, opts.quiet);
-    let (new_runs, mut write_seconds) = compute(&todo, opts, writer, &parts, progress)?;
+    let (new_runs, journal_seconds) = compute(&todo, opts, writer, &parts, progress)?;
     let computed = new_runs.len();
     if computed > 0 && shelf.journal.is_none() {
         shelf.journal = Some(
@@ -205,7 +208,7 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         })
     })
     .map_err(|e| write_error(&journal, &parts, &opts.out, e.to_string()))?;
-    write_seconds += t.elapsed().as_secs_f64();
+    let write_seconds = t.elapsed().as_secs_f64();
     // The result file is in place (and on disk): what the journal and the parts held
     // is in it.
     drop(shelf);
@@ -227,6 +230,7 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         failures: facts.failures,
         worst_cell_error: facts.worst_cell_error,
         wall_seconds: start.elapsed().as_secs_f64(),
+        journal_seconds,
         write_seconds,
         single: facts.single,
     })

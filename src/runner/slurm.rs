@@ -100,7 +100,7 @@ fn array_script(job: &Job, p: &Paths) -> String {
         "#!/bin/bash\n\
          # Shards of {manifest}: task I runs shard I of {n}. Resubmit failed shards alone with\n\
          #   sbatch --array=I[,J…] {script}\n\
-         # (a rerun resumes within the shard from its .parts directory).\n\
+         # (a rerun resumes within the shard from its .journal).\n\
          #SBATCH --job-name=tg-{name}\n\
          #SBATCH --array=1-{n}\n\
          #SBATCH --cpus-per-task={cpus}\n\

@@ -22,3 +22,22 @@ pub use fit::write_fit;
 pub use read::{read_file, read_run_ids, Reader, StoreError};
 pub use record::{Attr, Field, Results, Series, StoredFront, StoredRun};
 pub use write::{now_utc, write_file, write_part, write_runs, FileInfo, Visit};
+
+/// Bytes of metadata HDF5 may cache per open file. The cache counts an object header by
+/// its size on disk but holds it decoded, which for this layout's many small datasets is
+/// tens of times more: with the library's default (up to 32 MB) reading a 5000-run file
+/// run by run grew to 540 MB, and writing one grew with the number of runs. One run's
+/// headers fit in far less.
+const METADATA_CACHE_BYTES: usize = 2 << 20;
+
+/// How every file of the tool is opened or created: with that bounded cache.
+fn bounded_cache() -> hdf5::FileBuilder {
+    let mut cache = hdf5::plist::file_access::MetadataCacheConfig::default();
+    cache.set_initial_size = true;
+    cache.initial_size = METADATA_CACHE_BYTES;
+    cache.min_size = METADATA_CACHE_BYTES / 2;
+    cache.max_size = METADATA_CACHE_BYTES;
+    let mut b = hdf5::File::with_options();
+    b.with_fapl(|p| p.mdc_config(&cache));
+    b
+}

@@ -44,23 +44,6 @@ fn text_attr(loc: &Location, name: &str) -> Option<String> {
         .and_then(|a| a.as_text().map(str::to_string))
 }
 
-/// Bytes of metadata HDF5 may cache while reading. The cache counts an object header by
-/// its size on disk, but holds it decoded, which for this layout's small datasets is
-/// tens of times more: with the library's default (up to 32 MB) reading a 5000-run file
-/// run by run grew to 540 MB; the headers of one run fit in far less.
-const METADATA_CACHE_BYTES: usize = 1 << 20;
-
-fn open_bounded(path: &Path) -> hdf5::Result<File> {
-    let mut cache = hdf5::plist::file_access::MetadataCacheConfig::default();
-    cache.set_initial_size = true;
-    cache.initial_size = METADATA_CACHE_BYTES;
-    cache.min_size = METADATA_CACHE_BYTES / 2;
-    cache.max_size = METADATA_CACHE_BYTES;
-    File::with_options()
-        .with_fapl(|p| p.mdc_config(&cache))
-        .open(path)
-}
-
 /// Open `path` as one of this tool's files, checking who wrote it and the layout version.
 fn open(path: &Path) -> Result<File, StoreError> {
     let p = path.display().to_string();
@@ -73,10 +56,12 @@ fn open(path: &Path) -> Result<File, StoreError> {
     // The library would print its error stack for a file that is not HDF5; the error
     // returned says the same in one line.
     hdf5::silence_errors(true);
-    let file = open_bounded(path).map_err(|e| StoreError::Unreadable {
-        path: p.clone(),
-        reason: e.to_string(),
-    })?;
+    let file = super::bounded_cache()
+        .open(path)
+        .map_err(|e| StoreError::Unreadable {
+            path: p.clone(),
+            reason: e.to_string(),
+        })?;
     match text_attr(&file, "tool") {
         Some(t) if t == TOOL => {}
         Some(t) => {
