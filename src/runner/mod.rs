@@ -100,12 +100,12 @@ pub enum SweepError {
     },
     #[error("cannot read the journal {reason}; nothing was computed or written: move it away to start afresh")]
     Journal { reason: String },
-    #[error("cannot write {path}: {reason}; the {kept} runs finished so far are kept in {parts}: fix the cause and run the same command again to resume")]
+    #[error("cannot write {path}: {reason}; the {kept} runs finished so far are kept in {journal}: fix the cause and run the same command again to resume")]
     Write {
         path: String,
         reason: String,
         kept: usize,
-        parts: String,
+        journal: String,
     },
     #[error("interrupted: {done} of {total} runs are stored in {out} (runs in flight were abandoned); run the same command again to resume")]
     Interrupted {
@@ -412,11 +412,17 @@ fn write_error(journal: &Path, parts: &Path, path: &Path, reason: String) -> Swe
     if let Ok(scan) = journal::scan(journal) {
         kept.extend(scan.entries.into_iter().map(|e| e.id));
     }
+    // The reason may begin with the path it is about, which the message names already.
+    let shown = path.display().to_string();
+    let reason = match reason.strip_prefix(&format!("{shown}: ")) {
+        Some(rest) => rest.to_string(),
+        None => reason,
+    };
     SweepError::Write {
-        path: path.display().to_string(),
+        path: shown,
         reason,
         kept: kept.len(),
-        parts: journal.display().to_string(),
+        journal: journal.display().to_string(),
     }
 }
 

@@ -218,7 +218,9 @@ impl Writer {
             .open(path)
             .map_err(|e| io_err(path, e))?;
         let mut len = good_len;
-        if len < FILE_HEADER_LEN {
+        let size = file.metadata().map_err(|e| io_err(path, e))?.len();
+        // Shorter than scanned: removed or replaced since; begin a new journal.
+        if len < FILE_HEADER_LEN || size < len {
             file.set_len(0).map_err(|e| io_err(path, e))?;
             file.write_all(&file_header())
                 .map_err(|e| io_err(path, e))?;

@@ -23,14 +23,15 @@ pub use read::{read_file, read_run_ids, Reader, StoreError};
 pub use record::{Attr, Field, Results, Series, StoredFront, StoredRun};
 pub use write::{now_utc, write_file, write_part, write_runs, FileInfo, Visit};
 
-/// Bytes of metadata HDF5 may cache per open file. The cache counts an object header by
-/// its size on disk but holds it decoded, which for this layout's many small datasets is
-/// tens of times more: with the library's default (up to 32 MB) reading a 5000-run file
-/// run by run grew to 540 MB, and writing one grew with the number of runs. One run's
-/// headers fit in far less.
+/// Bytes of metadata HDF5 may cache for a file being read. The cache counts an object
+/// header by its size on disk but holds it decoded, which for this layout's many small
+/// datasets is tens of times more: with the library's default (up to 32 MB) reading a
+/// 5000-run file run by run grew to 540 MB; one run's headers fit in far less. (Files
+/// being written keep the default: bounded like this, writing the groups of 20 000 runs
+/// took five times as long and used no less memory.)
 const METADATA_CACHE_BYTES: usize = 2 << 20;
 
-/// How every file of the tool is opened or created: with that bounded cache.
+/// How files are opened for reading: with that bounded cache.
 fn bounded_cache() -> hdf5::FileBuilder {
     let mut cache = hdf5::plist::file_access::MetadataCacheConfig::default();
     cache.set_initial_size = true;

@@ -458,7 +458,7 @@ pub type Visit<'a> = dyn FnMut(usize, &mut dyn FnMut(&StoredRun) -> Result<()>) 
 /// that only one run need be in memory at a time.
 pub fn write_runs(path: &Path, info: &FileInfo, n: usize, visit: &mut Visit) -> Result<()> {
     replace_whole(path, |tmp| {
-        let f = super::bounded_cache().create(tmp)?;
+        let f = File::create(tmp)?;
         put_attr(&f, "tool", &Attr::Text(TOOL.into()))?;
         put_attr(&f, "layout_version", &Attr::Int(LAYOUT_VERSION))?;
         put_attr(&f, "tool_version", &Attr::Text(info.tool_version.clone()))?;
