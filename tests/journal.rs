@@ -97,7 +97,7 @@ fn a_sweep_resumes_from_its_journal_and_from_old_parts_bit_for_bit() {
         let b = back.iter().find(|r| r.id == s.id).expect("there");
         assert_eq!(b.attr("wall_seconds"), None);
         assert!(
-            bits(&[b.clone()]) == bits(&[comparable(s.clone())]),
+            bits(std::slice::from_ref(b)) == bits(&[comparable(s.clone())]),
             "{}",
             s.id
         );

@@ -33,11 +33,13 @@ const METADATA_CACHE_BYTES: usize = 2 << 20;
 
 /// How files are opened for reading: with that bounded cache.
 fn bounded_cache() -> hdf5::FileBuilder {
-    let mut cache = hdf5::plist::file_access::MetadataCacheConfig::default();
-    cache.set_initial_size = true;
-    cache.initial_size = METADATA_CACHE_BYTES;
-    cache.min_size = METADATA_CACHE_BYTES / 2;
-    cache.max_size = METADATA_CACHE_BYTES;
+    let cache = hdf5::plist::file_access::MetadataCacheConfig {
+        set_initial_size: true,
+        initial_size: METADATA_CACHE_BYTES,
+        min_size: METADATA_CACHE_BYTES / 2,
+        max_size: METADATA_CACHE_BYTES,
+        ..Default::default()
+    };
     let mut b = hdf5::File::with_options();
     b.with_fapl(|p| p.mdc_config(&cache));
     b
