@@ -28,12 +28,13 @@ numerics: {scheme: kt, integrator: euler, cells: 320}
 time: {end: 8, output_interval: 2}
 """
 
-# 2000 short runs (16 cells): seconds to compute, and as long again to write.
+# 1000 short runs (16 cells): a second or two to compute, a few seconds to write (HDF5's
+# cost per run group), so that kills land while computing and while writing the file.
 LARGE = """\
 name: large
 geometry: {shape: cosine, mean: 2, amplitude: 0.5, wavenumber: 3}
 physics:
-  diffusivity: {start: 1e-4, stop: 1e-2, count: 40, spacing: log}
+  diffusivity: {start: 1e-4, stop: 1e-2, count: 20, spacing: log}
   depletion_rate: {start: 0, stop: 0.2, count: 50}
 numerics: {scheme: kt, integrator: ssp-rk3, cells: 16}
 time: {end: 10, output_interval: 0.5}
@@ -133,7 +134,7 @@ def test_kill_minus_9_at_three_random_moments_of_a_large_sweep(binary, tool, tmp
             proc.wait()
         # Every run the progress reported finished (after its journal batch was
         # flushed) is still stored.
-        reported = set(re.findall(r"^\[\d+/2000\] (r[0-9a-f]{12}) ", stderr.read_text(), re.M))
+        reported = set(re.findall(r"^\[\d+/1000\] (r[0-9a-f]{12}) ", stderr.read_text(), re.M))
         known |= reported
         stored = set(journal.finished(log)) if log.exists() else set()
         if out.exists():
@@ -145,6 +146,6 @@ def test_kill_minus_9_at_three_random_moments_of_a_large_sweep(binary, tool, tmp
         known = stored
     proc = tool("run", "large.yaml", "-o", "large.h5", "-j", "2")
     assert count(r"reused (\d+)", proc.stdout) >= len(known)
-    assert count(r"reused (\d+)", proc.stdout) + count(r"computed\s+(\d+)", proc.stdout) == 2000
+    assert count(r"reused (\d+)", proc.stdout) + count(r"computed\s+(\d+)", proc.stdout) == 1000
     assert not log.exists()
     assert differences(reference, out) == []
