@@ -9,6 +9,7 @@ use tissuegrowth::measured::{Estimate, IntervalEnd, Profile, Uncertainty};
 use tissuegrowth::runner::Report;
 use tissuegrowth::simulation::auto::{ladder_solves, Climb, USUAL_DOUBLINGS, USUAL_TOLERANCE};
 use tissuegrowth::simulation::{estimate, ladder_estimate, Outcome, SchemeName};
+use tissuegrowth::store::check::RunCheck;
 use tissuegrowth::store::{Series, StoredRun};
 
 /// The `fit` report: the grid's minimisers, how α was set, what was left out, the map of
@@ -339,9 +340,8 @@ fn table(map: &ErrorMap, values: &[f64], best: Option<(usize, usize)>, what: &st
 }
 
 /// The `check` report and whether everything is within bounds.
-pub(super) fn check(file: &std::path::Path, runs: &[StoredRun], bound: f64) -> (String, bool) {
-    use tissuegrowth::store::check::check_run;
-    let checks: Vec<_> = runs.iter().map(check_run).collect();
+pub(super) fn check(file: &std::path::Path, checks: &[RunCheck], bound: f64) -> (String, bool) {
+    let runs = checks;
     let worst =
         checks
             .iter()
@@ -353,11 +353,11 @@ pub(super) fn check(file: &std::path::Path, runs: &[StoredRun], bound: f64) -> (
         runs.len()
     );
     s += &format!("  {:13}  {:16}  {:>11}\n", "run", "outcome", "cell error");
-    for c in &checks {
+    for c in checks {
         s += &format!("  {:13}  {:16}  {:>11.3e}\n", c.id, c.outcome, c.cell_error);
     }
     let mut bad = 0;
-    for c in &checks {
+    for c in checks {
         let mut lines = Vec::new();
         if c.failed() {
             lines.push(format!(
@@ -567,16 +567,11 @@ fn run_summary(r: &StoredRun) -> String {
 
 pub(super) fn summary(m: &Manifest, rep: &Report, out: &std::path::Path) -> String {
     let mut s = String::new();
-    if rep.runs.len() == 1 {
+    if let Some(run) = &rep.single {
         s += &format!("scene        {}\n", m.name);
-        s += &run_summary(&rep.runs[0]);
+        s += &run_summary(run);
     } else {
-        let worst = rep
-            .runs
-            .iter()
-            .map(|r| r.results().max_cell_error)
-            .filter(|e| !e.is_nan())
-            .fold(0.0, f64::max);
+        let worst = rep.worst_cell_error;
         s += &format!("manifest     {} ({} runs)\n", m.name, rep.total);
         s += &format!(
             "computed     {} runs, reused {}\n",
@@ -609,10 +604,11 @@ pub(super) fn summary(m: &Manifest, rep: &Report, out: &std::path::Path) -> Stri
     }
     s += &format!("output       {}\n", out.display());
     s += &format!(
-        "sweep time   {:.3} s wall, {:.3} s writing HDF5 ({:.1} %)\n",
+        "sweep time   {:.3} s wall, {:.3} s writing HDF5 ({:.1} %), {:.3} s journal beside the computing\n",
         rep.wall_seconds,
         rep.write_seconds,
-        100.0 * rep.write_seconds / rep.wall_seconds.max(1e-12)
+        100.0 * rep.write_seconds / rep.wall_seconds.max(1e-12),
+        rep.journal_seconds,
     );
     s
 }
