@@ -210,10 +210,10 @@ fn pointed_star() -> Substrate {
 /// largest distance shrinking.
 ///
 /// Measured against `kt` at 4096 cells (cross: mirror halves; star: whole). Cross at 6
-/// days, 256, 512, 1024, 2048 points: mean distance 1.8e-4, 8.4e-5, 7.0e-5, 7.0e-5 mm
+/// days, 256, 512, 1024, 2048 points: mean distance 1.8e-4, 8.8e-5, 7.1e-5, 6.9e-5 mm
 /// (the last two at the reference's own level: it moves by 4.3e-5 mm, mean, from 2048
 /// cells, and by 1.3e-4 from 1024 to 8192 at its arm tips' corners); largest 1.3e-3,
-/// 5.0e-4, 2.3e-4, 2.0e-4 mm; L 9.7e-4, 2.2e-4, 1.1e-5, 5.5e-5; A_T within 1.4e-11, N
+/// 5.0e-4, 2.2e-4, 2.0e-4 mm; L 9.6e-4, 2.0e-4, 7.7e-6, 6.0e-5; A_T within 1.4e-11, N
 /// within 5.9e-15. Star at 8 days, 256, 512, 1024 points: mean 1.2e-4, 3.7e-5, 1.4e-5
 /// mm; largest 8.4e-4, 3.7e-4, 1.6e-4 mm; L 7.4e-4, 2.4e-4, 7.6e-5; A_T within
 /// 4.8e-12, N within 1.5e-15. (With the mitre at those corners, before: cross mean

@@ -9,9 +9,17 @@ use tissuegrowth::simulation::{run, Outcome, RunRecord};
 /// Two 1 mm squares joined by a neck 0.2 mm wide and 0.4 mm long.
 const HOURGLASS: &str = "[[0, 0], [1, 0], [1, 0.4], [1.4, 0.4], [1.4, 0], [2.4, 0], [2.4, 1], [1.4, 1], [1.4, 0.6], [1, 0.6], [1, 1], [0, 1]]";
 
+/// The same neck between a 1 mm square and a 0.8 mm one: the two voids close apart
+/// (the symmetric hourglass's close together, in one step).
+const LOPSIDED: &str = "[[0, 0], [1, 0], [1, 0.4], [1.4, 0.4], [1.4, 0.1], [2.2, 0.1], [2.2, 0.9], [1.4, 0.9], [1.4, 0.6], [1, 0.6], [1, 1], [0, 1]]";
+
 fn hourglass(cells: usize, d: f64, a: f64, end: f64, every: f64) -> RunRecord {
+    pore(HOURGLASS, cells, d, a, end, every)
+}
+
+fn pore(points: &str, cells: usize, d: f64, a: f64, end: f64, every: f64) -> RunRecord {
     let text = format!(
-        "geometry: {{shape: outline, points: {HOURGLASS}}}\n\
+        "geometry: {{shape: outline, points: {points}}}\n\
          physics: {{diffusivity: {d}, depletion_rate: {a}}}\n\
          numerics: {{scheme: curve, cells: {cells}}}\n\
          time: {{end: {end}, output_interval: {every}}}\n"
@@ -65,12 +73,12 @@ fn kinds(events: &[FrontEvent]) -> Vec<FrontEventKind> {
 }
 
 /// The neck's flat sides meet first; the run goes on with the two squares, the smaller
-/// void (of the two, the one the cut left less) closes first and is dropped, and the run
-/// ends `pore_closed` when the last one closes.
+/// void closes first and is dropped, and the run ends `pore_closed` when the last one
+/// closes.
 #[test]
 fn an_hourglass_pinches_into_two_voids_that_close_one_by_one() {
     let a = 0.05;
-    let rec = hourglass(480, 0.001, a, 30.0, 0.25);
+    let rec = pore(LOPSIDED, 480, 0.001, a, 30.0, 0.25);
     for e in &rec.events {
         println!(
             "{:?} at {:.6} d, ({:.4}, {:.4}) mm: {:.3e} cells, area {:.3e} mm²",

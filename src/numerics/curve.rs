@@ -280,12 +280,12 @@ impl Curve {
         self.motion(sigma);
         self.diffusion.advance(&mut self.state, d, 0.5 * dt);
         self.deplete(dt);
-        let area = self.state.area();
-        let pairs = remesh(&mut self.state, &mut self.rates.len);
-        if pairs > 0 {
+        let (pairs, added) = remesh(&mut self.state, &mut self.rates.len);
+        if added != 0.0 {
             // A split on an arc moves its new vertex off the chord; the area it adds is
             // given back uniformly, so remeshing keeps the area law.
-            project_area(&mut self.state, area, &mut self.rates);
+            let target = self.state.area() - added;
+            project_area(&mut self.state, target, &mut self.rates);
         }
         self.remeshes += pairs;
         StepInfo {
@@ -516,6 +516,10 @@ fn project_area(s: &mut CurveState, target: f64, r: &mut Rates) {
             return;
         }
         project_once(s, excess, r);
+        // What a Newton step leaves is of order excess²/A: round-off from here.
+        if excess.abs() <= f64::EPSILON.sqrt() * target.abs() {
+            return;
+        }
     }
 }
 
@@ -545,10 +549,10 @@ fn project_once(s: &mut CurveState, excess: f64, r: &mut Rates) {
 }
 
 /// Keep the vertices spread: merge edges much shorter than the mean spacing, split the
-/// longest. Returns how many merge–split pairs it made.
-fn remesh(s: &mut CurveState, len: &mut Vec<f64>) -> usize {
+/// longest. Returns how many merge–split pairs it made and the area its splits added.
+fn remesh(s: &mut CurveState, len: &mut Vec<f64>) -> (usize, f64) {
     let n = s.len();
-    let mut pairs = 0;
+    let (mut pairs, mut added) = (0, 0.0);
     // Each pair moves one vertex; n pairs is more than any step needs.
     for _ in 0..n {
         edge_lengths_into(s, len);
@@ -565,10 +569,10 @@ fn remesh(s: &mut CurveState, len: &mut Vec<f64>) -> usize {
         merge(s, k);
         edge_lengths_into(s, len);
         let (j, _) = extreme(len, |a, b| a > b);
-        split(s, j, len);
+        added += split(s, j, len);
         pairs += 1;
     }
-    pairs
+    (pairs, added)
 }
 
 /// `ℓ_i` of every edge into `len`.
@@ -646,15 +650,16 @@ fn meet(p0: [f64; 2], p1: [f64; 2], p2: [f64; 2], p3: [f64; 2]) -> Option<[f64; 
     Some([p0[0] + t * u[0], p0[1] + t * u[1]])
 }
 
-/// Split edge `j` at its midpoint; the new vertex takes a quarter of the edge from each
-/// end's dual cell, at that end's density.
-fn split(s: &mut CurveState, j: usize, len: &[f64]) {
+/// Split edge `j`; the new vertex takes a quarter of the edge from each end's dual cell,
+/// at that end's density. Returns the area the polygon gained (none on the chord).
+fn split(s: &mut CurveState, j: usize, len: &[f64]) -> f64 {
     let n = s.len();
     let (a, b) = (j, (j + 1) % n);
     let dual = |i: usize| 0.5 * (len[(i + n - 1) % n] + len[i]);
     let l = len[j];
     let (take_a, take_b) = (0.25 * l * s.m[a] / dual(a), 0.25 * l * s.m[b] / dual(b));
     let mut mid = [0.5 * (s.x[a] + s.x[b]), 0.5 * (s.y[a] + s.y[b])];
+    let mut added = 0.0;
     // The new vertex goes on the arc the ends' curvatures describe, the sagitta κ ℓ²/8
     // off the chord: on the chord it would stay behind the front (or ahead) for good.
     // Where the tissue is concave (left turns) κ is the smaller of the two ends'
@@ -678,6 +683,8 @@ fn split(s: &mut CurveState, j: usize, len: &[f64]) {
         let normal = [-(s.y[b] - s.y[a]) / l, (s.x[b] - s.x[a]) / l];
         mid[0] += sagitta * normal[0];
         mid[1] += sagitta * normal[1];
+        // The triangle a, mid, b: the vertex moved into the void takes it off.
+        added = -0.5 * l * sagitta;
     }
     s.m[a] -= take_a;
     s.m[b] -= take_b;
@@ -685,4 +692,5 @@ fn split(s: &mut CurveState, j: usize, len: &[f64]) {
     s.x.insert(at, mid[0]);
     s.y.insert(at, mid[1]);
     s.m.insert(at, take_a + take_b);
+    added
 }
