@@ -162,6 +162,18 @@ fn likelihood_at(ev: &mut Evaluator, values: &[f64]) -> Option<(f64, Option<Poin
     ))
 }
 
+/// Where the next profile point's search starts: this point's optimum on the unit cube,
+/// the profiled parameter `i` at `u`.
+fn warm_start(free: &[Bounded], p: &Point, i: usize, u: f64) -> Vec<f64> {
+    let mut warm: Vec<f64> = free
+        .iter()
+        .zip(&p.values)
+        .map(|(b, &v)| b.to_unit(v))
+        .collect();
+    warm[i] = u;
+    warm
+}
+
 /// Parameter `i` fixed at unit coordinate `ui`, the others re-optimised from `warm` (the
 /// neighbouring point's unit coordinates); `step` is the walk's step, which sets the
 /// re-optimisation's first simplex and tolerance.
@@ -307,12 +319,7 @@ fn walk(
             }
             let p = point_at(ev, i, u, &warm, h, best, &best_u, &mut asked)?;
             let rise = p.value - at_best;
-            warm = free
-                .iter()
-                .zip(&p.values)
-                .map(|(b, &v)| b.to_unit(v))
-                .collect();
-            warm[i] = u;
+            warm = warm_start(&free, &p, i, u);
             out.push(p);
             crossed |= rise >= CHI2_1_95;
             if rise.is_nan() || last || (j >= share && crossed) {
@@ -352,12 +359,7 @@ fn walk(
                 continue;
             }
             let p = point_at(ev, i, u, &warm, h, best, &best_u, &mut asked)?;
-            warm = free
-                .iter()
-                .zip(&p.values)
-                .map(|(b, &v)| b.to_unit(v))
-                .collect();
-            warm[i] = u;
+            warm = warm_start(&free, &p, i, u);
             out.push(p);
         }
     }

@@ -156,6 +156,17 @@ struct Column<T> {
     present: bool,
 }
 
+impl<T> Column<T> {
+    /// An empty column with room for `n` runs.
+    fn new(name: &'static str, n: usize) -> Self {
+        Column {
+            name,
+            values: Vec::with_capacity(n),
+            present: false,
+        }
+    }
+}
+
 /// Where each of [`FINAL_OF`] is among [`SERIES`].
 fn final_series() -> Vec<usize> {
     FINAL_OF
@@ -176,20 +187,9 @@ impl Summary {
             ids: Vec::with_capacity(n),
             numbers: numbers
                 .into_iter()
-                .map(|name| Column {
-                    name,
-                    values: Vec::with_capacity(n),
-                    present: false,
-                })
+                .map(|name| Column::new(name, n))
                 .collect(),
-            names: names
-                .into_iter()
-                .map(|name| Column {
-                    name,
-                    values: Vec::with_capacity(n),
-                    present: false,
-                })
-                .collect(),
+            names: names.into_iter().map(|name| Column::new(name, n)).collect(),
             times: Default::default(),
             finals: vec![Vec::with_capacity(n); FINAL_OF.len()],
         }
