@@ -8,7 +8,7 @@ use super::data::AreaPoint;
 use super::evaluate::Evaluator;
 use super::optimise::{self, nelder_mead};
 use super::settings::{Bounded, Free, Objective, Scale, Settings};
-use super::{compared_traces, shape_of, Comparison, FitError, FitOptions, PointErrors};
+use super::{shape_of, Comparison, FitError, FitOptions, PointErrors};
 use crate::experiment::{registry, PlannedRun};
 use crate::measured::{ErrorMap, Estimate, FreeEstimate};
 use crate::store::StoredRun;
@@ -109,17 +109,13 @@ pub fn estimate(
     s: &Settings,
     o: &FitOptions,
 ) -> Result<Option<Estimate>, FitError> {
-    let traces = compared_traces(data, o);
-    let comparison = Comparison {
-        data,
-        shapes: &map.shapes,
-        traces: &traces,
-        kappa_window: o.kappa_window,
+    // The estimate alone is the first half of the one with its uncertainty.
+    let alone = Settings {
+        profile_points: 0,
+        ..s.clone()
     };
-    let Some(mut ev) = evaluator(planned, runs, map, s, o, &comparison, &[])? else {
-        return Ok(None);
-    };
-    search(&mut ev, map, s).map(Some)
+    let e = super::profile::estimate_with_uncertainty(planned, runs, data, &[], map, &alone, o)?;
+    Ok(e.map(|(e, _)| e))
 }
 
 /// The model at the free parameters' points for `comparison` (and for the `held` rows),
