@@ -13,7 +13,7 @@ FIT_DATA := --data experiments/data/bidan-synthetic-areas.csv --interface experi
 MANIFESTS := $(filter-out $(FIT_MANIFEST),$(sort $(wildcard experiments/*.yaml))) experiments/outlines/non-star.yaml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep synthetic-data figures movies report charts stability auto-cost plan-check bdf-compare nightly slurm-test test lint pytest bench time-big-sweep clean
+.PHONY: all build deps sweep synthetic-data figures movies fit-real report charts stability auto-cost plan-check bdf-compare nightly slurm-test test lint pytest bench time-big-sweep clean
 
 all: build
 
@@ -65,6 +65,19 @@ movies: build $(VENV)/.installed
 	  f=results/$$(basename $$m).h5; [ -f $$f ] || $(BIN) run experiments/$$m.yaml --quiet; \
 	  $(VENV)/bin/python scripts/movies.py $$f; \
 	done
+
+# The model fitted to the 41 real scaffold pores of experiments/data/scaffold-pores/
+# (docs/fitting.md, "Real scaffold pores"): fitted on day 7, day 14 held out and predicted,
+# then the fitted model run for its fronts, and the figures fig_fit_real_*.png. A few
+# minutes on two cores; `make report` then includes the estimates.
+FIT_REAL := experiments/fit/scaffold-pores.yaml
+FIT_REAL_DATA := --data experiments/data/scaffold-pores/areas.csv --interface experiments/data/scaffold-pores/interface.csv
+fit-real: build $(VENV)/.installed
+	@mkdir -p results
+	$(BIN) fit $(FIT_REAL) $(FIT_REAL_DATA) -o results/scaffold-pores-fit.h5 --quiet $(if $(JOBS),-j $(JOBS))
+	$(VENV)/bin/python scripts/fit_real.py manifest results/scaffold-pores-fit.h5 results/scaffold-pores-fit-estimate.yaml
+	$(BIN) run results/scaffold-pores-fit-estimate.yaml --quiet
+	$(VENV)/bin/python scripts/fit_real.py figures results/scaffold-pores-fit.h5 results/scaffold-pores-fit-estimate.h5
 
 # The reproduction table, computed from the sweep's files: results/report.md.
 report: $(VENV)/.installed

@@ -70,6 +70,44 @@ def timestep_spread():
     return out
 
 
+REAL_FIT = RESULTS / "scaffold-pores-fit.h5"
+UNITS = {"v0": "mm/day", "depletion_rate": "1/day", "diffusivity": "mm²/day"}
+
+
+def real_fit():
+    """`make fit-real`'s estimates with their intervals and the held-out coverage, as lines
+    of markdown (a line saying how to make them when its file is not there)."""
+    if not REAL_FIT.exists():
+        return ["", "## The model fitted to real scaffold pores", "",
+                f"Not run yet: `make fit-real` writes {REAL_FIT.relative_to(RESULTS.parent)}."]
+    fit = xr.open_dataset(REAL_FIT, group="fit", engine="h5netcdf")
+    a = fit.attrs
+
+    def interval(name):
+        ends = [("open" if a[f"{side}_{name}_open"] else f"{a[f'{side}_{name}']:.3g}") for side in ("lower", "upper")]
+        return f"{a[f'estimate_{name}']:.3g} [{ends[0]}, {ends[1]}] {UNITS[name]}"
+
+    pred = xr.open_dataset(REAL_FIT, group="fit/prediction", engine="h5netcdf")
+    under = float((pred.measured - pred.predicted).mean())
+    lines = ["", "## The model fitted to real scaffold pores", "",
+             f"`make fit-real`: {a['n_area']} pores fitted on their imaging day ({a['n_distance']} traced void "
+             f"points), {pred.attrs['n_held_out']} held out (day {pred.attrs['hold_out_day']:g}); "
+             f"{a['objective']}, 95 % profile-likelihood intervals. Computed from {REAL_FIT.name}.", "",
+             "| quantity | value |", "|---|---|"]
+    lines += [f"| {name} | {interval(name)} |" for name in a["free_parameters"].split()]
+    lines += [
+        f"| noise levels (maximum likelihood) | σ_A = {a['estimate_sigma_area']:.3g} mm², "
+        f"σ_x = {a['estimate_sigma_distance'] * 1e3:.3g} µm |",
+        f"| held-out day-{pred.attrs['hold_out_day']:g} areas inside their 95 % prediction intervals | "
+        f"{pred.attrs['n_inside']} of {pred.attrs['n_held_out']} |",
+        f"| held-out mean (measured − predicted) A_T | {under:+.3f} mm² |",
+        f"| runs (asked / made / from the cache); seconds (estimate, uncertainty) | "
+        f"{a['runs_asked']} / {a['runs_computed']} / {a['cache_hits']}; "
+        f"{a['estimate_seconds']:.1f}, {a['uncertainty_seconds']:.1f} |",
+    ]
+    return lines
+
+
 def main():
     cf, n_circle = closed_form_agreement()
     lengths = final_lengths()
@@ -111,6 +149,7 @@ def main():
              "Computed by `scripts/report.py` from the files in `results/`; nothing here is typed in.", "",
              "| claim | paper | this project | figure |", "|---|---|---|---|"]
     lines += [f"| {c} | {p} | {m} | {f} |" for c, p, m, f in rows]
+    lines += real_fit()
     out = Path(RESULTS) / "report.md"
     out.write_text("\n".join(lines) + "\n")
     print(out.read_text())

@@ -110,6 +110,9 @@ fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
         },
     )?;
     let measured = tissuegrowth::fit::data::load(&a.data, &a.interface)?;
+    // Every row, the held-out ones too, must name a pore the manifest has on a day its
+    // runs reach, and every pore must have data.
+    tissuegrowth::fit::check_data(&m, &measured)?;
     let (fitted, held) = match &fs.hold_out {
         Some(h) => settings::split(measured.clone(), h)?,
         None => (measured.clone(), Vec::new()),
@@ -135,8 +138,6 @@ fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
         jobs: opts.jobs,
         cancel: Arc::clone(&opts.cancel),
     };
-    // Every row, the held-out ones too, must have a run that reaches its day.
-    tissuegrowth::fit::measured_shapes(&runs, &measured)?;
     let map = tissuegrowth::fit::error_map(&runs, &fitted, &fo)?;
     let estimate = if a.grid_only {
         Ok(None)

@@ -5,7 +5,8 @@
 //! this covers value checks. It understands block mappings, list items (`- key:`) and
 //! one-line flow mappings (`{key: value}`), which is what manifests use.
 
-/// 1-based `(line, column)` of the last key of `path`, nested as given.
+/// 1-based `(line, column)` of the last key of `path`, nested as given. An element `[i]`
+/// is the i-th item (from 0) of the list under the key before it.
 pub fn locate(text: &str, path: &[&str]) -> Option<(usize, usize)> {
     if path.iter().any(|k| k.is_empty()) {
         return None;
@@ -13,7 +14,20 @@ pub fn locate(text: &str, path: &[&str]) -> Option<(usize, usize)> {
     let lines: Vec<&str> = text.lines().collect();
     let (mut line, mut from) = (0usize, 0usize);
     let mut parent: Option<(usize, usize)> = None; // (line, indent of the parent key)
+    let mut in_item = false;
     for key in path {
+        if let Some(index) = key
+            .strip_prefix('[')
+            .and_then(|k| k.strip_suffix(']'))
+            .and_then(|k| k.parse::<usize>().ok())
+        {
+            let (i, col) = list_item(&lines, parent?, index)?;
+            parent = Some((i, col));
+            line = i;
+            from = col + 1;
+            in_item = true;
+            continue;
+        }
         let mut hit = None;
         'scan: for (i, text_line) in lines.iter().enumerate().skip(line) {
             let start = if i == line { from } else { 0 };
@@ -24,8 +38,8 @@ pub fn locate(text: &str, path: &[&str]) -> Option<(usize, usize)> {
             }
             let indent = body.len() - trimmed.len();
             if let Some((pl, pi)) = parent {
-                if i > pl && indent <= pi && !trimmed.starts_with('-') {
-                    break 'scan; // left the parent's block
+                if i > pl && indent <= pi && (in_item || !trimmed.starts_with('-')) {
+                    break 'scan; // left the parent's block (or its list item)
                 }
             }
             let mut search = start;
@@ -48,8 +62,34 @@ pub fn locate(text: &str, path: &[&str]) -> Option<(usize, usize)> {
         parent = Some((i, col));
         line = i;
         from = col + key.len();
+        in_item = false;
     }
     parent.map(|(i, c)| (i + 1, c + 1))
+}
+
+/// `(line, column of its '-')` of item `index` of the block list under the key at
+/// `(line, indent)`: the items are the lines of the list's own indent that start with '-'.
+fn list_item(lines: &[&str], (pl, pi): (usize, usize), index: usize) -> Option<(usize, usize)> {
+    let mut item_indent = None;
+    let mut seen = 0;
+    for (i, text_line) in lines.iter().enumerate().skip(pl + 1) {
+        let body = strip_comment(text_line);
+        let trimmed = body.trim_start();
+        if trimmed.is_empty() {
+            continue;
+        }
+        let indent = body.len() - trimmed.len();
+        if indent < pi || (indent == pi && !trimmed.starts_with('-')) {
+            return None; // left the key's block
+        }
+        if trimmed.starts_with('-') && *item_indent.get_or_insert(indent) == indent {
+            if seen == index {
+                return Some((i, indent));
+            }
+            seen += 1;
+        }
+    }
+    None
 }
 
 fn strip_comment(line: &str) -> &str {
@@ -72,6 +112,17 @@ mod tests {
         assert_eq!(locate(text, &["numerics", "cells"]), Some((8, 24)));
         assert_eq!(locate(text, &["physics", "kf0"]), None);
         assert_eq!(locate(text, &["physics"]), Some((5, 1)));
+    }
+
+    #[test]
+    fn finds_a_key_of_a_list_item() {
+        let text = "geometry:\n  - {shape: outline, file: a.dat}\n  - shape: outline\n    label: b\n  - {shape: outline, file: c.dat}\nphysics: {file: no}\n";
+        assert_eq!(locate(text, &["geometry", "[0]", "file"]), Some((2, 22)));
+        assert_eq!(locate(text, &["geometry", "[2]", "file"]), Some((5, 22)));
+        assert_eq!(locate(text, &["geometry", "[1]", "label"]), Some((4, 5)));
+        // A key the item does not have is not taken from the next item.
+        assert_eq!(locate(text, &["geometry", "[1]", "file"]), None);
+        assert_eq!(locate(text, &["geometry", "[3]", "file"]), None);
     }
 
     /// Found by the manifest fuzz test: an empty key used to loop forever.

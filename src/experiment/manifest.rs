@@ -239,7 +239,7 @@ fn geometries(src: Source, shapes: &[Value]) -> Result<Vec<Choice>, SceneError> 
         return Err(src.at("geometry", "the list of geometries is empty".into()));
     }
     let mut choices = Vec::new();
-    for g in shapes {
+    for (item, g) in shapes.iter().enumerate() {
         let Value::Mapping(m) = g else {
             return Err(src.at(
                 "geometry",
@@ -249,6 +249,7 @@ fn geometries(src: Source, shapes: &[Value]) -> Result<Vec<Choice>, SceneError> 
         choices.extend(expand_section(
             src,
             "geometry",
+            item,
             m,
             &keys(Section::Geometry),
         )?);
@@ -504,16 +505,20 @@ fn section_key(
     Ok((key, vec![name.to_string(), k]))
 }
 
-/// Expand one geometry mapping of a geometry list: its own lists multiply within it.
+/// Expand mapping `item` of a geometry list: its own lists multiply within it. Its keys'
+/// origins name the item ([`locate`]'s `[i]`), so that an error in the 30th pore of a
+/// list points at the 30th pore.
 fn expand_section(
     src: Source,
     name: &str,
+    item: usize,
     m: &Mapping,
     keys: &[&str],
 ) -> Result<Vec<Choice>, SceneError> {
     let mut out: Vec<Choice> = vec![Vec::new()];
     for (k, v) in m {
-        let (key, origin) = section_key(src, name, k, keys)?;
+        let (key, mut origin) = section_key(src, name, k, keys)?;
+        origin.insert(1, format!("[{item}]"));
         let list = values(src, &key, v)?.unwrap_or_else(|| vec![v.clone()]);
         if out.len().saturating_mul(list.len()) as u64 > MAX_RUNS_LIMIT {
             return Err(src.at(

@@ -37,7 +37,15 @@ impl Source<'_> {
             position: if path.is_empty() {
                 None
             } else {
-                locate(self.text, &path)
+                // A list written in flow style has no item lines: the key's first place.
+                locate(self.text, &path).or_else(|| {
+                    let keys: Vec<&str> = path
+                        .iter()
+                        .copied()
+                        .filter(|k| !k.starts_with('['))
+                        .collect();
+                    locate(self.text, &keys)
+                })
             },
             key: key.to_string(),
             message,

@@ -20,6 +20,7 @@ pub mod profile;
 pub mod settings;
 
 use crate::experiment::registry;
+use crate::experiment::{Manifest, PlannedRun};
 pub use crate::measured::ErrorMap;
 use crate::store::StoredRun;
 use data::Measurements;
@@ -246,43 +247,123 @@ fn measured_rows(data: &Measurements) -> Vec<MeasuredRow<'_>> {
     areas.chain(traces).collect()
 }
 
+/// A run as the data rows see it: what they call it ([`shape_of`]), how far it goes and
+/// its id; from a stored run or from a manifest's planned one, so that the data can be
+/// checked against a manifest before anything runs.
+pub struct RunKey {
+    pub shape: String,
+    pub end: f64,
+    pub id: String,
+}
+
+impl RunKey {
+    pub fn stored(r: &StoredRun) -> Self {
+        RunKey {
+            shape: shape_of(r),
+            end: r.number(&registry::END),
+            id: r.id.clone(),
+        }
+    }
+
+    pub fn planned(r: &PlannedRun) -> Self {
+        let shape = r.label.clone().unwrap_or_else(|| {
+            r.params
+                .iter()
+                .find(|(k, _)| k == registry::SHAPE.key)
+                // As the id describes it: a string in quotes.
+                .map(|(_, v)| v.trim_matches('"').to_string())
+                .unwrap_or_default()
+        });
+        RunKey {
+            shape,
+            end: r.spec.time.end,
+            id: r.id.clone(),
+        }
+    }
+}
+
 /// The measured shapes, sorted, once every measured row is known to have a run that
 /// reaches its day. A run that stopped early because its pore closed is handled per grid
 /// point instead.
 pub fn measured_shapes(runs: &[StoredRun], data: &Measurements) -> Result<Vec<String>, FitError> {
-    let mut run_shapes: Vec<String> = runs.iter().map(shape_of).collect();
+    let keys: Vec<RunKey> = runs.iter().map(RunKey::stored).collect();
+    shapes_with_runs(&keys, data)
+}
+
+fn shapes_with_runs(runs: &[RunKey], data: &Measurements) -> Result<Vec<String>, FitError> {
+    let mut run_shapes: Vec<&str> = runs.iter().map(|r| r.shape.as_str()).collect();
     run_shapes.sort();
     run_shapes.dedup();
     let rows = measured_rows(data);
     let mut shapes: Vec<String> = rows.iter().map(|r| r.shape.to_string()).collect();
     shapes.sort();
     shapes.dedup();
-    if let Some(row) = rows
-        .iter()
-        .find(|r| !run_shapes.iter().any(|s| s == r.shape))
-    {
+    if let Some(row) = rows.iter().find(|r| !run_shapes.contains(&r.shape)) {
+        // Name a few: a manifest of many traced pores would fill the screen.
+        const NAMED: usize = 8;
+        let mut named = run_shapes[..run_shapes.len().min(NAMED)].join(", ");
+        if run_shapes.len() > NAMED {
+            named += &format!(", … ({} in all)", run_shapes.len());
+        }
         return Err(FitError(format!(
-            "{}:{}: shape `{}` has no run in the manifest (its shapes: {})",
-            row.file,
-            row.line,
-            row.shape,
-            run_shapes.join(", ")
+            "{}:{}: column `shape`: shape `{}` has no run in the manifest (its shapes: {named})",
+            row.file, row.line, row.shape
         )));
     }
-    for r in runs.iter().filter(|r| shapes.contains(&shape_of(r))) {
-        let end = r.number(&registry::END);
-        let shape = shape_of(r);
+    for r in runs.iter().filter(|r| shapes.contains(&r.shape)) {
         let late = rows
             .iter()
-            .find(|row| row.shape == shape && row.day > end * (1.0 + 1e-12));
+            .find(|row| row.shape == r.shape && row.day > r.end * (1.0 + 1e-12));
         if let Some(row) = late {
             return Err(FitError(format!(
-                "{}:{}: day {} is after the end time of run {} ({end} days); extend the manifest's `time.end`",
-                row.file, row.line, row.day, r.id
+                "{}:{}: column `day`: day {} is after the end time of run {} ({} days); extend the manifest's `time.end`",
+                row.file, row.line, row.day, r.id, r.end
             )));
         }
     }
     Ok(shapes)
+}
+
+/// The data checked against a manifest before anything runs: every row names a pore (a
+/// label, or a shape type) that the manifest has, on a day its runs reach, and every pore
+/// of the manifest has data (a pore without any would be run for nothing, and is more
+/// likely a label misspelt in the data); the last is named by the manifest's line and
+/// column of the pore's `label` (or `shape`).
+pub fn check_data(m: &Manifest, data: &Measurements) -> Result<(), FitError> {
+    let keys: Vec<RunKey> = m.runs.iter().map(RunKey::planned).collect();
+    let measured = shapes_with_runs(&keys, data)?;
+    let mut pores: Vec<&RunKey> = keys.iter().collect();
+    pores.sort_by(|a, b| a.shape.cmp(&b.shape));
+    pores.dedup_by(|a, b| a.shape == b.shape);
+    if let Some(k) = pores.iter().find(|k| !measured.contains(&k.shape)) {
+        let labelled = m.runs.iter().any(|r| r.label.as_deref() == Some(&k.shape));
+        let key = if labelled { "label" } else { "shape" };
+        let at = value_position(&m.text, key, &k.shape)
+            .map(|(l, c)| format!(":{l}:{c}"))
+            .unwrap_or_default();
+        return Err(FitError(format!(
+            "{}{at}: pore `{}` has no data: no row of {} or {} names it; give it rows, or take it out of the manifest",
+            m.file, k.shape, data.areas_file, data.interface_file
+        )));
+    }
+    Ok(())
+}
+
+/// 1-based `(line, column)` of the first `key: value` in YAML text (block or flow).
+fn value_position(text: &str, key: &str, value: &str) -> Option<(usize, usize)> {
+    let pattern = format!("{key}:");
+    text.lines().enumerate().find_map(|(i, line)| {
+        let body = line.split('#').next().unwrap_or("");
+        body.match_indices(&pattern).find_map(|(at, _)| {
+            let rest = body[at + pattern.len()..].trim_start();
+            let rest = rest.trim_start_matches(['"', '\'']);
+            let ends = rest.strip_prefix(value).is_some_and(|after| {
+                after.is_empty() || after.starts_with([',', '}', ' ', '"', '\''])
+            });
+            let boundary = at == 0 || !body.as_bytes()[at - 1].is_ascii_alphanumeric();
+            (ends && boundary).then_some((i + 1, at + 1))
+        })
+    })
 }
 
 /// The traced interfaces compared: each shape's last, unless asked for all.

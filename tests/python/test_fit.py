@@ -374,8 +374,8 @@ AREA_HEADER = "shape,day,area_mm2\n"
         ("shape,day,area\ncircle,7,0.2\n", "areas.csv:1: column `area_mm2`: missing from the header"),
         (AREA_HEADER + "circle,7,big\n", "areas.csv:2: column `area_mm2`: `big` is not a number"),
         (AREA_HEADER + "circle,7,0.2\ncircle,7,0.3\n", "areas.csv:3: a second row for shape `circle` on day 7"),
-        (AREA_HEADER + "hexagon,7,0.2\n", "areas.csv:2: shape `hexagon` has no run in the manifest"),
-        (AREA_HEADER + "circle,30,0.2\n", "areas.csv:2: day 30 is after the end time"),
+        (AREA_HEADER + "hexagon,7,0.2\n", "areas.csv:2: column `shape`: shape `hexagon` has no run in the manifest"),
+        (AREA_HEADER + "circle,30,0.2\n", "areas.csv:2: column `day`: day 30 is after the end time"),
         (AREA_HEADER + "circle,-7,0.2\n", "areas.csv:2: column `day`: must be ≥ 0"),
         ("# only a comment\n", "areas.csv: no header row"),
     ],
@@ -387,9 +387,8 @@ def test_bad_data_are_refused_naming_file_line_and_column(tool, tmp_path, areas,
                 check=False)
     assert proc.returncode == 2, proc.stdout + proc.stderr
     assert expected in proc.stderr, proc.stderr
-    # Problems the data show on their own are found before anything runs.
-    if "no run in the manifest" not in expected and "end time" not in expected:
-        assert not (tmp_path / "map.h5").exists()
+    # Found before anything runs, those against the manifest too.
+    assert not (tmp_path / "map.h5").exists()
 
 
 def test_a_split_interface_is_refused(tool, tmp_path):
@@ -445,4 +444,4 @@ def test_data_rows_name_labelled_pores(binary, tool, tmp_path):
     proc = tool("fit", "grid.yaml", "--data", "areas.csv", "--interface", "interface.csv",
                 "-o", "fit.h5", "-q", check=False)
     assert proc.returncode == 2
-    assert "areas.csv:2: shape `MEDIUM` has no run in the manifest (its shapes: LARGE, SMALL)" in proc.stderr, proc.stderr
+    assert "areas.csv:2: column `shape`: shape `MEDIUM` has no run in the manifest (its shapes: LARGE, SMALL)" in proc.stderr, proc.stderr
