@@ -13,7 +13,7 @@ FIT_DATA := --data experiments/data/bidan-synthetic-areas.csv --interface experi
 MANIFESTS := $(filter-out $(FIT_MANIFEST),$(sort $(wildcard experiments/*.yaml))) experiments/outlines/non-star.yaml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep synthetic-data figures movies fit-real report charts stability auto-cost plan-check bdf-compare nightly slurm-test test lint pytest bench time-big-sweep clean
+.PHONY: all build deps sweep synthetic-data figures movies fit-real fit-real-coverage report charts stability auto-cost plan-check bdf-compare nightly slurm-test test lint pytest bench time-big-sweep clean
 
 all: build
 
@@ -74,10 +74,19 @@ FIT_REAL := experiments/fit/scaffold-pores.yaml
 FIT_REAL_DATA := --data experiments/data/scaffold-pores/areas.csv --interface experiments/data/scaffold-pores/interface.csv
 fit-real: build $(VENV)/.installed
 	@mkdir -p results
-	$(BIN) fit $(FIT_REAL) $(FIT_REAL_DATA) -o results/scaffold-pores-fit.h5 --quiet $(if $(JOBS),-j $(JOBS))
-	$(VENV)/bin/python scripts/fit_real.py manifest results/scaffold-pores-fit.h5 results/scaffold-pores-fit-estimate.yaml
-	$(BIN) run results/scaffold-pores-fit-estimate.yaml --quiet
-	$(VENV)/bin/python scripts/fit_real.py figures results/scaffold-pores-fit.h5 results/scaffold-pores-fit-estimate.h5
+	@set -e; start=$$(date +%s.%N); \
+	$(BIN) fit $(FIT_REAL) $(FIT_REAL_DATA) -o results/scaffold-pores-fit.h5 --quiet $(if $(JOBS),-j $(JOBS)); \
+	$(VENV)/bin/python scripts/fit_real.py manifest results/scaffold-pores-fit.h5 results/scaffold-pores-fit-estimate.yaml; \
+	$(BIN) run results/scaffold-pores-fit-estimate.yaml --quiet; \
+	$(VENV)/bin/python scripts/fit_real.py figures results/scaffold-pores-fit.h5 results/scaffold-pores-fit-estimate.h5 --since $$start
+	$(VENV)/bin/python scripts/splice_results.py results/fit-real.md
+
+# Recovery and coverage of that analysis on synthetic data made on the same 41 outlines
+# (tests/fit_real_coverage.rs: 20 seeded replicates, tens of minutes on two cores):
+# results/fit-real-coverage.md, spliced into docs/fitting.md.
+fit-real-coverage: build
+	$(CARGO) test --release --locked --test fit_real_coverage -- --ignored --nocapture
+	$(PYTHON) scripts/splice_results.py results/fit-real-coverage.md
 
 # The reproduction table, computed from the sweep's files: results/report.md.
 report: $(VENV)/.installed

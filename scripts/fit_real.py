@@ -1,7 +1,7 @@
 """The real-data fit's second half (`make fit-real`; docs/fitting.md, "Real scaffold pores").
 
     python scripts/fit_real.py manifest FIT.h5 OUT.yaml   # the fitted model as a manifest
-    python scripts/fit_real.py figures FIT.h5 ESTIMATE.h5 # the figures, from both files
+    python scripts/fit_real.py figures FIT.h5 ESTIMATE.h5 [--since T]  # the figures
 
 `manifest` writes the fit's manifest with its physics at the estimate (kf0 = v0 / rho0,
 the manifest's rho0 kept), daily outputs and no grid or `fit:` section, so that
@@ -10,19 +10,21 @@ paths are rewritten relative to OUT.yaml's folder. `figures` draws, into
 results/figures/: the traced voids beside the fitted fronts for pores of both days
 (fig_fit_real_fronts.png), the profile likelihoods (fig_fit_real_profiles.png) and the
 held-out day's measured areas against their predictions, with every pore's A_T(t) at the
-estimate (fig_fit_real_prediction.png).
+estimate (fig_fit_real_prediction.png); with `--since T` (the analysis' start, seconds
+since the epoch) also results/fit-real.md, the tables docs/fitting.md takes.
 """
 
 import os
 import re
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 from matplotlib.ticker import NullFormatter
 
-from tgplot import plt, run, save, summary
+from tgplot import RESULTS, block, plt, run, save, summary
 
 FREE_UNITS = {"v0": "mm/day", "depletion_rate": "1/day", "diffusivity": "mm²/day"}
 SYMBOL = {"v0": "$v_0$", "depletion_rate": "$A$", "diffusivity": "$D$"}
@@ -204,18 +206,61 @@ def prediction_figure(fit, fit_file, est_file, areas):
     return save(fig, "fig_fit_real_prediction")
 
 
-def figures(fit_file, est_file):
+def table(fit, fit_file, est_file, areas, since):
+    """results/fit-real.md: the estimates, intervals, noise, held-out coverage, residuals by
+    image and where the time went, as blocks for docs/fitting.md and the README."""
+    a = fit.attrs
+    pred = xr.open_dataset(fit_file, group="fit/prediction", engine="h5netcdf")
+    root = xr.open_dataset(fit_file, engine="h5netcdf")
+
+    def interval(name):
+        ends = ["open" if a[f"{side}_{name}_open"] else f"{a[f'{side}_{name}']:.3g}" for side in ("lower", "upper")]
+        return f"{a[f'estimate_{name}']:.3g} [{ends[0]}, {ends[1]}] {FREE_UNITS[name]}"
+
+    lines = ["| parameter | estimate [95 % interval] |", "|---|---|"]
+    lines += [f"| {SYMBOL[n]} | {interval(n)} |" for n in a["free_parameters"].split()]
+    lines += [f"| σ̂_A, σ̂_x | {a['estimate_sigma_area']:.3g} mm², {a['estimate_sigma_distance'] * 1e3:.3g} µm |",
+              f"| held-out day-{pred.attrs['hold_out_day']:g} areas inside their 95 % prediction intervals | "
+              f"{pred.attrs['n_inside']} of {pred.attrs['n_held_out']} |"]
+    # Residuals by imaging day and image: where the model misses.
+    est = xr.open_dataset(est_file, engine="h5netcdf")
+    labels = list(est.label.values)
+    groups = {}
+    for r in areas.itertuples():
+        i = labels.index(r.shape)
+        model = float(est.tissue_area.isel(run=i).sel(time=float(r.day), method="nearest"))
+        image = r.shape.split("IMAGE")[1].split("PORE")[0]
+        groups.setdefault((int(r.day), int(image)), []).append(r.area_mm2 - model)
+    resid = ["| day | image | pores | mean measured − fitted A_T (mm²) |", "|---|---|---|---|"]
+    resid += [f"| {d} | {i} | {len(v)} | {np.mean(v):+.3f} |" for (d, i), v in sorted(groups.items())]
+    runs = int(root.sizes["run"])
+    timing = [f"`make fit-real`: {time.time() - since:.0f} s wall in all on this machine's "
+              f"{os.cpu_count()} cores: the grid's {runs} runs, then the estimate ({a['estimate_evaluations']} parameter "
+              f"points, {a['estimate_seconds']:.1f} s), the three profiles and the predictions "
+              f"({a['uncertainty_seconds']:.1f} s; {a['runs_asked']} pore runs asked for, {a['runs_computed']} made, "
+              f"{a['cache_hits']} from the cache), the fitted model's run and the figures."]
+    text = "\n".join(block("fit-real", lines) + [""] + block("fit-real-residuals", resid) + [""]
+                     + block("fit-real-timing", timing)) + "\n"
+    out = RESULTS / "fit-real.md"
+    out.write_text(text)
+    print(text)
+    print(f"wrote {out}")
+
+
+def figures(fit_file, est_file, since=None):
     fit = fit_of(fit_file)
     areas, traced = measured(fit)
     fronts_figure(est_file, areas, traced)
     profiles_figure(fit, fit_file)
     prediction_figure(fit, fit_file, est_file, areas)
+    if since is not None:
+        table(fit, fit_file, est_file, areas, since)
 
 
 if __name__ == "__main__":
     if len(sys.argv) == 4 and sys.argv[1] == "manifest":
         estimate_manifest(sys.argv[2], sys.argv[3])
-    elif len(sys.argv) == 4 and sys.argv[1] == "figures":
-        figures(sys.argv[2], sys.argv[3])
+    elif len(sys.argv) in (4, 6) and sys.argv[1] == "figures":
+        figures(sys.argv[2], sys.argv[3], float(sys.argv[5]) if len(sys.argv) == 6 else None)
     else:
         sys.exit(__doc__)

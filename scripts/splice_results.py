@@ -30,6 +30,8 @@ MADE_BY = {
     "auto-cost.md": ("make auto-cost", "scripts/auto_cost.py"),
     "bdf-compare.md": ("make bdf-compare", "scripts/bdf_compare.py"),
     "bench.md": ("make bench", "scripts/bench_table.py"),
+    "fit-real.md": ("make fit-real", "scripts/fit_real.py"),
+    "fit-real-coverage.md": ("make fit-real-coverage", "tests/fit_real_coverage.rs"),
     "plan-check.md": ("make plan-check", "scripts/plan_check.py"),
 }
 

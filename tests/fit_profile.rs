@@ -6,6 +6,9 @@
 //! noise and more data, a parameter the data cannot see has an open interval, runs are
 //! reused, held-out areas are predicted, and over seeded replicates the intervals cover
 //! the truth as often as 95 % intervals should.
+mod common;
+
+use common::Normal;
 use tissuegrowth::experiment::{parse_manifest, Manifest};
 use tissuegrowth::fit::data::{AreaPoint, Measurements, Trace};
 use tissuegrowth::fit::profile::estimate_with_uncertainty;
@@ -45,24 +48,6 @@ fn run_all(m: &Manifest) -> Vec<StoredRun> {
         .iter()
         .map(|p| StoredRun::new(p, &tissuegrowth::simulation::run(&p.spec)))
         .collect()
-}
-
-/// splitmix64 and Box–Muller: seeded standard normals, no dependency.
-struct Normal(u64);
-
-impl Normal {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn sample(&mut self) -> f64 {
-        let (u, v) = (self.uniform(), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    }
 }
 
 /// What is measured, and how noisily.

@@ -1,0 +1,263 @@
+//! Recovery and coverage of the real-data fit (`make fit-real-coverage`; slow, so ignored
+//! by `cargo test`): synthetic data made on the 41 REAL traced outlines of
+//! experiments/fit/scaffold-pores.yaml at a known (v0, A, D) off its grid, by runs of 4×
+//! the fit's cells, with Gaussian noise of the likelihood's own kind (areas + N(0, σ_A²),
+//! traced points moved by N(0, σ_x²) in x and in y), each pore on its own imaging day,
+//! then fitted exactly as the real analysis is: day 7 fitted, day 14 held out and
+//! predicted, v0, A and D free with the manifest's bounds and 15-point profiles. Over
+//! seeded replicates each 95 % interval should hold the truth in about 95 % of them, and
+//! the held-out areas should fall inside their 95 % prediction intervals about as often.
+//! Writes its table to results/fit-real-coverage.md for docs/fitting.md.
+//!
+//!   TISSUEGROWTH_REPLICATES=20 cargo test --release --test fit_real_coverage -- --ignored --nocapture
+
+mod common;
+
+use common::Normal;
+use std::fmt::Write as _;
+use tissuegrowth::experiment::{parse_manifest, Manifest};
+use tissuegrowth::fit::data::{AreaPoint, Measurements, Trace};
+use tissuegrowth::fit::profile::estimate_with_uncertainty;
+use tissuegrowth::fit::settings::{from_manifest, split};
+use tissuegrowth::fit::{error_map, shape_of, FitOptions};
+use tissuegrowth::measured::{IntervalEnd, Profile};
+use tissuegrowth::store::{Field, Series, StoredRun};
+
+const MANIFEST: &str = "experiments/fit/scaffold-pores.yaml";
+/// The truth: v0 (mm/day), A (1/day), D (mm²/day), none on the fit's grid (A by 0.025,
+/// D at √10 steps from 1e-5) and v0 not the manifest's 0.004.
+const TRUTH: [(&str, f64); 3] = [
+    ("v0", 0.0047),
+    ("depletion_rate", 0.061),
+    ("diffusivity", 7.3e-4),
+];
+const RHO0: f64 = 0.004;
+/// The fit's runs and the truth's (the truth 4× finer, so that discretisation error is
+/// part of what the fit meets, as with real data); `TISSUEGROWTH_FIT_CELLS` sets the
+/// fit's (the truth's follows).
+const FIT_CELLS: usize = 128;
+
+fn fit_cells() -> usize {
+    std::env::var("TISSUEGROWTH_FIT_CELLS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(FIT_CELLS)
+}
+/// Points traced a pore: 64, as the VOID_ files' 21–96.
+const TRACED: usize = 64;
+/// Noise levels: of the order the real fit estimates (σ̂_A = 0.025 mm², σ̂_x = 18 µm, both
+/// holding the model's misfit too), smaller so that the intervals mean something.
+const SIGMA_AREA: f64 = 0.01;
+const SIGMA_X: f64 = 0.01;
+
+/// The real manifest with its physics block replaced and its cells set.
+fn manifest(physics: &[String], cells: usize) -> Manifest {
+    let text = std::fs::read_to_string(MANIFEST).expect("the real manifest");
+    let start = text.find("\nphysics:\n").expect("a physics block") + 1;
+    let end = text.find("\nnumerics:").expect("a numerics line") + 1;
+    let block: String = physics.iter().map(|l| format!("  {l}\n")).collect();
+    let text = format!("{}physics:\n{block}{}", &text[..start], &text[end..])
+        .replace("cells: 256", &format!("cells: {cells}"));
+    parse_manifest(&text, MANIFEST).expect("the edited manifest parses")
+}
+
+fn run_all(m: &Manifest) -> Vec<StoredRun> {
+    use rayon::prelude::*;
+    m.runs
+        .par_iter()
+        .map(|p| StoredRun::new(p, &tissuegrowth::simulation::run(&p.spec)))
+        .collect()
+}
+
+/// The imaging day a pore's id names (`CRS500DAY<d>IMAGE…`).
+fn day_of(label: &str) -> f64 {
+    let digits: String = label
+        .split("DAY")
+        .nth(1)
+        .expect("a DAY in the id")
+        .chars()
+        .take_while(char::is_ascii_digit)
+        .collect();
+    digits.parse().expect("a day")
+}
+
+fn measurements(truth: &[StoredRun], seed: u64) -> Measurements {
+    let mut rng = Normal(seed);
+    let (mut areas, mut traces) = (Vec::new(), Vec::new());
+    for r in truth {
+        let shape = shape_of(r);
+        let day = day_of(&shape);
+        let k = r
+            .time
+            .iter()
+            .position(|&t| t == day)
+            .expect("the day is an output");
+        let cells = r.s.len();
+        let (x, y) = (r.field(Field::X), r.field(Field::Y));
+        areas.push(AreaPoint {
+            shape: shape.clone(),
+            day,
+            area: r.series_of(Series::TissueArea)[k] + SIGMA_AREA * rng.sample(),
+            line: areas.len() + 2,
+        });
+        traces.push(Trace {
+            shape,
+            day,
+            points: (0..cells)
+                .step_by(cells / TRACED)
+                .map(|j| {
+                    let i = k * cells + j;
+                    [x[i] + SIGMA_X * rng.sample(), y[i] + SIGMA_X * rng.sample()]
+                })
+                .collect(),
+            line: traces.len() + 2,
+        });
+    }
+    Measurements {
+        areas,
+        traces,
+        areas_file: "areas.csv".into(),
+        areas_text: String::new(),
+        interface_file: "interface.csv".into(),
+        interface_text: String::new(),
+    }
+}
+
+fn end_text(e: &IntervalEnd) -> String {
+    match e {
+        IntervalEnd::At(x) => format!("{x:.3e}"),
+        IntervalEnd::Open { .. } => "open".into(),
+    }
+}
+
+fn contains(p: &Profile, v: f64) -> bool {
+    let lo = match p.lower {
+        IntervalEnd::At(x) => x,
+        IntervalEnd::Open { .. } => f64::NEG_INFINITY,
+    };
+    let hi = match p.upper {
+        IntervalEnd::At(x) => x,
+        IntervalEnd::Open { .. } => f64::INFINITY,
+    };
+    lo <= v && v <= hi
+}
+
+#[test]
+#[ignore = "slow (minutes): make fit-real-coverage"]
+fn on_the_real_outlines_the_intervals_cover_the_truth() {
+    let replicates: u64 = std::env::var("TISSUEGROWTH_REPLICATES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(20);
+    let started = std::time::Instant::now();
+    let (fit_cells, truth_cells) = (fit_cells(), 4 * fit_cells());
+    let truth_physics = vec![
+        format!("rho0: {RHO0}"),
+        format!("kf0: {}", TRUTH[0].1 / RHO0),
+        format!("depletion_rate: {}", TRUTH[1].1),
+        format!("diffusivity: {}", TRUTH[2].1),
+    ];
+    let truth = run_all(&manifest(&truth_physics, truth_cells));
+    let grid_physics = vec![
+        format!("rho0: {RHO0}"),
+        "depletion_rate: [0.025, 0.1]".into(),
+        "diffusivity: [1e-4, 3.1622776601683795e-3]".into(),
+    ];
+    let m = manifest(&grid_physics, fit_cells);
+    let grid = run_all(&m);
+    let settings = from_manifest(&m).expect("the manifest's fit section");
+    let hold_out = settings
+        .hold_out
+        .clone()
+        .expect("the manifest holds out day 14");
+    let options = FitOptions {
+        jobs: 2,
+        ..FitOptions::default()
+    };
+    let mut covered = [0usize; 3];
+    let mut open = [0usize; 3];
+    let (mut inside, mut held) = (0usize, 0usize);
+    let mut rows = String::new();
+    for seed in 0..replicates {
+        let data = measurements(&truth, 5000 + seed);
+        let (fitted, held_out) = split(data, &hold_out).expect("day 14 is there to hold out");
+        let map = error_map(&grid, &fitted, &options).expect("the map");
+        let (e, u) = estimate_with_uncertainty(
+            &m.runs, &grid, &fitted, &held_out, &map, &settings, &options,
+        )
+        .expect("the fit")
+        .expect("something is free");
+        let u = u.expect("profiles");
+        let mut row = format!("| {seed} |");
+        for (k, (name, value)) in TRUTH.iter().enumerate() {
+            let p = u
+                .profiles
+                .iter()
+                .find(|p| p.name == *name)
+                .expect("a profile each");
+            assert!(
+                contains(p, p.estimate),
+                "seed {seed}: {name}'s estimate {} outside its own interval",
+                p.estimate
+            );
+            let hit = contains(p, *value);
+            covered[k] += usize::from(hit);
+            let is_open = matches!(p.lower, IntervalEnd::Open { .. })
+                || matches!(p.upper, IntervalEnd::Open { .. });
+            open[k] += usize::from(is_open);
+            let _ = write!(
+                row,
+                " {:.3e} [{}, {}]{} |",
+                p.estimate,
+                end_text(&p.lower),
+                end_text(&p.upper),
+                if hit { "" } else { " ✗" }
+            );
+        }
+        let prediction = u.prediction.expect("day 14 predicted");
+        let n_inside = prediction.rows.iter().filter(|r| r.inside()).count();
+        inside += n_inside;
+        held += prediction.rows.len();
+        let _ = write!(
+            row,
+            " {n_inside}/{} | {:.3} | {:.1} |",
+            prediction.rows.len(),
+            e.sigma_area,
+            e.sigma_distance * 1e3
+        );
+        eprintln!("{row}");
+        rows += &row;
+        rows.push('\n');
+    }
+    let seconds = started.elapsed().as_secs_f64();
+    let mut table = String::from("<!-- block: fit-real-coverage -->\n");
+    let _ = writeln!(
+        table,
+        "Truth v0 = {} mm/day, A = {} /day, D = {:e} mm²/day on the 41 real outlines at {truth_cells} cells; fitted at {fit_cells} cells; noise σ_A = {SIGMA_AREA} mm², σ_x = {} µm, {TRACED} front points traced a pore; day 7 fitted (26 pores), day 14 (15 pores) held out. {replicates} replicates in {seconds:.0} s.\n",
+        TRUTH[0].1, TRUTH[1].1, TRUTH[2].1, SIGMA_X * 1e3
+    );
+    table += "| | v0 | A | D | held out inside |\n|---|---|---|---|---|\n";
+    let _ = writeln!(
+        table,
+        "| 95 % intervals holding the truth | {}/{replicates} | {}/{replicates} | {}/{replicates} | {inside}/{held} prediction intervals |",
+        covered[0], covered[1], covered[2]
+    );
+    let _ = writeln!(
+        table,
+        "| intervals open at a bound | {} | {} | {} | |",
+        open[0], open[1], open[2]
+    );
+    table += "<!-- /block -->\n\n<details><summary>Every replicate</summary>\n\n| seed | v0 | A | D | held out inside | σ̂_A (mm²) | σ̂_x (µm) |\n|---|---|---|---|---|---|---|\n";
+    table += &rows;
+    table += "\n</details>\n";
+    std::fs::create_dir_all("results").expect("results/");
+    std::fs::write("results/fit-real-coverage.md", &table).expect("the table");
+    eprintln!("{table}");
+    for (k, (name, _)) in TRUTH.iter().enumerate() {
+        assert!(
+            covered[k] * 20 >= 17 * replicates as usize,
+            "{name}: {} of {replicates} intervals hold the truth",
+            covered[k]
+        );
+    }
+}
