@@ -2,6 +2,7 @@
 coloured by cell density."""
 from pathlib import Path
 
+import h5py
 import matplotlib
 
 matplotlib.use("Agg")
@@ -31,24 +32,105 @@ def grid(ds, *dims):
     return ds.set_index(run=list(dims)).unstack("run")
 
 
+def _kinds(f):
+    """A layout-4 file's attribute names and their columns: (name, own, other)."""
+    names = f["attribute_name"].asstr()[:] if "attribute_name" in f else []
+    return [(n, f[n], f.get(f"{n}_text", f.get(f"{n}_number"))) for n in names]
+
+
+def _value(kind, own, other, i):
+    """Run i's attribute of `kind` (1 number, 2 integer, 3 text) from its columns."""
+    def pick(ds):
+        v = ds[i]
+        return v.decode() if isinstance(v, bytes) else v
+
+    is_text = h5py.check_string_dtype(own.dtype) is not None
+    if kind == 3:
+        return pick(own if is_text else other)
+    ds = other if is_text else own
+    return np.int64(pick(ds)) if kind == 2 else np.float64(pick(ds))
+
+
+def run_attrs(f, i):
+    """The attributes of run i (its index over `run`) of an open layout-4 file, as the
+    group `runs/<id>` of layouts 1 to 3 had them."""
+    kinds = f["attribute_kind"][i] if "attribute_kind" in f else []
+    return {n: _value(k, own, other, i) for (n, own, other), k in zip(_kinds(f), kinds) if k}
+
+
 def run_table(name, last=()):
     """Every run's attributes of results/<name>.h5 as a pandas table (one row per run), with
-    the last value of each variable in `last` as an extra column. Read with h5py: opening
-    hundreds of groups through xarray costs ~0.3 s each, this a few ms."""
-    import h5py
+    the last value of each series in `last` as an extra column. Read with h5py from the
+    attribute columns (layout 4) or the run groups (layouts 1 to 3)."""
     import pandas as pd
 
     rows = []
-    with h5py.File(RESULTS / f"{name}.h5", "r") as f:
-        for rid, g in f["runs"].items():
-            row = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in g.attrs.items()}
-            row.update({v: g[v][-1] for v in last})
+    with h5py.File(result_file(name), "r") as f:
+        if "blocks" not in f:
+            for g in f["runs"].values():
+                row = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in g.attrs.items()}
+                row.update({v: g[v][-1] for v in last})
+                rows.append(row)
+            return pd.DataFrame(rows)
+        columns, kinds = _kinds(f), f["attribute_kind"][:]
+        values = [(n, own[:], other[:] if other is not None else None) for n, own, other in columns]
+        block, member = f["block"][:], f["member"][:]
+        series = {}
+        for i in range(len(block)):
+            row = {}
+            for (n, own, other), k in zip(values, kinds[i]):
+                if k:
+                    row[n] = _value(k, own, other, i)
+            b = str(block[i])
+            if last and b not in series:
+                g = f["blocks"][b]
+                series[b] = (g["outputs"][:], {v: g[v][:] for v in last})
+            for v in last:
+                outputs, data = series[b]
+                row[v] = data[v][member[i], outputs[member[i]] - 1]
             rows.append(row)
     return pd.DataFrame(rows)
 
 
+def _described(ds):
+    """A dataset's units and long_name, as xarray gives them."""
+    return {k: (v.decode() if isinstance(v, bytes) else v) for k, v in ds.attrs.items()
+            if k in ("units", "long_name")}
+
+
 def run(name, run_id):
-    return xr.open_dataset(result_file(name), group=f"runs/{run_id}", engine="h5netcdf")
+    """One run of results/<name>.h5 (or of the file `name`) over (time, s), with its
+    attributes: what `xr.open_dataset(path, group=f"runs/{run_id}")` gave up to layout 3
+    (the same names, dimensions, values, bit for bit, and attributes). In layout 4 its
+    member of its block is read with h5py, a few milliseconds whatever the file's size;
+    `xr.open_dataset(path, group=f"blocks/{b}")` gives the whole block over (member,
+    output, s) for runs on one grid."""
+    path = result_file(name)
+    with h5py.File(path, "r") as f:
+        if "blocks" not in f:
+            return xr.open_dataset(path, group=f"runs/{run_id}", engine="h5netcdf")
+        (where,) = np.nonzero(f["id"].asstr()[:] == run_id)
+        if len(where) != 1:
+            raise KeyError(f"{path}: no run {run_id}")
+        i = int(where[0])
+        b, m = int(f["block"][i]), int(f["member"][i])
+        g = f["blocks"][str(b)]
+        nt = int(g["outputs"][m])
+        coords = {"time": ("time", g["output_time"][m, :nt], {"units": "day", "long_name": "output time"}),
+                  "s": ("s", g["s"][:], _described(g["s"]))}
+        data = {}
+        for v in ["x", "y", "rho", "eta", "kappa", "r", "component"]:
+            if v in g:
+                data[v] = (("time", "s"), g[v][m, :nt, :], _described(g[v]))
+        for v in ["N", "L", "tissue_area", "cell_number_error"]:
+            data[v] = (("time",), g[v][m, :nt], _described(g[v]))
+        if "event" in g:
+            (mine,) = np.nonzero(g["event_member"][:] == m)
+            coords["event"] = ("event", np.arange(len(mine), dtype=np.int64), _described(g["event"]))
+            for v in ["event_time", "event_x", "event_y", "event_cells", "event_area", "event_kind"]:
+                values = g[v].asstr()[:].astype(str) if v == "event_kind" else g[v][:]
+                data[v] = (("event",), values[mine], _described(g[v]))
+        return xr.Dataset(data, coords=coords, attrs=run_attrs(f, i))
 
 
 def periodic_interp(s_ref, r_ref, period, s):

@@ -14,13 +14,21 @@
 //!   N, L, tissue_area, cell_number_error (run, time)        every run's series, NaN
 //!                            where a run has no output (layout 3); coordinates: the
 //!                            summary columns that vary and `outcome`
-//!   runs/<id>/               attrs: every parameter, outcome, steps, wall_seconds, …
-//!     time (time)            output times, day; dimension scale
-//!     s (s)                  interface parameter (x in mm or θ in rad); dimension scale
-//!     x, y, rho, eta, kappa, r (time, s)
-//!     N, L, tissue_area, cell_number_error (time)
-//!     component (time, s)    `curve` runs only (layout 3): the void each point is on
-//!     event (event)          `curve` runs only (layout 3): changes of the front's
+//!   block, member (run)      where each run's data are: blocks/<block>, member (layout 4)
+//!   <attribute> (run)        every per-run attribute as a column (layout 4): the
+//!                            summary's columns above, and the others by their names
+//!                            (i64, f64 or strings); `<name>_text` / `<name>_number` hold
+//!                            values of another kind than the column's, if any
+//!   attribute (attribute), attribute_name (attribute)   the attributes' names, sorted
+//!   attribute_kind (run, attribute)   0 absent, 1 number, 2 integer, 3 text
+//!   blocks/<k>/              runs of one grid `s` (and, for `curve`, tracked fronts)
+//!     member (member), output (output), s (s)             dimension scales
+//!     id, outputs (member)   run id; its number of outputs (the rest is padding)
+//!     output_time (member, output)                        day, NaN past `outputs`
+//!     x, y, rho, eta, kappa, r (member, output, s)
+//!     N, L, tissue_area, cell_number_error (member, output)
+//!     component (member, output, s)                       `curve` blocks only
+//!     event (event), event_member (event)                 `curve` blocks only
 //!     event_time, event_kind, event_x, event_y, event_cells, event_area (event)
 //!   fit/                     written by `tissuegrowth fit` (layout 2); attrs: alpha,
 //!                            best_*, kappa_window, the data files verbatim, …
@@ -34,13 +42,49 @@
 /// pinches goes on as several voids), and at the root every run's series stacked over
 /// (run, time) with the final values in the summary, and to `/fit` the likelihood's
 /// maps, the bounded estimate and its search; every earlier name is unchanged.
-pub const LAYOUT_VERSION: i64 = 3;
+/// 4: the per-run groups `runs/<id>` are gone: each run's data are a member of a block
+/// of runs on one grid (`blocks/<k>`), its attributes columns over `run` at the root;
+/// every stored number is the same, bit for bit, where it now lives.
+pub const LAYOUT_VERSION: i64 = 4;
+/// The last layout with one group per run (`runs/<id>`); files up to it are read as such,
+/// and the part files of sweeps before the journal are of it.
+pub const LAYOUT_RUN_GROUPS: i64 = 3;
 /// Oldest layout this build still reads (every later one only added to it).
 pub const OLDEST_READABLE: i64 = 1;
 /// Identifies files written by this tool.
 pub const TOOL: &str = "tissuegrowth";
 
+/// The group of one group per run, layouts 1 to 3 (and part files).
 pub const RUNS: &str = "runs";
+/// The group of the blocks of runs that share a grid (layout 4).
+pub const BLOCKS: &str = "blocks";
+/// A block's run dimension, and the root column of each run's place in its block.
+pub const MEMBER: &str = "member";
+/// The root column of each run's block (the group `blocks/<block>`).
+pub const BLOCK: &str = "block";
+/// A block's dimension of output indices.
+pub const OUTPUT: &str = "output";
+/// A block's output times over (member, output); NaN past a member's outputs.
+pub const OUTPUT_TIME: &str = "output_time";
+/// A block's number of outputs of each member.
+pub const OUTPUTS: &str = "outputs";
+/// The member of a block each event is of.
+pub const EVENT_MEMBER: &str = "event_member";
+/// The root dimension of the per-run attributes' names.
+pub const ATTRIBUTE: &str = "attribute";
+/// The names of the per-run attributes, over `attribute`.
+pub const ATTRIBUTE_NAME: &str = "attribute_name";
+/// Which kind each run's attribute is, over (run, attribute): the codes below.
+pub const ATTRIBUTE_KIND: &str = "attribute_kind";
+/// [`ATTRIBUTE_KIND`]'s codes: absent, a number (f64), an integer (i64), a text.
+pub const KIND_ABSENT: i8 = 0;
+pub const KIND_NUMBER: i8 = 1;
+pub const KIND_INTEGER: i8 = 2;
+pub const KIND_TEXT: i8 = 3;
+/// The column of an attribute's texts where its column is of numbers.
+pub const TEXT_SUFFIX: &str = "_text";
+/// The column of an attribute's numbers where its column is of texts.
+pub const NUMBER_SUFFIX: &str = "_number";
 pub const TIME: &str = "time";
 pub const S: &str = "s";
 pub const RUN: &str = "run";

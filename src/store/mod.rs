@@ -9,6 +9,7 @@
 //! previous good one and every finished run survives in the journal, which a rerun
 //! reuses (and so it does the `OUT.h5.parts/` files of earlier versions).
 
+mod blocks;
 pub mod check;
 mod dimscale;
 mod fit;

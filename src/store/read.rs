@@ -27,7 +27,7 @@ pub enum StoreError {
     Io { path: String, reason: String },
 }
 
-fn get_attr(loc: &Location, name: &str) -> hdf5::Result<Attr> {
+pub(super) fn get_attr(loc: &Location, name: &str) -> hdf5::Result<Attr> {
     let a = loc.attr(name)?;
     Ok(match a.dtype()?.to_descriptor()? {
         TypeDescriptor::Float(_) => Attr::Num(a.read_scalar::<f64>()?),
@@ -103,14 +103,7 @@ fn runs_group(file: &File, path: &Path) -> Result<Group, StoreError> {
 
 /// Ids of the runs stored in a file.
 pub fn read_run_ids(path: &Path) -> Result<Vec<String>, StoreError> {
-    let file = open(path)?;
-    runs_group(&file, path)?
-        .member_names()
-        .map_err(|e| StoreError::Hdf5 {
-            path: path.display().to_string(),
-            what: format!("members of /{RUNS}"),
-            reason: e.to_string(),
-        })
+    Reader::open(path)?.ids()
 }
 
 fn read_run(g: &Group, id: &str) -> hdf5::Result<StoredRun> {
@@ -172,14 +165,36 @@ fn read_front(g: &Group) -> hdf5::Result<Option<StoredFront>> {
 pub struct Reader {
     path: std::path::PathBuf,
     file: File,
-    runs: Group,
+    runs: Runs,
+}
+
+/// Where a file keeps its runs.
+enum Runs {
+    /// One group per run, `runs/<id>` (layouts 1 to 3, part files).
+    Groups(Group),
+    /// Members of blocks, attributes in columns (layout 4).
+    Blocks(Box<super::blocks::BlockReader>),
 }
 
 impl Reader {
     /// Open `path`, checking who wrote it and its layout version.
     pub fn open(path: &Path) -> Result<Reader, StoreError> {
         let file = open(path)?;
-        let runs = runs_group(&file, path)?;
+        let version = get_attr(&file, "layout_version")
+            .ok()
+            .and_then(|a| a.as_f64())
+            .unwrap_or(0.0) as i64;
+        let runs = if version <= LAYOUT_RUN_GROUPS {
+            Runs::Groups(runs_group(&file, path)?)
+        } else {
+            Runs::Blocks(Box::new(super::blocks::BlockReader::open(&file).map_err(
+                |e| StoreError::Hdf5 {
+                    path: path.display().to_string(),
+                    what: format!("the runs (/{BLOCKS} and the attribute columns)"),
+                    reason: e.to_string(),
+                },
+            )?))
+        };
         Ok(Reader {
             path: path.to_path_buf(),
             file,
@@ -201,8 +216,11 @@ impl Reader {
 
     /// The ids of its runs, in the order of the summary (or of the group for a part file).
     pub fn ids(&self) -> Result<Vec<String>, StoreError> {
-        let mut ids = self
-            .runs
+        let groups = match &self.runs {
+            Runs::Blocks(b) => return Ok(b.ids().to_vec()),
+            Runs::Groups(g) => g,
+        };
+        let mut ids = groups
             .member_names()
             .map_err(|e| self.err(format!("members of /{RUNS}"), e))?;
         if let Ok(ds) = self.file.dataset(ID) {
@@ -221,10 +239,11 @@ impl Reader {
 
     /// The run `id`.
     pub fn run(&self, id: &str) -> Result<StoredRun, StoreError> {
-        self.runs
-            .group(id)
-            .and_then(|rg| read_run(&rg, id))
-            .map_err(|e| self.err(format!("run {id}"), e))
+        match &self.runs {
+            Runs::Groups(g) => g.group(id).and_then(|rg| read_run(&rg, id)),
+            Runs::Blocks(b) => b.run(id),
+        }
+        .map_err(|e| self.err(format!("run {id}"), e))
     }
 
     /// Its root information, where it has a manifest (a part file has none).

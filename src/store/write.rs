@@ -44,7 +44,7 @@ pub(super) fn describe(ds: &hdf5::Dataset, units: &str, long_name: &str) -> Resu
     put_attr(ds, "long_name", &Attr::Text(long_name.into()))
 }
 
-/// Write one run as group `parent/<id>`.
+/// Write one run as group `parent/<id>`, as layouts 1 to 3 did (now only part files).
 fn write_run(parent: &Group, run: &StoredRun) -> Result<()> {
     let g = parent.create_group(&run.id)?;
     for (k, v) in &run.attrs {
@@ -147,6 +147,59 @@ struct Summary {
     times: std::collections::HashSet<Vec<u64>>,
     /// The last value of each of [`FINAL_OF`]'s series, per run.
     finals: Vec<Vec<f64>>,
+    /// The blocks of runs on one grid, and each run's block and member.
+    blocks: Blocks,
+    /// Every per-run attribute's name, with the kinds of value it takes.
+    attributes: std::collections::BTreeMap<String, Kinds>,
+}
+
+/// The kinds of value an attribute takes over the runs.
+#[derive(Clone, Copy, Debug, Default)]
+struct Kinds {
+    number: bool,
+    integer: bool,
+    text: bool,
+}
+
+/// A block: the runs of one grid `s` (and, tracked fronts apart, of one kind), in the
+/// order of the summary.
+struct BlockPlan {
+    s: Vec<f64>,
+    front: bool,
+    members: usize,
+    /// The most outputs of a member: the block's `output` dimension.
+    outputs: usize,
+    events: usize,
+}
+
+#[derive(Default)]
+struct Blocks {
+    plans: Vec<BlockPlan>,
+    by_key: std::collections::HashMap<(Vec<u64>, bool), usize>,
+    /// Per run, its block and member.
+    place: Vec<(usize, usize)>,
+}
+
+impl Blocks {
+    fn push(&mut self, r: &StoredRun) {
+        let key = (bits(&r.s), r.front.is_some());
+        let next = self.plans.len();
+        let k = *self.by_key.entry(key).or_insert(next);
+        if k == next {
+            self.plans.push(BlockPlan {
+                s: r.s.clone(),
+                front: r.front.is_some(),
+                members: 0,
+                outputs: 0,
+                events: 0,
+            });
+        }
+        let b = &mut self.plans[k];
+        self.place.push((k, b.members));
+        b.members += 1;
+        b.outputs = b.outputs.max(r.time.len());
+        b.events += r.front.as_ref().map_or(0, |f| f.events.len());
+    }
 }
 
 struct Column<T> {
@@ -192,6 +245,8 @@ impl Summary {
             names: names.into_iter().map(|name| Column::new(name, n)).collect(),
             times: Default::default(),
             finals: vec![Vec::with_capacity(n); FINAL_OF.len()],
+            blocks: Blocks::default(),
+            attributes: Default::default(),
         }
     }
 
@@ -214,6 +269,18 @@ impl Summary {
         for (column, &k) in self.finals.iter_mut().zip(finals) {
             column.push(r.series[k].last().copied().unwrap_or(f64::NAN));
         }
+        self.blocks.push(r);
+        for (name, a) in &r.attrs {
+            let k = match self.attributes.get_mut(name) {
+                Some(k) => k,
+                None => self.attributes.entry(name.clone()).or_default(),
+            };
+            match a {
+                Attr::Num(_) => k.number = true,
+                Attr::Int(_) => k.integer = true,
+                Attr::Text(_) => k.text = true,
+            }
+        }
     }
 
     /// The union of every run's output times, sorted.
@@ -235,7 +302,7 @@ fn bits(v: &[f64]) -> Vec<u64> {
 
 /// The per-run summary over the `run` dimension at the root, and the stacked series'
 /// datasets (filled run by run by [`Stacked`]).
-fn write_summary(f: &Group, sum: &Summary) -> Result<Stacked> {
+fn write_summary(f: &Group, sum: &Summary) -> Result<(Stacked, AttrColumns)> {
     let n = sum.ids.len();
     let index: Vec<i64> = (0..n as i64).collect();
     let run = f
@@ -250,7 +317,7 @@ fn write_summary(f: &Group, sum: &Summary) -> Result<Stacked> {
         .with_data(ArrayView1::from(&ids[..]))
         .create(ID)?;
     dimscale::attach(&ds, &run, 0)?;
-    describe(&ds, "", "run id: the group runs/<id>")?;
+    describe(&ds, "", "run id; its data: blocks/<block>, its member")?;
     // A geometry key none of the runs' shapes takes (a radius in a sweep of trenches) is
     // no column; with no runs at all, every column is there, empty.
     let present = |p: bool| n == 0 || p;
@@ -281,7 +348,26 @@ fn write_summary(f: &Group, sum: &Summary) -> Result<Stacked> {
             .create(c.name)?;
         dimscale::attach(&ds, &run, 0)?;
     }
-    write_stacked(f, sum, &run, &varying)
+    let (blocks, members): (Vec<i64>, Vec<i64>) = sum
+        .blocks
+        .place
+        .iter()
+        .map(|&(b, m)| (b as i64, m as i64))
+        .unzip();
+    for (name, v, long) in [
+        (BLOCK, &blocks, "the run's block: the group blocks/<block>"),
+        (MEMBER, &members, "the run's member in its block"),
+    ] {
+        let ds = f
+            .new_dataset_builder()
+            .with_data(ArrayView1::from(&v[..]))
+            .create(name)?;
+        dimscale::attach(&ds, &run, 0)?;
+        describe(&ds, "1", long)?;
+    }
+    let columns = AttrColumns::create(f, sum, &run)?;
+    let stacked = write_stacked(f, sum, &run, &varying)?;
+    Ok((stacked, columns))
 }
 
 /// Every run's series over (run, time) at the root, `time` the union of the runs'
@@ -427,8 +513,8 @@ pub(super) fn io(e: std::io::Error) -> hdf5::Error {
 }
 
 /// Write one finished run to `dir/<id>.h5`, atomically, as sweeps did before the journal
-/// (`OUT.h5.parts/`): a sweep still resumes from such parts, and this writes them for the
-/// tests that it does.
+/// (`OUT.h5.parts/`, layout 3): a sweep still resumes from such parts, and this writes
+/// them for the tests that it does.
 pub fn write_part(dir: &Path, run: &StoredRun) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(io)?;
     let path = dir.join(format!("{}.h5", run.id));
@@ -436,7 +522,7 @@ pub fn write_part(dir: &Path, run: &StoredRun) -> Result<PathBuf> {
     {
         let f = File::create(&tmp)?;
         put_attr(&f, "tool", &Attr::Text(TOOL.into()))?;
-        put_attr(&f, "layout_version", &Attr::Int(LAYOUT_VERSION))?;
+        put_attr(&f, "layout_version", &Attr::Int(LAYOUT_RUN_GROUPS))?;
         write_run(&f.create_group(RUNS)?, run)?;
         f.close()?;
     }
@@ -485,18 +571,19 @@ pub fn write_runs(path: &Path, info: &FileInfo, n: usize, visit: &mut Visit) -> 
                 Ok(())
             })?;
         }
-        let mut stacked = write_summary(&f, &sum)?;
+        let (mut stacked, mut columns) = write_summary(&f, &sum)?;
+        let mut blocks = BlockWriter::create(&f, &sum.blocks)?;
         drop(sum);
-        let g = f.create_group(RUNS)?;
         for i in 0..n {
             visit(i, &mut |r| {
-                write_run(&g, r)?;
+                blocks.push(r)?;
+                columns.push(r)?;
                 stacked.push(r)
             })?;
         }
         stacked.flush()?;
-        drop(stacked);
-        drop(g);
+        columns.flush()?;
+        drop((stacked, columns, blocks));
         f.close()
     })
 }
@@ -537,4 +624,478 @@ pub fn now_utc() -> String {
         rem % 3600 / 60,
         rem % 60
     )
+}
+
+/// The type of a per-run attribute's column.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum ColumnType {
+    F64,
+    I64,
+    Text,
+}
+
+/// Values of a column not yet written.
+enum Buffer {
+    F64(Vec<f64>),
+    I64(Vec<i64>),
+    Text(Vec<VarLenUnicode>),
+}
+
+impl Buffer {
+    fn new(t: ColumnType) -> Self {
+        match t {
+            ColumnType::F64 => Buffer::F64(Vec::new()),
+            ColumnType::I64 => Buffer::I64(Vec::new()),
+            ColumnType::Text => Buffer::Text(Vec::new()),
+        }
+    }
+
+    /// Append a run's value, `a` where it is of this column's kind, else the column's
+    /// filler (NaN, 0, empty).
+    fn push(&mut self, a: Option<&Attr>) {
+        match self {
+            Buffer::F64(v) => v.push(a.and_then(Attr::as_f64).unwrap_or(f64::NAN)),
+            Buffer::I64(v) => v.push(match a {
+                Some(Attr::Int(i)) => *i,
+                _ => 0,
+            }),
+            Buffer::Text(v) => v.push(text(a.and_then(Attr::as_text).unwrap_or(""))),
+        }
+    }
+
+    fn write(&mut self, ds: &hdf5::Dataset, first: usize) -> Result<()> {
+        let n = match self {
+            Buffer::F64(v) => v.len(),
+            Buffer::I64(v) => v.len(),
+            Buffer::Text(v) => v.len(),
+        };
+        let at = ndarray::s![first..first + n];
+        match self {
+            Buffer::F64(v) => ds.write_slice(ArrayView1::from(&v[..]), at)?,
+            Buffer::I64(v) => ds.write_slice(ArrayView1::from(&v[..]), at)?,
+            Buffer::Text(v) => ds.write_slice(ArrayView1::from(&v[..]), at)?,
+        }
+        match self {
+            Buffer::F64(v) => v.clear(),
+            Buffer::I64(v) => v.clear(),
+            Buffer::Text(v) => v.clear(),
+        }
+        Ok(())
+    }
+}
+
+/// One per-run attribute's columns: its own (`None` where it is one of the summary's,
+/// written with it) and the one of values of another kind, if some run has such.
+struct AttrColumn {
+    name: String,
+    /// The type of its own column (of the summary's, where it is one).
+    own_type: ColumnType,
+    own: Option<(hdf5::Dataset, Buffer)>,
+    other: Option<(hdf5::Dataset, Buffer)>,
+}
+
+/// Every per-run attribute as columns over `run` at the root, with each run's kind of
+/// each attribute over (run, attribute), written a block of runs at a time.
+struct AttrColumns {
+    columns: Vec<AttrColumn>,
+    kind: hdf5::Dataset,
+    kinds: Vec<i8>,
+    first: usize,
+    filled: usize,
+}
+
+/// Runs whose attribute values are held before they are written.
+const ATTR_BLOCK_RUNS: usize = 4096;
+
+/// Root names that are not attribute columns.
+fn reserved(name: &str) -> bool {
+    [
+        RUN,
+        TIME,
+        BLOCK,
+        MEMBER,
+        ATTRIBUTE,
+        ATTRIBUTE_NAME,
+        ATTRIBUTE_KIND,
+        BLOCKS,
+        RUNS,
+        FIT,
+    ]
+    .contains(&name)
+        || SERIES.iter().any(|(n, _, _)| *n == name)
+        || FINAL_OF.iter().any(|n| format!("{n}{FINAL}") == name)
+}
+
+impl AttrColumns {
+    fn create(f: &Group, sum: &Summary, run: &hdf5::Dataset) -> Result<Self> {
+        let n = sum.ids.len();
+        let (numbers, names) = summary_columns();
+        let mut columns = Vec::with_capacity(sum.attributes.len());
+        for (name, k) in &sum.attributes {
+            if reserved(name) {
+                return Err(hdf5::Error::from(format!(
+                    "a run's attribute `{name}` has the name of another column at the root"
+                )));
+            }
+            let summary =
+                numbers.contains(&name.as_str()) || names.contains(&name.as_str()) || name == ID;
+            let own = if numbers.contains(&name.as_str()) {
+                ColumnType::F64
+            } else if summary {
+                ColumnType::Text
+            } else if k.number {
+                ColumnType::F64
+            } else if k.integer {
+                ColumnType::I64
+            } else {
+                ColumnType::Text
+            };
+            let other = match own {
+                ColumnType::Text => (k.number || k.integer).then_some(ColumnType::F64),
+                _ => k.text.then_some(ColumnType::Text),
+            };
+            let column = |name: &str, t: ColumnType, long: String| -> Result<_> {
+                let b = f.new_dataset_builder();
+                let ds = match t {
+                    ColumnType::F64 => b.empty::<f64>().shape(n).create(name)?,
+                    ColumnType::I64 => b.empty::<i64>().shape(n).create(name)?,
+                    ColumnType::Text => b.empty::<VarLenUnicode>().shape(n).create(name)?,
+                };
+                dimscale::attach(&ds, run, 0)?;
+                put_attr(&ds, "long_name", &Attr::Text(long))?;
+                Ok((ds, Buffer::new(t)))
+            };
+            let own_type = own;
+            let own = if summary {
+                None
+            } else {
+                Some(column(name, own, format!("the run's attribute {name}"))?)
+            };
+            let other = match other {
+                Some(t @ ColumnType::F64) => Some(column(
+                    &format!("{name}{NUMBER_SUFFIX}"),
+                    t,
+                    format!("the run's attribute {name} where it is a number"),
+                )?),
+                Some(t) => Some(column(
+                    &format!("{name}{TEXT_SUFFIX}"),
+                    t,
+                    format!("the run's attribute {name} where it is a text"),
+                )?),
+                None => None,
+            };
+            columns.push(AttrColumn {
+                name: name.clone(),
+                own_type,
+                own,
+                other,
+            });
+        }
+        let index: Vec<i64> = (0..columns.len() as i64).collect();
+        let scale = f
+            .new_dataset_builder()
+            .with_data(ArrayView1::from(&index[..]))
+            .create(ATTRIBUTE)?;
+        dimscale::set_scale(&scale, ATTRIBUTE)?;
+        describe(&scale, "1", "index of a per-run attribute")?;
+        let names: Vec<VarLenUnicode> = columns.iter().map(|c| text(&c.name)).collect();
+        let ds = f
+            .new_dataset_builder()
+            .with_data(ArrayView1::from(&names[..]))
+            .create(ATTRIBUTE_NAME)?;
+        dimscale::attach(&ds, &scale, 0)?;
+        describe(&ds, "", "name of a per-run attribute: its column over run")?;
+        let kind = f
+            .new_dataset::<i8>()
+            .shape((n, columns.len()))
+            .create(ATTRIBUTE_KIND)?;
+        dimscale::attach(&kind, run, 0)?;
+        dimscale::attach(&kind, &scale, 1)?;
+        describe(
+            &kind,
+            "1",
+            "the run's attribute: 0 absent, 1 number, 2 integer, 3 text",
+        )?;
+        Ok(AttrColumns {
+            kinds: Vec::with_capacity(ATTR_BLOCK_RUNS * columns.len()),
+            columns,
+            kind,
+            first: 0,
+            filled: 0,
+        })
+    }
+
+    fn push(&mut self, r: &StoredRun) -> Result<()> {
+        let attrs: std::collections::HashMap<&str, &Attr> =
+            r.attrs.iter().map(|(k, v)| (k.as_str(), v)).collect();
+        for c in &mut self.columns {
+            let a = attrs.get(c.name.as_str()).copied();
+            if c.name == ID && a.is_some_and(|a| a.as_text() != Some(r.id.as_str())) {
+                return Err(hdf5::Error::from(format!(
+                    "run {}: its attribute id is not its id",
+                    r.id
+                )));
+            }
+            self.kinds.push(match a {
+                None => KIND_ABSENT,
+                Some(Attr::Num(_)) => KIND_NUMBER,
+                Some(Attr::Int(_)) => KIND_INTEGER,
+                Some(Attr::Text(_)) => KIND_TEXT,
+            });
+            // Each value once: in the column of its kind.
+            let own_is_text = c.own_type == ColumnType::Text;
+            let in_own = match a {
+                Some(Attr::Text(_)) => own_is_text,
+                Some(_) => !own_is_text,
+                None => true,
+            };
+            if let Some((_, b)) = &mut c.own {
+                b.push(a.filter(|_| in_own));
+            }
+            if let Some((_, b)) = &mut c.other {
+                b.push(a.filter(|_| !in_own));
+            }
+        }
+        self.filled += 1;
+        if self.filled == ATTR_BLOCK_RUNS {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<()> {
+        if self.filled == 0 {
+            return Ok(());
+        }
+        for c in &mut self.columns {
+            for (ds, b) in c.own.iter_mut().chain(c.other.iter_mut()) {
+                b.write(ds, self.first)?;
+            }
+        }
+        let a = Array2::from_shape_vec(
+            (self.filled, self.columns.len()),
+            std::mem::take(&mut self.kinds),
+        )
+        .map_err(|e| hdf5::Error::from(e.to_string()))?;
+        if !self.columns.is_empty() {
+            self.kind
+                .write_slice(&a, ndarray::s![self.first..self.first + self.filled, ..])?;
+        }
+        self.first += self.filled;
+        self.filled = 0;
+        Ok(())
+    }
+}
+
+/// One block's datasets, filled member by member.
+struct BlockOut {
+    id: hdf5::Dataset,
+    outputs: hdf5::Dataset,
+    time: hdf5::Dataset,
+    fields: Vec<hdf5::Dataset>,
+    series: Vec<hdf5::Dataset>,
+    component: Option<hdf5::Dataset>,
+    /// `event_member`, the numbers over `event`, `event_kind`.
+    events: Option<(hdf5::Dataset, Vec<hdf5::Dataset>, hdf5::Dataset)>,
+    nt: usize,
+    ns: usize,
+    next_event: usize,
+}
+
+/// Every block of a file, each run written as the member the first pass gave it.
+struct BlockWriter {
+    blocks: Vec<BlockOut>,
+    place: Vec<(usize, usize)>,
+    next: usize,
+}
+
+fn index_scale(g: &Group, name: &str, n: usize, long: &str) -> Result<hdf5::Dataset> {
+    let index: Vec<i64> = (0..n as i64).collect();
+    let ds = g
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(&index[..]))
+        .create(name)?;
+    dimscale::set_scale(&ds, name)?;
+    describe(&ds, "1", long)?;
+    Ok(ds)
+}
+
+impl BlockWriter {
+    fn create(f: &Group, blocks: &Blocks) -> Result<Self> {
+        let parent = f.create_group(BLOCKS)?;
+        let mut out = Vec::with_capacity(blocks.plans.len());
+        for (k, b) in blocks.plans.iter().enumerate() {
+            let g = parent.create_group(&k.to_string())?;
+            let (m, nt, ns) = (b.members, b.outputs, b.s.len());
+            let member = index_scale(&g, MEMBER, m, "member of the block")?;
+            let output = index_scale(&g, OUTPUT, nt, "index of the output")?;
+            let s = g
+                .new_dataset_builder()
+                .with_data(ArrayView1::from(&b.s[..]))
+                .create(S)?;
+            dimscale::set_scale(&s, S)?;
+            describe(
+                &s,
+                "mm or rad",
+                "interface parameter: x (trench) or theta (pore)",
+            )?;
+            let over = |ds: &hdf5::Dataset, dims: &[&hdf5::Dataset]| -> Result<()> {
+                for (i, d) in dims.iter().enumerate() {
+                    dimscale::attach(ds, d, i as u32)?;
+                }
+                Ok(())
+            };
+            let id = g.new_dataset::<VarLenUnicode>().shape(m).create(ID)?;
+            over(&id, &[&member])?;
+            describe(&id, "", "run id")?;
+            let outputs = g.new_dataset::<i64>().shape(m).create(OUTPUTS)?;
+            over(&outputs, &[&member])?;
+            describe(
+                &outputs,
+                "1",
+                "the run's number of outputs (the rest is NaN)",
+            )?;
+            let time = g.new_dataset::<f64>().shape((m, nt)).create(OUTPUT_TIME)?;
+            over(&time, &[&member, &output])?;
+            describe(&time, "day", "output time")?;
+            let mut fields = Vec::with_capacity(FIELDS.len());
+            for (name, units, long) in FIELDS {
+                let ds = g.new_dataset::<f64>().shape((m, nt, ns)).create(*name)?;
+                over(&ds, &[&member, &output, &s])?;
+                describe(&ds, units, long)?;
+                fields.push(ds);
+            }
+            let mut series = Vec::with_capacity(SERIES.len());
+            for (name, units, long) in SERIES {
+                let ds = g.new_dataset::<f64>().shape((m, nt)).create(*name)?;
+                over(&ds, &[&member, &output])?;
+                describe(&ds, units, long)?;
+                series.push(ds);
+            }
+            let (component, events) = if b.front {
+                let (name, units, long) = COMPONENT;
+                let c = g.new_dataset::<i32>().shape((m, nt, ns)).create(name)?;
+                over(&c, &[&member, &output, &s])?;
+                describe(&c, units, long)?;
+                let event = index_scale(
+                    &g,
+                    EVENT,
+                    b.events,
+                    "index of the change of the front's topology",
+                )?;
+                let em = g
+                    .new_dataset::<i64>()
+                    .shape(b.events)
+                    .create(EVENT_MEMBER)?;
+                over(&em, &[&event])?;
+                describe(&em, "1", "the member whose front changed")?;
+                let mut numbers = Vec::with_capacity(EVENT_NUMBERS.len());
+                for (name, units, long) in EVENT_NUMBERS {
+                    let ds = g.new_dataset::<f64>().shape(b.events).create(*name)?;
+                    over(&ds, &[&event])?;
+                    describe(&ds, units, long)?;
+                    numbers.push(ds);
+                }
+                let (name, units, long) = EVENT_KIND;
+                let kind = g
+                    .new_dataset::<VarLenUnicode>()
+                    .shape(b.events)
+                    .create(name)?;
+                over(&kind, &[&event])?;
+                describe(&kind, units, long)?;
+                (Some(c), Some((em, numbers, kind)))
+            } else {
+                (None, None)
+            };
+            out.push(BlockOut {
+                id,
+                outputs,
+                time,
+                fields,
+                series,
+                component,
+                events,
+                nt,
+                ns,
+                next_event: 0,
+            });
+        }
+        Ok(BlockWriter {
+            blocks: out,
+            place: blocks.place.clone(),
+            next: 0,
+        })
+    }
+
+    /// Write the next run (in the order of the first pass) as its member.
+    fn push(&mut self, r: &StoredRun) -> Result<()> {
+        let (k, m) = *self
+            .place
+            .get(self.next)
+            .ok_or_else(|| hdf5::Error::from("more runs than the first pass saw"))?;
+        self.next += 1;
+        let b = &mut self.blocks[k];
+        let (nt, ns, rt) = (b.nt, b.ns, r.time.len());
+        if r.s.len() != ns || rt > nt {
+            return Err(hdf5::Error::from(format!(
+                "run {}: not the run the first pass saw",
+                r.id
+            )));
+        }
+        let one = ndarray::s![m..m + 1];
+        b.id.write_slice(ArrayView1::from(&[text(&r.id)][..]), one)?;
+        b.outputs
+            .write_slice(ArrayView1::from(&[rt as i64][..]), one)?;
+        let padded = |v: &[f64]| {
+            let mut row = vec![f64::NAN; nt];
+            row[..v.len()].copy_from_slice(v);
+            row
+        };
+        let row = ndarray::s![m, ..];
+        b.time
+            .write_slice(ArrayView1::from(&padded(&r.time)[..]), row)?;
+        for (ds, v) in b.series.iter().zip(&r.series) {
+            ds.write_slice(ArrayView1::from(&padded(v)[..]), row)?;
+        }
+        if nt * ns == 0 {
+            return Ok(());
+        }
+        let slab = ndarray::s![m, .., ..];
+        let grid = |v: Vec<f64>| {
+            Array2::from_shape_vec((nt, ns), v).map_err(|e| hdf5::Error::from(e.to_string()))
+        };
+        for (ds, v) in b.fields.iter().zip(&r.fields) {
+            let mut all = v.clone();
+            all.resize(nt * ns, f64::NAN);
+            ds.write_slice(&grid(all)?, slab)?;
+        }
+        if let (Some(ds), Some(front)) = (&b.component, &r.front) {
+            let mut all = front.component.clone();
+            all.resize(nt * ns, -1);
+            let a = Array2::from_shape_vec((nt, ns), all)
+                .map_err(|e| hdf5::Error::from(e.to_string()))?;
+            ds.write_slice(&a, slab)?;
+        }
+        if let (Some((em, numbers, kind)), Some(front)) = (&b.events, &r.front) {
+            let ev = &front.events;
+            if !ev.is_empty() {
+                let at = ndarray::s![b.next_event..b.next_event + ev.len()];
+                em.write_slice(ArrayView1::from(&vec![m as i64; ev.len()][..]), at)?;
+                let columns: [Vec<f64>; 5] = [
+                    ev.iter().map(|e| e.time).collect(),
+                    ev.iter().map(|e| e.x).collect(),
+                    ev.iter().map(|e| e.y).collect(),
+                    ev.iter().map(|e| e.cells).collect(),
+                    ev.iter().map(|e| e.area).collect(),
+                ];
+                for (ds, v) in numbers.iter().zip(&columns) {
+                    ds.write_slice(ArrayView1::from(&v[..]), at)?;
+                }
+                let kinds: Vec<VarLenUnicode> = ev.iter().map(|e| text(e.kind.name())).collect();
+                kind.write_slice(ArrayView1::from(&kinds[..]), at)?;
+                b.next_event += ev.len();
+            }
+        }
+        Ok(())
+    }
 }
