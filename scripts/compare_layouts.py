@@ -8,19 +8,22 @@ root against the new root's. Layout 4 only moved the numbers: nothing may differ
 Floats are compared by their bits (NaN payloads, -0), integers by value and type, texts
 as texts. `--ignore` skips an attribute or root column by name (the wall time of runs
 computed twice: `wall_seconds`, the default); `--mask-seconds` compares a text attribute
-with its numbers of seconds (`0.012s`) blanked (`auto_ladder`). Exit 1 and a list of what
+with its seconds blanked: `auto_ladder`'s steps `cells:integrator:outcome:SECONDS:error`. Exit 1 and a list of what
 differs; the counts of what was compared on standard output.
 
 This reads layout 4 with h5py alone, apart from the tool and from scripts/tgplot.py."""
 import argparse
-import re
 import sys
 
 import h5py
 import numpy as np
 
 ROOT_VOLATILE = {"created", "git_commit", "tool_version", "layout_version"}
-SECONDS = re.compile(r"\d+(\.\d+)?(e-?\d+)?\s?s\b")
+
+
+def seconds_masked(ladder):
+    """auto_ladder with each step's seconds (its fourth field) blanked."""
+    return " ".join(":".join(p[:3] + ["#"] + p[4:]) for p in (w.split(":") for w in ladder.split()))
 
 
 def same(x, y) -> bool:
@@ -125,7 +128,7 @@ def differences(old_path, new_path, ignore=("wall_seconds",), mask=()):
                 w = attrs[k]
                 v = text(v)
                 if k in mask:
-                    v, w = SECONDS.sub("#s", v), SECONDS.sub("#s", w)
+                    v, w = seconds_masked(v), seconds_masked(w)
                 if type(v) is not type(w) or not same(v, w):
                     out.append(f"run {rid}: attribute {k}: {v!r} != {w!r}")
             data = new.datasets(rid)

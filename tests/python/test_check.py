@@ -6,6 +6,8 @@ import h5py
 import numpy as np
 import pytest
 
+import stored  # tests/python/stored.py
+
 MANIFEST = """\
 name: checked
 geometry: [{shape: square, perimeter: 9}, {shape: cosine, mean: 2, amplitude: 0.5, wavenumber: 3}]
@@ -23,15 +25,14 @@ def result(tool, tmp_path):
 
 
 def first_run(path, scheme="kt"):
-    with h5py.File(path, "r") as f:
-        return next(r for r in f["runs"] if f["runs"][r].attrs["scheme"] == scheme)
+    return next(r for r, a in stored.attrs(path).items() if a["scheme"] == scheme)
 
 
 def copy_and_edit(result, edit):
     bad = result.with_name("bad.h5")
     shutil.copy(result, bad)
     with h5py.File(bad, "r+") as f:
-        edit(f["runs"][first_run(result)])
+        edit(stored.member(f, first_run(result)))
     return bad
 
 

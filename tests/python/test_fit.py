@@ -15,6 +15,7 @@ import pandas as pd
 import pytest
 import xarray as xr
 
+import stored  # tests/python/stored.py
 from conftest import ROOT
 
 MANIFEST = ROOT / "experiments" / "bioscaffold-error-map.yaml"
@@ -104,7 +105,7 @@ def test_a_second_fit_replaces_the_first_and_keeps_the_runs(binary, fitted, tmp_
     with h5py.File(copy, "r") as f:
         assert f["fit"].attrs["alpha"] == 549.6
         assert f["fit"].attrs["alpha_rule"] == "given"
-        assert len(f["runs"]) == 324
+        assert len(f["id"]) == 324
 
 
 def test_the_shipped_data_are_what_the_generator_makes(binary, tmp_path):
@@ -156,7 +157,7 @@ def write_data(truth_h5, out, stride=4):
     summary = xr.open_dataset(truth_h5, engine="h5netcdf")
     areas, interfaces = [], []
     for rid, shape in zip(summary.id.values, summary.shape.values):
-        run = xr.open_dataset(truth_h5, group=f"runs/{rid}", engine="h5netcdf")
+        run = stored.run(truth_h5, rid)
         assert run.attrs["outcome"] == "completed", (rid, shape)
         areas.append(run.tissue_area.sel(time=run.time > 0).to_dataframe().assign(shape=shape))
         traced = run[["x", "y"]].sel(time=[7, 14, 21]).isel(s=slice(None, None, stride))
@@ -425,21 +426,21 @@ def test_data_rows_name_labelled_pores(binary, tool, tmp_path):
     (tmp_path / "grid.yaml").write_text(LABELLED.replace("DEPLETION", "[0.05, 0.1, 0.15]"))
     tool("run", "truth.yaml", "-o", "truth.h5")
     areas, traced = ["shape,day,area_mm2"], ["shape,day,x_mm,y_mm"]
-    with h5py.File(tmp_path / "truth.h5", "r") as f:
-        for g in f["runs"].values():
-            label = g.attrs["label"]
-            for t, a in zip(g["time"][:], g["tissue_area"][:]):
-                if t > 0:
-                    areas.append(f"{label},{t:g},{float(a)!r}")
-            for x, y in zip(g["x"][-1], g["y"][-1]):
-                traced.append(f"{label},14,{float(x)!r},{float(y)!r}")
+    for rid in stored.ids(tmp_path / "truth.h5"):
+        g = stored.run(tmp_path / "truth.h5", rid)
+        label = g.attrs["label"]
+        for t, a in zip(g["time"].values, g["tissue_area"].values):
+            if t > 0:
+                areas.append(f"{label},{t:g},{float(a)!r}")
+        for x, y in zip(g["x"].values[-1], g["y"].values[-1]):
+            traced.append(f"{label},14,{float(x)!r},{float(y)!r}")
     (tmp_path / "areas.csv").write_text("\n".join(areas) + "\n")
     (tmp_path / "interface.csv").write_text("\n".join(traced) + "\n")
     out = tool("fit", "grid.yaml", "--data", "areas.csv", "--interface", "interface.csv",
                "-o", "fit.h5", "-q").stdout
     with h5py.File(tmp_path / "fit.h5", "r") as f:
         assert f["fit"].attrs["best_depletion_rate"] == pytest.approx(0.1)
-        labels = {g.attrs["label"] for g in f["runs"].values()}
+    labels = {a["label"] for a in stored.attrs(tmp_path / "fit.h5").values()}
     assert labels == {"SMALL", "LARGE"}, out
     (tmp_path / "areas.csv").write_text("shape,day,area_mm2\nMEDIUM,7,0.1\n")
     proc = tool("fit", "grid.yaml", "--data", "areas.csv", "--interface", "interface.csv",

@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
+import stored  # tests/python/stored.py
+
 SCENE = """\
 name: pores
 geometry:
@@ -45,14 +47,14 @@ def fitted(binary, tmp_path_factory):
     subprocess.run([binary, "run", "truth.yaml", "-o", "truth.h5", "-q"], cwd=tmp, check=True, capture_output=True)
     rng = np.random.default_rng(11)
     areas, traced = ["shape,day,area_mm2"], ["shape,day,x_mm,y_mm"]
-    with h5py.File(tmp / "truth.h5", "r") as f:
-        for g in f["runs"].values():
-            label = g.attrs["label"]
-            for k, t in enumerate(g["time"][:]):
-                if t > 0:
-                    areas.append(f"{label},{t:g},{float(g['tissue_area'][k] + rng.normal(0, 3e-3))!r}")
-                    for x, y in zip(g["x"][k][::2], g["y"][k][::2]):
-                        traced.append(f"{label},{t:g},{float(x + rng.normal(0, 5e-3))!r},{float(y + rng.normal(0, 5e-3))!r}")
+    for rid in stored.ids(tmp / "truth.h5"):
+        g = stored.run(tmp / "truth.h5", rid)
+        label = g.attrs["label"]
+        for k, t in enumerate(g["time"].values):
+            if t > 0:
+                areas.append(f"{label},{t:g},{float(g['tissue_area'].values[k] + rng.normal(0, 3e-3))!r}")
+                for x, y in zip(g["x"].values[k][::2], g["y"].values[k][::2]):
+                    traced.append(f"{label},{t:g},{float(x + rng.normal(0, 5e-3))!r},{float(y + rng.normal(0, 5e-3))!r}")
     (tmp / "areas.csv").write_text("\n".join(areas) + "\n")
     (tmp / "interface.csv").write_text("\n".join(traced) + "\n")
     proc = subprocess.run([binary, "fit", "grid.yaml", "--data", "areas.csv", "--interface", "interface.csv",

@@ -11,10 +11,10 @@ import sys
 import time
 from pathlib import Path
 
-import h5py
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
 import journal  # noqa: E402
+import stored  # noqa: E402  (tests/python/stored.py)
 from compare_results import differences  # noqa: E402
 
 # Twelve runs of a few tenths of a second each (as in test_resume.py).
@@ -83,8 +83,8 @@ def test_a_torn_tail_is_ignored_and_only_its_run_computed_again(binary, tool, tm
     assert count(r"reused (\d+)", proc.stdout) == kept, proc.stdout
     assert count(r"computed\s+(\d+)", proc.stdout) == 12 - kept
     assert not log.exists()
-    with h5py.File(tmp_path / "slow.h5", "r") as f:
-        assert last_id in f["runs"] and len(f["runs"]) == 12
+    stored_ids = stored.ids(tmp_path / "slow.h5")
+    assert last_id in stored_ids and len(stored_ids) == 12
     assert differences(uninterrupted(tool, tmp_path), tmp_path / "slow.h5") == []
 
 
@@ -101,8 +101,7 @@ def test_a_damaged_record_is_ignored_with_a_message(binary, tool, tmp_path):
     assert re.search(rf"slow\.h5\.journal: the record at byte {at} fails its checksum", proc.stderr), proc.stderr
     assert count(r"reused (\d+)", proc.stdout) == good
     assert count(r"computed\s+(\d+)", proc.stdout) == 12 - good
-    with h5py.File(tmp_path / "slow.h5", "r") as f:
-        assert damaged_id in f["runs"]
+    assert damaged_id in stored.ids(tmp_path / "slow.h5")
     assert differences(uninterrupted(tool, tmp_path), tmp_path / "slow.h5") == []
 
 
@@ -136,14 +135,13 @@ def test_kill_minus_9_at_three_random_moments_of_a_large_sweep(binary, tool, tmp
         # flushed) is still stored.
         reported = set(re.findall(r"^\[\d+/1000\] (r[0-9a-f]{12}) ", stderr.read_text(), re.M))
         known |= reported
-        stored = set(journal.finished(log)) if log.exists() else set()
+        kept = set(journal.finished(log)) if log.exists() else set()
         if out.exists():
             # A result file is a whole one of the tool's, whatever the moment of the kill.
             assert tool("check", "large.h5").returncode == 0
-            with h5py.File(out, "r") as f:
-                stored |= set(f["runs"])
-        assert known <= stored, f"kill {k}: {len(known - stored)} finished runs lost"
-        known = stored
+            kept |= set(stored.ids(out))
+        assert known <= kept, f"kill {k}: {len(known - kept)} finished runs lost"
+        known = kept
     proc = tool("run", "large.yaml", "-o", "large.h5", "-j", "2")
     assert count(r"reused (\d+)", proc.stdout) >= len(known)
     assert count(r"reused (\d+)", proc.stdout) + count(r"computed\s+(\d+)", proc.stdout) == 1000

@@ -4,12 +4,12 @@ run has: a trench, a pore that closes before the end (its outputs stop there) an
 import sys
 from pathlib import Path
 
-import h5py
 import numpy as np
 from PIL import Image
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
 import movies  # noqa: E402
+import stored  # noqa: E402  (tests/python/stored.py)
 
 KT = """\
 name: tiny
@@ -33,10 +33,10 @@ time: {end: 10, output_interval: 1}
 
 def outputs(path):
     """Per run id: the outputs with an interface, its shape, and its most voids."""
-    with h5py.File(path, "r") as f:
-        return {rid: (int(np.isfinite(g["x"][()]).any(axis=1).sum()), g.attrs["shape"],
-                      int(g["component"][()].max()) + 1 if "component" in g else 1)
-                for rid, g in f["runs"].items()}
+    runs = {rid: stored.run(path, rid) for rid in stored.ids(path)}
+    return {rid: (int(np.isfinite(g["x"].values).any(axis=1).sum()), g.attrs["shape"],
+                  int(g["component"].values.max()) + 1 if "component" in g else 1)
+            for rid, g in runs.items()}
 
 
 def test_a_gif_per_run_with_a_frame_per_output(tool, tmp_path):

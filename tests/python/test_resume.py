@@ -34,6 +34,7 @@ def count(pattern, text):
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
 import journal  # noqa: E402  (scripts/journal.py: the documented format, read independently)
+import stored as view  # noqa: E402  (tests/python/stored.py: a file's runs, any layout)
 
 
 def finished_in(path):
@@ -65,17 +66,16 @@ def test_kill_minus_9_mid_sweep_then_resume(binary, tool, tmp_path):
     assert count(r"reused (\d+)", out) >= len(finished)
     assert count(r"computed\s+(\d+)", out) == 12 - count(r"reused (\d+)", out)
     assert not log.exists() and not (tmp_path / "slow.h5.parts").exists()
-    with h5py.File(tmp_path / "slow.h5", "r") as f:
-        assert len(f["runs"]) == 12
-        assert set(finished) <= set(f["runs"])
-        resumed = {rid: f["runs"][rid]["rho"][:] for rid in finished}
+    ids = view.ids(tmp_path / "slow.h5")
+    assert len(ids) == 12
+    assert set(finished) <= set(ids)
+    resumed = {rid: view.run(tmp_path / "slow.h5", rid)["rho"].values for rid in finished}
 
     # A fresh computation of everything gives the same data bit for bit.
     out = tool("run", manifest, "-o", "slow.h5", "--force").stdout
     assert count(r"computed\s+(\d+)", out) == 12
-    with h5py.File(tmp_path / "slow.h5", "r") as f:
-        for rid, rho in resumed.items():
-            np.testing.assert_array_equal(f["runs"][rid]["rho"][:], rho)
+    for rid, rho in resumed.items():
+        np.testing.assert_array_equal(view.run(tmp_path / "slow.h5", rid)["rho"].values, rho)
 
     # Nothing to do the second time.
     out = tool("run", manifest, "-o", "slow.h5").stdout
@@ -86,15 +86,14 @@ def test_a_changed_manifest_gets_new_ids(tool, tmp_path):
     manifest = tmp_path / "slow.yaml"
     manifest.write_text(SLOW.replace("count: 12", "count: 2").replace("end: 8", "end: 1"))
     tool("run", manifest, "-o", "out.h5")
-    with h5py.File(tmp_path / "out.h5", "r") as f:
-        before = set(f["runs"])
+    before = set(view.ids(tmp_path / "out.h5"))
     manifest.write_text(SLOW.replace("count: 12", "count: 2").replace("end: 8", "end: 1").replace("cells: 320", "cells: 96"))
     out = tool("run", manifest, "-o", "out.h5").stdout
     assert count(r"computed\s+(\d+)", out) == 2 and count(r"reused (\d+)", out) == 0
     assert "set aside    2 runs this manifest no longer has, in out.set-aside.h5" in out
-    with h5py.File(tmp_path / "out.h5", "r") as f:
-        assert not before & set(f["runs"])
-        assert all(f["runs"][r].attrs["cells"] == 96 for r in f["runs"])
+    attrs = view.attrs(tmp_path / "out.h5")
+    assert not before & set(attrs)
+    assert all(a["cells"] == 96 for a in attrs.values())
 
 
 def test_a_foreign_file_is_refused_and_left_alone(tool, tmp_path):
@@ -141,7 +140,7 @@ def test_ctrl_c_saves_finished_runs_and_says_how_to_resume(binary, tool, tmp_pat
     # The file is complete and valid, with exactly the finished runs.
     assert tool("check", "slow.h5").returncode == 0
     with h5py.File(tmp_path / "slow.h5", "r") as f:
-        assert len(f["runs"]) == stored == f.attrs["run_count"]
+        assert len(f["id"]) == stored == f.attrs["run_count"]
     out = tool("run", manifest, "-o", "slow.h5", "-j", "2").stdout
     assert count(r"reused (\d+)", out) == stored and count(r"computed\s+(\d+)", out) == 12 - stored
 
@@ -234,31 +233,26 @@ def test_a_file_of_an_earlier_binary_resumes_with_nothing_recomputed(tool, tmp_p
     assert proc.returncode == 1 and "rf7df5e4ba451:oscillating" in out, proc.stderr
     assert count(r"computed\s+(\d+)", out) == 0 and count(r"reused (\d+)", out) == 15, out
     sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
-    from compare_results import differences
+    from compare_layouts import differences
 
-    # The file is rewritten at this build's layout (3 only added: `curve` datasets, none
-    # of which these runs have, the root's stacked series and the geometry's summary
-    # columns, derived from the runs');
-    # everything else is byte for byte the fixture's.
+    # The file is rewritten at this build's layout (3 added the root's stacked series and
+    # the geometry's summary columns, derived from the runs'; 4 moved each run's datasets
+    # into its block and its attributes into columns over `run`); every number the
+    # fixture holds is, bit for bit, where layout 4 keeps it, its wall times included.
     with h5py.File(fixture / "resume.h5", "r") as old, h5py.File(tmp_path / "resume.h5", "r") as new:
-        assert (old.attrs["layout_version"], new.attrs["layout_version"]) == (2, 3)
-        stacked = {"time", "N", "L", "tissue_area", "cell_number_error", "L_final", "N_final",
-                   "tissue_area_final"}
-        geometry = {"period", "mean", "amplitude", "wavenumber", "height", "radius", "sides",
-                    "perimeter", "side", "rotation", "arm_length", "width", "label", "scale"}
-        added = set(new) - set(old)
-        assert stacked <= added and added - stacked <= geometry, added
-    diffs = differences(fixture / "resume.h5", tmp_path / "resume.h5")
-    only_new = [f"{name}: only in {tmp_path / 'resume.h5'}" for name in sorted(added)]
-    assert sorted(diffs) == sorted(["/: attribute layout_version differs"] + only_new), diffs
+        assert (old.attrs["layout_version"], new.attrs["layout_version"]) == (2, 4)
+    diffs, counts = differences(fixture / "resume.h5", tmp_path / "resume.h5", ignore=())
+    assert diffs == [] and counts["runs"] == 15 and counts["datasets"] == 15 * 14, (diffs, counts)
 
 
 def run_datasets(path):
     """Every run's datasets, bytes by name, and its attributes but the wall time."""
-    with h5py.File(path, "r") as f:
-        return {rid: ({k: g[k][()].tobytes() for k in g},
-                      {k: v for k, v in g.attrs.items() if k != "wall_seconds"})
-                for rid, g in f["runs"].items()}
+    out = {}
+    for rid in view.ids(path):
+        data, attrs = view.datasets(path, rid)
+        out[rid] = ({k: v.tobytes() for k, v in data.items()},
+                    {k: v for k, v in attrs.items() if k != "wall_seconds"})
+    return out
 
 
 def same_runs(a, b):
@@ -287,7 +281,7 @@ def test_a_file_of_another_manifest_is_refused_unless_replaced(tool, tmp_path):
     out = tool("run", "other.yaml", "-o", "out.h5", "--replace").stdout
     assert "set aside    2 runs" in out
     with h5py.File(tmp_path / "out.h5", "r") as f:
-        assert f.attrs["name"] == "other" and len(f["runs"]) == 2
+        assert f.attrs["name"] == "other" and len(f["id"]) == 2
     same_runs(run_datasets(tmp_path / "out.set-aside.h5"), slow_runs)
     with h5py.File(tmp_path / "out.set-aside.h5", "r") as f:
         assert f.attrs["name"] == "slow"  # the manifest that made them

@@ -6,6 +6,8 @@ import re
 import h5py
 import numpy as np
 
+import stored  # tests/python/stored.py
+
 MANIFEST = """\
 name: sharded
 geometry:
@@ -32,10 +34,11 @@ def contents(path):
     out = {}
     with h5py.File(path, "r") as f:
         out["root"] = {k: v for k, v in f.attrs.items() if k not in {"created", "git_commit"}}
-        for rid, g in f["runs"].items():
-            out[rid] = {k: v for k, v in g.attrs.items() if k not in TIMING}
-            for name, ds in g.items():
-                out[rid][name] = value(ds)
+    for rid in stored.ids(path):
+        data, attrs = stored.datasets(path, rid)
+        out[rid] = {k: v for k, v in attrs.items() if k not in TIMING}
+        out[rid].update(data)
+    with h5py.File(path, "r") as f:
         for name in ["id", "diffusivity", "cells", "outcome", "max_cell_error"]:
             out[name] = value(f[name])
     return out
@@ -85,9 +88,8 @@ def test_merge_refuses_bad_sets_of_shards(tool, tmp_path):
     s = [tmp_path / "results" / f"sharded.shard-{i}-of-3.h5" for i in (1, 2, 3)]
     missing = tool("merge", s[0], s[1], "-o", "m.h5", check=False)
     assert missing.returncode == 2 and "missing from the shards" in missing.stderr
-    with h5py.File(s[2], "r") as f:
-        for rid in f["runs"]:
-            assert rid in missing.stderr, "the message lists what is missing"
+    for rid in stored.ids(s[2]):
+        assert rid in missing.stderr, "the message lists what is missing"
     overlap = tool("merge", s[0], s[1], s[2], s[0], "-o", "m.h5", check=False)
     assert overlap.returncode == 2 and "overlap" in overlap.stderr
     (tmp_path / "other.yaml").write_text(MANIFEST.replace("end: 5", "end: 4"))

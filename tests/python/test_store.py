@@ -3,11 +3,16 @@
 shapes, and holds the values the Rust side computed."""
 import re
 import shutil
+from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
 import xarray as xr
+
+import stored  # tests/python/stored.py: a file's runs through scripts/tgplot.py
+
+FIXTURE = Path(__file__).resolve().parents[1] / "fixtures" / "layout3"
 
 SWEEP = """\
 name: layout-sweep
@@ -61,25 +66,38 @@ def test_h5py_sees_the_documented_layout(sweep_file, tool):
     assert len(ids) == 4
     with h5py.File(path, "r") as f:
         assert f.attrs["tool"] == "tissuegrowth"
-        assert f.attrs["layout_version"] == 3
+        assert f.attrs["layout_version"] == 4
         assert f.attrs["manifest"] == SWEEP
         assert f.attrs["run_count"] == 4
         assert f.attrs["axes"] == "geometry=2 physics.diffusivity=2"
         assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", f.attrs["created"])
-        assert sorted(f["runs"]) == sorted(ids)
+        assert "runs" not in f, "layout 4 has no group per run"
         assert [s.decode() for s in f["id"][:]] == ids
-        for rid in ids:
-            g = f["runs"][rid]
-            nt, ns = g["time"].shape[0], g["s"].shape[0]
-            assert ns == 64 and nt == 5
+        # Two grids (a pore's θ, a trench's x): two blocks of two members each, in the
+        # summary's order; each run located by its block and member.
+        assert list(f["blocks"]) == ["0", "1"]
+        assert list(f["block"][:]) == [0, 0, 1, 1] and list(f["member"][:]) == [0, 1, 0, 1]
+        names = list(f["attribute_name"].asstr()[:])
+        assert names == sorted(names) and f["attribute_kind"].shape == (4, len(names))
+        for name in RUN_ATTRS:
+            assert name in names, name
+            assert f[name].shape == (4,)
+        assert not any(name in names for name in AUTO_ATTRS)
+        # The summary's columns as in layout 3 (steps a float there), the others of
+        # their attribute's type.
+        assert f["steps"].dtype == np.float64 and f["max_steps"].dtype == np.int64
+        assert h5py.check_string_dtype(f["integrator"].dtype) is not None
+        for k, rid in enumerate(ids):
+            g = f["blocks"][str(f["block"][k])]
+            m = f["member"][k]
+            assert g["id"].asstr()[m] == rid and g["outputs"][m] == 5
+            assert g["s"].shape == (64,) and g["output_time"].shape == (2, 5)
             for name in FIELDS:
-                assert g[name].shape == (nt, ns)
+                assert g[name].shape == (2, 5, 64)
             for name in SERIES:
-                assert g[name].shape == (nt,)
-            for name in RUN_ATTRS:
-                assert name in g.attrs, name
-            assert not any(name in g.attrs for name in AUTO_ATTRS)
-            assert g.attrs["id"] == rid
+                assert g[name].shape == (2, 5)
+            attrs = stored.attrs(path)[rid]
+            assert attrs["id"] == rid and all(name in attrs for name in RUN_ATTRS)
             # Only tracked fronts (`curve`) have components and events.
             assert not any(name in g for name in ["component", "event"] + EVENT_NUMBERS)
 
@@ -95,7 +113,7 @@ def test_xarray_opens_each_run_and_the_summary_with_named_dimensions(sweep_file,
     assert list(summary["outcome"].values) == ["completed"] * 4
     assert (summary["max_cell_error"] < 1e-10).all()
     for rid, shape in zip(ids, ["circle", "circle", "cosine", "cosine"]):
-        ds = xr.open_dataset(path, group=f"runs/{rid}", engine="h5netcdf")
+        ds = stored.run(path, rid)
         assert ds.sizes == {"time": 5, "s": 64}
         for name in FIELDS:
             assert ds[name].dims == ("time", "s")
@@ -107,8 +125,12 @@ def test_xarray_opens_each_run_and_the_summary_with_named_dimensions(sweep_file,
         # The documented invariant, read back: N(t) = N0 e^{-At} to round-off.
         n0 = float(ds["N"][0])
         np.testing.assert_allclose(ds["N"].values, n0 * np.exp(-0.1 * ds["time"].values), rtol=1e-12)
+    # A block opens whole over (member, output, s).
+    block = xr.open_dataset(path, group="blocks/1", engine="h5netcdf")
+    assert block.sizes == {"member": 2, "output": 5, "s": 64}
+    assert block["rho"].dims == ("member", "output", "s") and list(block["id"].values) == ids[2:]
     tree = xr.open_datatree(path, engine="h5netcdf")
-    assert set(tree["runs"].children) == set(ids)
+    assert set(tree["blocks"].children) == {"0", "1"}
 
 
 def test_values_are_what_the_solver_reported(tool, tmp_path):
@@ -119,7 +141,7 @@ def test_values_are_what_the_solver_reported(tool, tmp_path):
     length = float(re.search(r"^L\s+(\S+) mm final", out, re.M).group(1))
     area = float(re.search(r"^A_T\s+(\S+) mm\^2 final", out, re.M).group(1))
     rid = re.search(r"^run\s+(r[0-9a-f]{12})", out, re.M).group(1)
-    ds = xr.open_dataset(tmp_path / "circle.h5", group=f"runs/{rid}", engine="h5netcdf")
+    ds = stored.run(tmp_path / "circle.h5", rid)
     assert ds.attrs["steps"] == steps
     assert float(ds["L"][-1]) == pytest.approx(length, rel=1e-6)
     assert float(ds["tissue_area"][-1]) == pytest.approx(area, rel=1e-6)
@@ -132,26 +154,74 @@ def test_values_are_what_the_solver_reported(tool, tmp_path):
     np.testing.assert_allclose(ds["kappa"], -1 / np.hypot(ds["x"], ds["y"]), rtol=1e-9)
 
 
-@pytest.mark.parametrize("version", [1, 2])
+@pytest.mark.parametrize("version", [1, 2, 3])
 def test_older_layouts_are_still_read_and_unknown_newer_layouts_refused(sweep_file, tool, tmp_path, version):
-    """Layouts 2 and 3 only added (the optional /fit group; `curve` runs' components and
-    events): files of layouts 1 and 2 are checked and resumed as before; a file from a
-    newer layout is refused by name, not misread."""
-    path, manifest = sweep_file
+    """tests/fixtures/layout3/layout3.h5 was written by the binary of layout 3 (one group
+    per run; layouts 1 and 2 have the same, less what 2 and 3 added): this build checks
+    it, merges it and resumes from it with nothing recomputed, and what it writes holds
+    every number of it bit for bit (scripts/compare_layouts.py); a file of a newer layout
+    is refused by name, not misread."""
+    from compare_layouts import differences
+
     old = tmp_path / "old.h5"
-    shutil.copy(path, old)
+    shutil.copy(FIXTURE / "layout3.h5", old)
+    shutil.copy(FIXTURE / "layout3.yaml", tmp_path / "layout3.yaml")
     with h5py.File(old, "r+") as f:
         f.attrs["layout_version"] = version
-    assert tool("check", old).returncode == 0
-    out = tool("run", manifest, "-o", old)
+    out = tool("check", old).stdout
+    assert "result: ok" in out and "4 runs" in out, out
+    tool("merge", old, "-o", "merged.h5")
+    out = tool("run", "layout3.yaml", "-o", old)
     assert "computed     0 runs, reused 4" in out.stdout
+    for new in [old, tmp_path / "merged.h5"]:
+        with h5py.File(new, "r") as f:
+            assert f.attrs["layout_version"] == 4
+        diffs, counts = differences(FIXTURE / "layout3.h5", new, ignore=())
+        assert diffs == [] and counts["runs"] == 4 and counts["attributes"] > 4 * 40, (diffs, counts)
     newer = tmp_path / "newer.h5"
-    shutil.copy(path, newer)
+    shutil.copy(sweep_file[0], newer)
     with h5py.File(newer, "r+") as f:
-        f.attrs["layout_version"] = 4
+        f.attrs["layout_version"] = 5
     proc = tool("check", newer, check=False)
     assert proc.returncode == 2
-    assert "written with layout version 4, this tool reads 1 to 3" in proc.stderr
+    assert "written with layout version 5, this tool reads 1 to 4" in proc.stderr
+
+
+def test_a_run_reads_as_its_layout_3_group_did(tool, tmp_path):
+    """Layout 4 only moved the numbers: the fixture's runs, rewritten in layout 4 by a
+    resume that recomputes nothing and read with scripts/tgplot.run, are what xarray gave
+    of their layout-3 groups: the same variables, dimensions, dtypes, bits and
+    attributes (wall times too: nothing was computed again). Among them two runs of one
+    grid with different outputs (one closes), a `curve` run's components and event, and
+    `scheme: auto`'s attributes."""
+    new = tmp_path / "new.h5"
+    shutil.copy(FIXTURE / "layout3.h5", new)
+    shutil.copy(FIXTURE / "layout3.yaml", tmp_path / "layout3.yaml")
+    assert "computed     0 runs, reused 4" in tool("run", "layout3.yaml", "-o", new).stdout
+    with h5py.File(FIXTURE / "layout3.h5", "r") as f:
+        ids = [s.decode() for s in f["id"][:]]
+    assert stored.ids(new) == ids
+    seen = {"component": False, "event": False, "closed early": False, "auto": False}
+    for rid in ids:
+        a = xr.open_dataset(FIXTURE / "layout3.h5", group=f"runs/{rid}", engine="h5netcdf").load()
+        b = stored.run(new, rid)
+        assert set(a.variables) == set(b.variables) and a.sizes == b.sizes, rid
+        for v in a.variables:
+            x, y = a[v], b[v]
+            assert x.dims == y.dims and x.dtype == y.dtype and x.attrs == y.attrs, (rid, v)
+            if x.dtype.kind in "OU":
+                assert list(x.values) == list(y.values), (rid, v)
+            else:
+                assert x.values.tobytes() == y.values.tobytes(), (rid, v)
+        assert a.attrs.keys() == b.attrs.keys(), rid
+        for k, v in a.attrs.items():
+            w = b.attrs[k]
+            assert type(v) is type(w), (rid, k, v, w)
+            assert (v == w) if isinstance(v, str) else np.asarray(v).tobytes() == np.asarray(w).tobytes(), (rid, k)
+        for case, here in [("component", "component" in a), ("event", a.sizes.get("event", 0) > 0),
+                           ("closed early", a.sizes["time"] < 5), ("auto", "auto_ladder" in a.attrs)]:
+            seen[case] |= here
+    assert all(seen.values()), seen
 
 
 HOURGLASS = """\
@@ -170,7 +240,7 @@ def test_a_front_that_pinches_stores_its_voids_and_events(tool, tmp_path):
     (tmp_path / "h.yaml").write_text(HOURGLASS)
     tool("run", "h.yaml", "-o", "h.h5", "-q")
     (rid,) = planned_ids(tool, tmp_path / "h.yaml")
-    ds = xr.open_dataset(tmp_path / "h.h5", group=f"runs/{rid}", engine="h5netcdf")
+    ds = stored.run(tmp_path / "h.h5", rid)
     assert ds["component"].dims == ("time", "s") and ds["component"].shape == ds["x"].shape
     assert ds["event_time"].dims == ("event",)
     kinds = list(ds["event_kind"].values)
@@ -189,7 +259,7 @@ def test_a_front_that_pinches_stores_its_voids_and_events(tool, tmp_path):
     np.testing.assert_allclose(ds["N"].values, n0 * np.exp(-0.05 * t) - lost, rtol=1e-12)
     assert float(ds["cell_number_error"].max()) < 1e-12
     with h5py.File(tmp_path / "h.h5", "r") as f:
-        assert f.attrs["layout_version"] == 3
+        assert f.attrs["layout_version"] == 4
     # `check` recomputes the balance with the stored events.
     out = tool("check", "h.h5").stdout
     assert "result: ok" in out
@@ -206,11 +276,10 @@ def test_a_reduced_run_stores_the_whole_interface(tool, tmp_path):
         tool("run", f"{flag}.yaml", "-o", f"{flag}.h5", "-q")
     runs = {}
     for flag in ["false", "true"]:
-        with h5py.File(tmp_path / f"{flag}.h5", "r") as f:
-            (rid,) = list(f["runs"])
-            g = f["runs"][rid]
-            runs[flag] = {k: g[k][()] for k in list(FIELDS) + list(SERIES)}
-            runs[flag]["copies"] = g.attrs["symmetry_copies"]
+        (rid,) = stored.ids(tmp_path / f"{flag}.h5")
+        g = stored.run(tmp_path / f"{flag}.h5", rid)
+        runs[flag] = {k: g[k].values for k in list(FIELDS) + list(SERIES)}
+        runs[flag]["copies"] = g.attrs["symmetry_copies"]
     # 6 rotational sectors, each solved as one mirror half: 12 solved sectors of 16 cells.
     assert runs["false"]["copies"] == 1 and runs["true"]["copies"] == 12
     for k in list(FIELDS) + list(SERIES):
@@ -226,15 +295,14 @@ def test_an_auto_run_says_what_it_picked(tool, tmp_path):
         "geometry: {shape: square, perimeter: 9}\nphysics: {diffusivity: 0.005}\n"
         "numerics: {scheme: auto, tolerance: 1e-2}\ntime: {end: 2, output_interval: 1}\n")
     tool("run", "a.yaml", "-o", "a.h5", "-q")
-    with h5py.File(tmp_path / "a.h5", "r") as f:
-        (g,) = f["runs"].values()
-        for name in RUN_ATTRS + AUTO_ATTRS:
-            assert name in g.attrs, name
-        assert g.attrs["auto_tolerance"] == 1e-2 and g.attrs["auto_met"] == 1
-        assert 0 < g.attrs["auto_error_estimate"] <= 1e-2
-        # A square: 4 rotational sectors, each solved as a mirror half.
-        assert g.attrs["symmetry_copies"] == 8
-        assert g.attrs["cells"] == int(g.attrs["auto_ladder"].split()[-1].split(":")[0])
+    (a,) = stored.attrs(tmp_path / "a.h5").values()
+    for name in RUN_ATTRS + AUTO_ATTRS:
+        assert name in a, name
+    assert a["auto_tolerance"] == 1e-2 and a["auto_met"] == 1
+    assert 0 < a["auto_error_estimate"] <= 1e-2
+    # A square: 4 rotational sectors, each solved as a mirror half.
+    assert a["symmetry_copies"] == 8
+    assert a["cells"] == int(a["auto_ladder"].split()[-1].split(":")[0])
 
 
 def test_a_hamilton_jacobi_run_says_so(tool, tmp_path):
@@ -245,12 +313,11 @@ def test_a_hamilton_jacobi_run_says_so(tool, tmp_path):
         "numerics: {scheme: kt, cells: 64, front: [slope, hamilton-jacobi]}\n"
         "time: {end: 2, output_interval: 1}\n")
     tool("run", "f.yaml", "-o", "f.h5", "-q")
-    with h5py.File(tmp_path / "f.h5", "r") as f:
-        fronts = sorted(g.attrs.get("front", "absent") for g in f["runs"].values())
-        assert fronts == ["absent", "hamilton-jacobi"]
-        for g in f["runs"].values():
-            for name in RUN_ATTRS:
-                assert name in g.attrs, name
+    attrs = stored.attrs(tmp_path / "f.h5").values()
+    assert sorted(a.get("front", "absent") for a in attrs) == ["absent", "hamilton-jacobi"]
+    for a in attrs:
+        for name in RUN_ATTRS:
+            assert name in a, name
 
 
 def test_the_summary_stacks_every_runs_series_over_run_and_time(sweep_file, tool, tmp_path):
@@ -267,7 +334,7 @@ def test_the_summary_stacks_every_runs_series_over_run_and_time(sweep_file, tool
     assert {"diffusivity", "shape", "outcome"} <= set(summary.coords)
     assert "depletion_rate" not in summary.coords, "the same for every run: no coordinate"
     for k, rid in enumerate(summary["id"].values):
-        ds = xr.open_dataset(path, group=f"runs/{rid}", engine="h5netcdf")
+        ds = stored.run(path, rid)
         for name in SERIES:
             np.testing.assert_array_equal(summary[name][k].sel(time=ds.time).values, ds[name].values)
         for name in ["L", "N", "tissue_area"]:
