@@ -242,7 +242,7 @@ def test_a_file_of_an_earlier_binary_resumes_with_nothing_recomputed(tool, tmp_p
     with h5py.File(fixture / "resume.h5", "r") as old, h5py.File(tmp_path / "resume.h5", "r") as new:
         assert (old.attrs["layout_version"], new.attrs["layout_version"]) == (2, 4)
     diffs, counts = differences(fixture / "resume.h5", tmp_path / "resume.h5", ignore=())
-    assert diffs == [] and counts["runs"] == 15 and counts["datasets"] == 15 * 14, (diffs, counts)
+    assert diffs == [] and counts["runs"] == 15 and counts["datasets"] == 15 * 12, (diffs, counts)
 
 
 def run_datasets(path):

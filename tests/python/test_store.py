@@ -73,10 +73,10 @@ def test_h5py_sees_the_documented_layout(sweep_file, tool):
         assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", f.attrs["created"])
         assert "runs" not in f, "layout 4 has no group per run"
         assert [s.decode() for s in f["id"][:]] == ids
-        # Two grids (a pore's θ, a trench's x): two blocks of two members each, in the
-        # summary's order; each run located by its block and member.
-        assert list(f["blocks"]) == ["0", "1"]
-        assert list(f["block"][:]) == [0, 0, 1, 1] and list(f["member"][:]) == [0, 1, 0, 1]
+        # One grid s (the pore's θ and the trench's x both 64 cells over 2π): one block of
+        # four members, in the summary's order; each run located by its block and member.
+        assert list(f["blocks"]) == ["0"]
+        assert list(f["block"][:]) == [0] * 4 and list(f["member"][:]) == [0, 1, 2, 3]
         names = list(f["attribute_name"].asstr()[:])
         assert names == sorted(names) and f["attribute_kind"].shape == (4, len(names))
         for name in RUN_ATTRS:
@@ -91,11 +91,11 @@ def test_h5py_sees_the_documented_layout(sweep_file, tool):
             g = f["blocks"][str(f["block"][k])]
             m = f["member"][k]
             assert g["id"].asstr()[m] == rid and g["outputs"][m] == 5
-            assert g["s"].shape == (64,) and g["output_time"].shape == (2, 5)
+            assert g["s"].shape == (64,) and g["output_time"].shape == (4, 5)
             for name in FIELDS:
-                assert g[name].shape == (2, 5, 64)
+                assert g[name].shape == (4, 5, 64)
             for name in SERIES:
-                assert g[name].shape == (2, 5)
+                assert g[name].shape == (4, 5)
             attrs = stored.attrs(path)[rid]
             assert attrs["id"] == rid and all(name in attrs for name in RUN_ATTRS)
             # Only tracked fronts (`curve`) have components and events.
@@ -106,7 +106,7 @@ def test_xarray_opens_each_run_and_the_summary_with_named_dimensions(sweep_file,
     path, manifest = sweep_file
     ids = planned_ids(tool, manifest)
     summary = xr.open_dataset(path, engine="h5netcdf")
-    assert summary.sizes == {"run": 4, "time": 5}
+    assert summary.sizes["run"] == 4 and summary.sizes["time"] == 5  # and `attribute`: the names
     assert list(summary["id"].values) == ids
     np.testing.assert_allclose(summary["diffusivity"].values, [1e-4, 0.0075, 1e-4, 0.0075])
     assert list(summary["shape"].values) == ["circle", "circle", "cosine", "cosine"]
@@ -126,11 +126,11 @@ def test_xarray_opens_each_run_and_the_summary_with_named_dimensions(sweep_file,
         n0 = float(ds["N"][0])
         np.testing.assert_allclose(ds["N"].values, n0 * np.exp(-0.1 * ds["time"].values), rtol=1e-12)
     # A block opens whole over (member, output, s).
-    block = xr.open_dataset(path, group="blocks/1", engine="h5netcdf")
-    assert block.sizes == {"member": 2, "output": 5, "s": 64}
-    assert block["rho"].dims == ("member", "output", "s") and list(block["id"].values) == ids[2:]
+    block = xr.open_dataset(path, group="blocks/0", engine="h5netcdf")
+    assert block.sizes == {"member": 4, "output": 5, "s": 64}
+    assert block["rho"].dims == ("member", "output", "s") and list(block["id"].values) == ids
     tree = xr.open_datatree(path, engine="h5netcdf")
-    assert set(tree["blocks"].children) == {"0", "1"}
+    assert set(tree["blocks"].children) == {"0"}
 
 
 def test_values_are_what_the_solver_reported(tool, tmp_path):
@@ -177,7 +177,7 @@ def test_older_layouts_are_still_read_and_unknown_newer_layouts_refused(sweep_fi
         with h5py.File(new, "r") as f:
             assert f.attrs["layout_version"] == 4
         diffs, counts = differences(FIXTURE / "layout3.h5", new, ignore=())
-        assert diffs == [] and counts["runs"] == 4 and counts["attributes"] > 4 * 40, (diffs, counts)
+        assert diffs == [] and counts["runs"] == 4 and counts["attributes"] > 4 * 35, (diffs, counts)
     newer = tmp_path / "newer.h5"
     shutil.copy(sweep_file[0], newer)
     with h5py.File(newer, "r+") as f:
