@@ -12,9 +12,9 @@ total above TOTAL_TARGET of the fixed choices' wall time (ratios of one run, nev
 absolute times)."""
 from pathlib import Path
 
-import h5py
 import numpy as np
 
+import tgplot
 from tgplot import RESULTS, block, periodic_interp
 
 MANIFESTS = ["circle-validation", "cosine-trench", "polygon-pores", "cosine-length-sweep",
@@ -30,11 +30,10 @@ TOTAL_TARGET = 0.2
 def runs(path):
     """(shape, D, A) -> (attrs, time, s, r) for every run of a file."""
     out = {}
-    with h5py.File(path, "r") as f:
-        for g in f["runs"].values():
-            a = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in g.attrs.items()}
-            key = (a["shape"], float(a["diffusivity"]), float(a["depletion_rate"]))
-            out[key] = (a, g["time"][()], g["s"][()], g["r"][()])
+    for _, g in tgplot.runs(path):
+        a = g.attrs
+        key = (a["shape"], float(a["diffusivity"]), float(a["depletion_rate"]))
+        out[key] = (a, g["time"].values, g["s"].values, g["r"].values)
     return out
 
 
@@ -63,9 +62,8 @@ def check_estimates(auto_file, reference_file):
     """Rows: D, auto's cells, its estimate, its distance to the reference, and the
     reference's own error estimate (|r_ref/2 - r_ref| / 3, order 2)."""
     refs = {}
-    with h5py.File(reference_file, "r") as f:
-        for g in f["runs"].values():
-            refs[(float(g.attrs["diffusivity"]), int(g.attrs["cells"]))] = (g["time"][()], g["r"][()])
+    for _, g in tgplot.runs(reference_file):
+        refs[(float(g.attrs["diffusivity"]), int(g.attrs["cells"]))] = (g["time"].values, g["r"].values)
     rows = []
     auto = runs(auto_file)
     for (d, cells) in sorted(refs):

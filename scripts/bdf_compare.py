@@ -16,10 +16,10 @@ from pathlib import Path
 
 import numpy as np
 import scipy.sparse as sp
-import xarray as xr
 from scipy.integrate import solve_ivp
 
 from tgplot import block
+from tgplot import runs as tgplot_runs
 
 ROOT = Path(__file__).resolve().parents[1]
 TIMING = ROOT / "experiments" / "timing"
@@ -117,28 +117,23 @@ def run_binary(binary, manifest, out):
     """Every run of a manifest, one at a time: id -> (label, steps, wall_seconds, L(100))."""
     subprocess.run([binary, "run", manifest, "-o", out, "--force", "--quiet", "-j", "1"],
                    check=True, capture_output=True)
-    summary = xr.open_dataset(out, engine="h5netcdf")
     runs = {}
-    for rid in summary.id.values.astype(str):
-        g = xr.open_dataset(out, group=f"runs/{rid}", engine="h5netcdf")
+    for rid, g in tgplot_runs(out):
         a = g.attrs
         assert a["outcome"] == "completed" and g.time.values[-1] == a["end_time"], a["outcome_detail"]
         label = (f"{a['integrator']}, safety {a['safety']:g}"
                  + (f", time_tolerance {a['time_tolerance']:g}" if "time_tolerance" in a else "")
                  + (", mirror half" if a["symmetry_copies"] > 1 else ""))
         runs[rid] = (label, int(a["steps"]), float(a["wall_seconds"]), float(g.L.values[-1]))
-        g.close()
-    summary.close()
     return runs
 
 
 def check_port(binary, out):
     """The NumPy state and rhs at t = 0 against the binary's t = 0 and one Euler step."""
     run_binary(binary, TIMING / "bdf-cosine-euler.yaml", out)
-    rid = str(xr.open_dataset(out, engine="h5netcdf").id.values[0])
-    with xr.open_dataset(out, group=f"runs/{rid}", engine="h5netcdf") as g:
-        state = np.concatenate([g.r.values, g.eta.values], axis=1)
-        L0 = float(g.L.values[0])
+    ((_, g),) = tgplot_runs(out)
+    state = np.concatenate([g.r.values, g.eta.values], axis=1)
+    L0 = float(g.L.values[0])
     ours = initial_state()
     print(f"- L(0): binary {L0:.15f}, NumPy {length(ours):.15f} mm")
     rate = (state[1] - state[0]) / EULER_DT

@@ -19,6 +19,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+import tgplot
+
 AREA_NOISE = 0.03
 POINT_NOISE = 0.003  # mm
 POINT_STRIDE = 4
@@ -43,7 +45,7 @@ def main(truth_file):
               f"{POINT_STRIDE}th interface point, seed {SEED}\n"
               "shape,day,x_mm,y_mm\n"]
     for rid, shape in zip(summary.id.values, summary.shape.values):
-        run = xr.open_dataset(truth_file, group=f"runs/{rid}", engine="h5netcdf")
+        run = tgplot.run(truth_file, rid)
         if str(run.attrs["outcome"]) != "completed":
             sys.exit(f"{truth_file}: run {rid} ({shape}) did not complete")
         for day, area in zip(run.time.values[1:], run.tissue_area.values[1:]):

@@ -17,7 +17,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from tgplot import RESULTS, block
+from tgplot import RESULTS, block, run_attrs
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = os.environ.get("TISSUEGROWTH_BIN", str(ROOT / "target" / "release" / "tissuegrowth"))
@@ -42,8 +42,8 @@ def measured(manifest):
     cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
     runs = {}
     with h5py.File(out, "r") as f:
-        for rid, g in f["runs"].items():
-            a = g.attrs
+        for i, rid in enumerate(f["id"].asstr()[:]):
+            a = run_attrs(f, i) if "blocks" in f else f["runs"][rid].attrs
             method = a["scheme"] + ("" if a["scheme"] == "curve" else f"/{a['integrator']}")
             runs[rid] = (a["wall_seconds"], f"auto ({method})" if "auto_tolerance" in a else method)
     return runs, cpu

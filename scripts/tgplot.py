@@ -133,6 +133,19 @@ def run(name, run_id):
         return xr.Dataset(data, coords=coords, attrs=run_attrs(f, i))
 
 
+def ids(name):
+    """The run ids of results/<name>.h5 (or of the file `name`), in the summary's order."""
+    with h5py.File(result_file(name), "r") as f:
+        return list(f["id"].asstr()[:]) if "id" in f else list(f["runs"])
+
+
+def runs(name):
+    """(id, run) for every run of results/<name>.h5 (or of the file `name`), each as `run`
+    gives it."""
+    for rid in ids(name):
+        yield rid, run(name, rid)
+
+
 def periodic_interp(s_ref, r_ref, period, s):
     """r_ref (given at s_ref, periodic with `period`) interpolated linearly to s."""
     return np.interp(s, np.concatenate([s_ref - period, s_ref, s_ref + period]), np.tile(r_ref, 3))

@@ -11,8 +11,7 @@ import tgplot  # noqa: E402
 
 def ids(path):
     """The run ids, in the summary's order."""
-    with h5py.File(path, "r") as f:
-        return list(f["id"].asstr()[:]) if "blocks" in f else list(f["runs"])
+    return tgplot.ids(path)
 
 
 def attrs(path):
