@@ -330,3 +330,167 @@ impl BlockReader {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::numerics::{FrontEvent, FrontEventKind};
+    use crate::store::{read_file, write_file, Attr, FileInfo, StoredFront, StoredRun};
+
+    fn run(id: &str, attrs: Vec<(&str, Attr)>, nt: usize, s: &[f64], front: bool) -> StoredRun {
+        let ns = s.len();
+        let value = |k: usize, i: usize| (id.len() * 1000 + k * 100 + i) as f64 * 0.125 - 3.0;
+        StoredRun {
+            id: id.into(),
+            attrs: attrs.into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+            time: (0..nt).map(|i| i as f64 * 0.5).collect(),
+            s: s.to_vec(),
+            fields: (0..6)
+                .map(|k| (0..nt * ns).map(|i| value(k, i)).collect())
+                .collect(),
+            series: (0..4)
+                .map(|k| (0..nt).map(|i| value(k + 6, i)).collect())
+                .collect(),
+            front: front.then(|| StoredFront {
+                component: (0..nt * ns).map(|i| (i % 3) as i32 - 1).collect(),
+                events: vec![
+                    FrontEvent {
+                        time: 0.25,
+                        kind: FrontEventKind::Pinch,
+                        x: 1.0,
+                        y: -0.0,
+                        cells: 1e-3,
+                        area: 2e-3,
+                    },
+                    FrontEvent {
+                        time: 0.75,
+                        kind: FrontEventKind::Closed,
+                        x: f64::NAN,
+                        y: 2.0,
+                        cells: 0.0,
+                        area: 5e-4,
+                    },
+                ],
+            }),
+        }
+    }
+
+    /// Bits of every number, so that NaN payloads and −0 count.
+    fn bits(r: &StoredRun) -> String {
+        let b = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let attrs: Vec<String> = r
+            .attrs
+            .iter()
+            .map(|(k, a)| match a {
+                Attr::Num(v) => format!("{k}=num:{:x}", v.to_bits()),
+                Attr::Int(v) => format!("{k}=int:{v}"),
+                Attr::Text(t) => format!("{k}=text:{t}"),
+            })
+            .collect();
+        let front = r.front.as_ref().map(|f| {
+            let ev: Vec<_> = f
+                .events
+                .iter()
+                .map(|e| (e.kind, b(&[e.time, e.x, e.y, e.cells, e.area])))
+                .collect();
+            format!("{:?} {ev:?}", f.component)
+        });
+        format!(
+            "{} {attrs:?} {:?} {:?} {:?} {:?} {front:?}",
+            r.id,
+            b(&r.time),
+            b(&r.s),
+            r.fields.iter().map(|f| b(f)).collect::<Vec<_>>(),
+            r.series.iter().map(|f| b(f)).collect::<Vec<_>>()
+        )
+    }
+
+    /// Layout 4 keeps every run as it was given, bit for bit, with the same attributes:
+    /// absent ones absent, each of its kind, where an attribute takes several kinds over
+    /// the runs (a summary column of numbers with a text, one of names with a number),
+    /// NaN payloads and −0 kept; runs of one grid with fewer outputs, of another grid,
+    /// and tracked fronts with their events, in blocks of their own.
+    #[test]
+    fn every_run_reads_back_bit_for_bit_whatever_its_attributes() {
+        let payload = f64::from_bits(0x7ff8_0000_0000_1234);
+        let grid = [0.0, 0.5, 1.0];
+        let runs = vec![
+            run(
+                "ra",
+                vec![
+                    ("cells", Attr::Int(3)),
+                    ("id", Attr::Text("ra".into())),
+                    ("label", Attr::Num(1.0)),
+                    ("radius", Attr::Num(-0.0)),
+                    ("shape", Attr::Text("circle".into())),
+                    ("steps", Attr::Int(1 << 40)),
+                    ("forced_dt", Attr::Num(payload)),
+                    ("only_here", Attr::Int(-7)),
+                ],
+                5,
+                &grid,
+                false,
+            ),
+            run(
+                "rbb",
+                vec![
+                    ("cells", Attr::Int(3)),
+                    ("label", Attr::Text("a".into())),
+                    ("radius", Attr::Text("big".into())),
+                    ("shape", Attr::Num(2.0)),
+                    ("steps", Attr::Int(0)),
+                    ("forced_dt", Attr::Num(f64::NAN)),
+                ],
+                2,
+                &grid,
+                false,
+            ),
+            run(
+                "rccc",
+                vec![
+                    ("cells", Attr::Int(2)),
+                    ("outline_text", Attr::Text("0 0\n1 0\n".into())),
+                ],
+                4,
+                &[0.0, 3.0],
+                false,
+            ),
+            run("rdddd", vec![("cells", Attr::Int(3))], 3, &grid, true),
+            run("reeeee", vec![], 0, &grid, true),
+        ];
+        let dir = std::env::temp_dir().join(format!("tg-blocks-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("a temporary directory");
+        let path = dir.join("kinds.h5");
+        let info = FileInfo {
+            name: "kinds".into(),
+            manifest: "name: kinds\n".into(),
+            manifest_file: "kinds.yaml".into(),
+            axes: vec![],
+            created: String::new(),
+            shard: None,
+            tool_version: String::new(),
+        };
+        write_file(&path, &info, &runs).expect("writing");
+        let (_, back) = read_file(&path).expect("reading");
+        assert_eq!(back.len(), runs.len());
+        for (want, got) in runs.iter().zip(&back) {
+            let mut want = want.clone();
+            want.attrs.sort_by(|a, b| a.0.cmp(&b.0));
+            assert_eq!(bits(&want), bits(got));
+        }
+        let f = hdf5::File::open(&path).expect("opens");
+        // Three blocks: the first grid, the second, the first with tracked fronts.
+        assert_eq!(f.group("blocks").unwrap().member_names().unwrap().len(), 3);
+        // A column of the other kind for each attribute that takes two.
+        for name in ["label", "radius", "shape"] {
+            let other = [super::TEXT_SUFFIX, super::NUMBER_SUFFIX]
+                .iter()
+                .filter(|x| f.link_exists(&format!("{name}{x}")))
+                .count();
+            assert_eq!(other, 1, "{name}");
+        }
+        assert!(f.link_exists("only_here") && !f.link_exists("only_here_text"));
+        write_file(&path, &info, &[]).expect("writing no runs");
+        assert!(read_file(&path).expect("reading no runs").1.is_empty());
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
