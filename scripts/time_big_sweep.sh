@@ -36,3 +36,6 @@ ls -l "$out" | awk '{printf "file     %.0f MB\n", $5 / 1e6}'
 timed check "$bin" check "$out"
 tail -n 1 "$dir/check.out"
 timed merge "$bin" merge "$out" -o "$dir/merged.h5"
+# Reading one run through xarray in the file (issue 17 part 2), where the venv is there.
+py=.venv/bin/python
+if [ -x "$py" ]; then "$py" scripts/time_open_run.py "$out"; fi
