@@ -4,6 +4,7 @@ a finer resolution than the fit's runs put the minimiser in the grid cell of the
 and the continuous estimate far closer to it; the maps and the estimate are stored as
 /fit, readable with xarray; bad data and bad fit settings are refused before anything
 runs."""
+import os
 import shutil
 import subprocess
 import sys
@@ -88,7 +89,7 @@ def test_the_map_is_a_labelled_xarray_dataset_and_adds_up(fitted):
     assert ds.attrs["areas_csv"] == AREAS.read_text()
     assert ds.attrs["interface_csv"] == INTERFACE.read_text()
     with h5py.File(out, "r") as f:
-        assert f.attrs["layout_version"] == 3
+        assert f.attrs["layout_version"] == 4
 
 
 def test_a_second_fit_replaces_the_first_and_keeps_the_runs(binary, fitted, tmp_path):
@@ -129,7 +130,9 @@ def generate(binary, tmp_path, seed=None):
         text = text.replace("SEED = 20171", f"SEED = {seed}")
     gen = tmp_path / "gen.py"
     gen.write_text(text)
-    subprocess.run([sys.executable, gen, h5], check=True, capture_output=True)
+    # It reads the runs with scripts/tgplot.py, beside it in the repository.
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "scripts")}
+    subprocess.run([sys.executable, gen, h5], check=True, capture_output=True, env=env)
     return tmp_path / "bidan-synthetic-areas.csv", tmp_path / "bidan-synthetic-interface.csv"
 
 
