@@ -109,7 +109,7 @@ def run(name, run_id):
     with h5py.File(path, "r") as f:
         if "blocks" not in f:
             return xr.open_dataset(path, group=f"runs/{run_id}", engine="h5netcdf")
-        (where,) = np.nonzero(f["id"].asstr()[:] == run_id)
+        (where,) = np.nonzero(f["id"][:] == run_id.encode())  # bytes: no decoding of every id
         if len(where) != 1:
             raise KeyError(f"{path}: no run {run_id}")
         i = int(where[0])
