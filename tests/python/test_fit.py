@@ -4,6 +4,7 @@ a finer resolution than the fit's runs put the minimiser in the grid cell of the
 and the continuous estimate far closer to it; the maps and the estimate are stored as
 /fit, readable with xarray; bad data and bad fit settings are refused before anything
 runs."""
+import os
 import shutil
 import subprocess
 import sys
@@ -15,6 +16,7 @@ import pandas as pd
 import pytest
 import xarray as xr
 
+import stored  # tests/python/stored.py
 from conftest import ROOT
 
 MANIFEST = ROOT / "experiments" / "bioscaffold-error-map.yaml"
@@ -87,7 +89,7 @@ def test_the_map_is_a_labelled_xarray_dataset_and_adds_up(fitted):
     assert ds.attrs["areas_csv"] == AREAS.read_text()
     assert ds.attrs["interface_csv"] == INTERFACE.read_text()
     with h5py.File(out, "r") as f:
-        assert f.attrs["layout_version"] == 3
+        assert f.attrs["layout_version"] == 4
 
 
 def test_a_second_fit_replaces_the_first_and_keeps_the_runs(binary, fitted, tmp_path):
@@ -104,7 +106,7 @@ def test_a_second_fit_replaces_the_first_and_keeps_the_runs(binary, fitted, tmp_
     with h5py.File(copy, "r") as f:
         assert f["fit"].attrs["alpha"] == 549.6
         assert f["fit"].attrs["alpha_rule"] == "given"
-        assert len(f["runs"]) == 324
+        assert len(f["id"]) == 324
 
 
 def test_the_shipped_data_are_what_the_generator_makes(binary, tmp_path):
@@ -128,7 +130,9 @@ def generate(binary, tmp_path, seed=None):
         text = text.replace("SEED = 20171", f"SEED = {seed}")
     gen = tmp_path / "gen.py"
     gen.write_text(text)
-    subprocess.run([sys.executable, gen, h5], check=True, capture_output=True)
+    # It reads the runs with scripts/tgplot.py, beside it in the repository.
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "scripts")}
+    subprocess.run([sys.executable, gen, h5], check=True, capture_output=True, env=env)
     return tmp_path / "bidan-synthetic-areas.csv", tmp_path / "bidan-synthetic-interface.csv"
 
 
@@ -156,7 +160,7 @@ def write_data(truth_h5, out, stride=4):
     summary = xr.open_dataset(truth_h5, engine="h5netcdf")
     areas, interfaces = [], []
     for rid, shape in zip(summary.id.values, summary.shape.values):
-        run = xr.open_dataset(truth_h5, group=f"runs/{rid}", engine="h5netcdf")
+        run = stored.run(truth_h5, rid)
         assert run.attrs["outcome"] == "completed", (rid, shape)
         areas.append(run.tissue_area.sel(time=run.time > 0).to_dataframe().assign(shape=shape))
         traced = run[["x", "y"]].sel(time=[7, 14, 21]).isel(s=slice(None, None, stride))
@@ -424,21 +428,21 @@ def test_data_rows_name_labelled_pores(binary, tool, tmp_path):
     (tmp_path / "grid.yaml").write_text(LABELLED.replace("DEPLETION", "[0.05, 0.1, 0.15]"))
     tool("run", "truth.yaml", "-o", "truth.h5")
     areas, traced = ["shape,day,area_mm2"], ["shape,day,x_mm,y_mm"]
-    with h5py.File(tmp_path / "truth.h5", "r") as f:
-        for g in f["runs"].values():
-            label = g.attrs["label"]
-            for t, a in zip(g["time"][:], g["tissue_area"][:]):
-                if t > 0:
-                    areas.append(f"{label},{t:g},{float(a)!r}")
-            for x, y in zip(g["x"][-1], g["y"][-1]):
-                traced.append(f"{label},14,{float(x)!r},{float(y)!r}")
+    for rid in stored.ids(tmp_path / "truth.h5"):
+        g = stored.run(tmp_path / "truth.h5", rid)
+        label = g.attrs["label"]
+        for t, a in zip(g["time"].values, g["tissue_area"].values):
+            if t > 0:
+                areas.append(f"{label},{t:g},{float(a)!r}")
+        for x, y in zip(g["x"].values[-1], g["y"].values[-1]):
+            traced.append(f"{label},14,{float(x)!r},{float(y)!r}")
     (tmp_path / "areas.csv").write_text("\n".join(areas) + "\n")
     (tmp_path / "interface.csv").write_text("\n".join(traced) + "\n")
     out = tool("fit", "grid.yaml", "--data", "areas.csv", "--interface", "interface.csv",
                "-o", "fit.h5", "-q").stdout
     with h5py.File(tmp_path / "fit.h5", "r") as f:
         assert f["fit"].attrs["best_depletion_rate"] == pytest.approx(0.1)
-        labels = {g.attrs["label"] for g in f["runs"].values()}
+    labels = {a["label"] for a in stored.attrs(tmp_path / "fit.h5").values()}
     assert labels == {"SMALL", "LARGE"}, out
     (tmp_path / "areas.csv").write_text("shape,day,area_mm2\nMEDIUM,7,0.1\n")
     proc = tool("fit", "grid.yaml", "--data", "areas.csv", "--interface", "interface.csv",
