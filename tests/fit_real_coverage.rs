@@ -45,10 +45,13 @@ fn fit_cells() -> usize {
 }
 /// Points traced a pore: 64, as the VOID_ files' 21–96.
 const TRACED: usize = 64;
-/// Noise levels: of the order the real fit estimates (σ̂_A = 0.025 mm², σ̂_x = 18 µm, both
-/// holding the model's misfit too), smaller so that the intervals mean something.
+/// Noise levels: below what the real fit estimates (σ̂_A = 0.025 mm², σ̂_x = 18 µm, both
+/// holding the model's misfit too) so that the intervals mean something; the traced
+/// points' at two levels, a careful tracing's and a rough one's, since the distance to the
+/// front is the likelihood's least exact part where a front's corners are sharper than
+/// the noise (docs/fitting.md).
 const SIGMA_AREA: f64 = 0.01;
-const SIGMA_X: f64 = 0.01;
+const SIGMA_XS: [f64; 2] = [0.003, 0.01];
 
 /// The real manifest with its physics block replaced and its cells set.
 fn manifest(physics: &[String], cells: usize) -> Manifest {
@@ -81,7 +84,7 @@ fn day_of(label: &str) -> f64 {
     digits.parse().expect("a day")
 }
 
-fn measurements(truth: &[StoredRun], seed: u64) -> Measurements {
+fn measurements(truth: &[StoredRun], sigma_x: f64, seed: u64) -> Measurements {
     let mut rng = Normal(seed);
     let (mut areas, mut traces) = (Vec::new(), Vec::new());
     for r in truth {
@@ -107,7 +110,7 @@ fn measurements(truth: &[StoredRun], seed: u64) -> Measurements {
                 .step_by(cells / TRACED)
                 .map(|j| {
                     let i = k * cells + j;
-                    [x[i] + SIGMA_X * rng.sample(), y[i] + SIGMA_X * rng.sample()]
+                    [x[i] + sigma_x * rng.sample(), y[i] + sigma_x * rng.sample()]
                 })
                 .collect(),
             line: traces.len() + 2,
@@ -149,7 +152,6 @@ fn on_the_real_outlines_the_intervals_cover_the_truth() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(20);
-    let started = std::time::Instant::now();
     let (fit_cells, truth_cells) = (fit_cells(), 4 * fit_cells());
     let truth_physics = vec![
         format!("rho0: {RHO0}"),
@@ -174,90 +176,100 @@ fn on_the_real_outlines_the_intervals_cover_the_truth() {
         jobs: 2,
         ..FitOptions::default()
     };
-    let mut covered = [0usize; 3];
-    let mut open = [0usize; 3];
-    let (mut inside, mut held) = (0usize, 0usize);
-    let mut rows = String::new();
-    for seed in 0..replicates {
-        let data = measurements(&truth, 5000 + seed);
-        let (fitted, held_out) = split(data, &hold_out).expect("day 14 is there to hold out");
-        let map = error_map(&grid, &fitted, &options).expect("the map");
-        let (e, u) = estimate_with_uncertainty(
-            &m.runs, &grid, &fitted, &held_out, &map, &settings, &options,
-        )
-        .expect("the fit")
-        .expect("something is free");
-        let u = u.expect("profiles");
-        let mut row = format!("| {seed} |");
-        for (k, (name, value)) in TRUTH.iter().enumerate() {
-            let p = u
-                .profiles
-                .iter()
-                .find(|p| p.name == *name)
-                .expect("a profile each");
-            assert!(
-                contains(p, p.estimate),
-                "seed {seed}: {name}'s estimate {} outside its own interval",
-                p.estimate
-            );
-            let hit = contains(p, *value);
-            covered[k] += usize::from(hit);
-            let is_open = matches!(p.lower, IntervalEnd::Open { .. })
-                || matches!(p.upper, IntervalEnd::Open { .. });
-            open[k] += usize::from(is_open);
-            let _ = write!(
-                row,
-                " {:.3e} [{}, {}]{} |",
-                p.estimate,
-                end_text(&p.lower),
-                end_text(&p.upper),
-                if hit { "" } else { " ✗" }
-            );
-        }
-        let prediction = u.prediction.expect("day 14 predicted");
-        let n_inside = prediction.rows.iter().filter(|r| r.inside()).count();
-        inside += n_inside;
-        held += prediction.rows.len();
-        let _ = write!(
-            row,
-            " {n_inside}/{} | {:.3} | {:.1} |",
-            prediction.rows.len(),
-            e.sigma_area,
-            e.sigma_distance * 1e3
-        );
-        eprintln!("{row}");
-        rows += &row;
-        rows.push('\n');
-    }
-    let seconds = started.elapsed().as_secs_f64();
     let mut table = String::from("<!-- block: fit-real-coverage -->\n");
     let _ = writeln!(
         table,
-        "Truth v0 = {} mm/day, A = {} /day, D = {:e} mm²/day on the 41 real outlines at {truth_cells} cells; fitted at {fit_cells} cells; noise σ_A = {SIGMA_AREA} mm², σ_x = {} µm, {TRACED} front points traced a pore; day 7 fitted (26 pores), day 14 (15 pores) held out. {replicates} replicates in {seconds:.0} s.\n",
-        TRUTH[0].1, TRUTH[1].1, TRUTH[2].1, SIGMA_X * 1e3
+        "Truth v0 = {} mm/day, A = {} /day, D = {:e} mm²/day on the 41 real outlines at {truth_cells} cells; fitted at {fit_cells} cells; noise σ_A = {SIGMA_AREA} mm² on areas and σ_x on {TRACED} traced front points a pore; day 7 fitted (26 pores), day 14 (15 pores) held out; {replicates} seeded replicates a noise level.\n",
+        TRUTH[0].1, TRUTH[1].1, TRUTH[2].1
     );
-    table += "| | v0 | A | D | held out inside |\n|---|---|---|---|---|\n";
-    let _ = writeln!(
-        table,
-        "| 95 % intervals holding the truth | {}/{replicates} | {}/{replicates} | {}/{replicates} | {inside}/{held} prediction intervals |",
-        covered[0], covered[1], covered[2]
-    );
-    let _ = writeln!(
-        table,
-        "| intervals open at a bound | {} | {} | {} | |",
-        open[0], open[1], open[2]
-    );
-    table += "<!-- /block -->\n\n<details><summary>Every replicate</summary>\n\n| seed | v0 | A | D | held out inside | σ̂_A (mm²) | σ̂_x (µm) |\n|---|---|---|---|---|---|---|\n";
-    table += &rows;
+    table += "| σ_x | 95 % intervals holding v0 | A | D | open intervals (v0, A, D) | held-out areas inside their prediction intervals | seconds |\n|---|---|---|---|---|---|---|\n";
+    let mut details = String::new();
+    let mut failed = Vec::new();
+    for sigma_x in SIGMA_XS {
+        let started = std::time::Instant::now();
+        let mut covered = [0usize; 3];
+        let mut open = [0usize; 3];
+        let (mut inside, mut held) = (0usize, 0usize);
+        let mut rows = String::new();
+        for seed in 0..replicates {
+            let data = measurements(&truth, sigma_x, 5000 + seed);
+            let (fitted, held_out) = split(data, &hold_out).expect("day 14 is there to hold out");
+            let map = error_map(&grid, &fitted, &options).expect("the map");
+            let (e, u) = estimate_with_uncertainty(
+                &m.runs, &grid, &fitted, &held_out, &map, &settings, &options,
+            )
+            .expect("the fit")
+            .expect("something is free");
+            let u = u.expect("profiles");
+            let mut row = format!("| {} µm | {seed} |", sigma_x * 1e3);
+            for (k, (name, value)) in TRUTH.iter().enumerate() {
+                let p = u
+                    .profiles
+                    .iter()
+                    .find(|p| p.name == *name)
+                    .expect("a profile each");
+                assert!(
+                    contains(p, p.estimate),
+                    "seed {seed}: {name}'s estimate {} outside its own interval",
+                    p.estimate
+                );
+                let hit = contains(p, *value);
+                covered[k] += usize::from(hit);
+                let is_open = matches!(p.lower, IntervalEnd::Open { .. })
+                    || matches!(p.upper, IntervalEnd::Open { .. });
+                open[k] += usize::from(is_open);
+                let _ = write!(
+                    row,
+                    " {:.3e} [{}, {}]{} |",
+                    p.estimate,
+                    end_text(&p.lower),
+                    end_text(&p.upper),
+                    if hit { "" } else { " ✗" }
+                );
+            }
+            let prediction = u.prediction.expect("day 14 predicted");
+            let n_inside = prediction.rows.iter().filter(|r| r.inside()).count();
+            inside += n_inside;
+            held += prediction.rows.len();
+            let _ = write!(
+                row,
+                " {n_inside}/{} | {:.3} | {:.1} |",
+                prediction.rows.len(),
+                e.sigma_area,
+                e.sigma_distance * 1e3
+            );
+            eprintln!("{row}");
+            rows += &row;
+            rows.push('\n');
+        }
+        let _ = writeln!(
+            table,
+            "| {} µm | {}/{replicates} | {}/{replicates} | {}/{replicates} | {}, {}, {} | {inside}/{held} | {:.0} |",
+            sigma_x * 1e3,
+            covered[0],
+            covered[1],
+            covered[2],
+            open[0],
+            open[1],
+            open[2],
+            started.elapsed().as_secs_f64()
+        );
+        details += &rows;
+        for (k, (name, _)) in TRUTH.iter().enumerate() {
+            if covered[k] * 20 < 17 * replicates as usize {
+                failed.push(format!(
+                    "σ_x = {} µm: {name}: {} of {replicates} intervals hold the truth",
+                    sigma_x * 1e3,
+                    covered[k]
+                ));
+            }
+        }
+    }
+    table += "<!-- /block -->\n\n<details><summary>Every replicate</summary>\n\n| σ_x | seed | v0 | A | D | held out inside | σ̂_A (mm²) | σ̂_x (µm) |\n|---|---|---|---|---|---|---|---|\n";
+    table += &details;
     table += "\n</details>\n";
     std::fs::create_dir_all("results").expect("results/");
     std::fs::write("results/fit-real-coverage.md", &table).expect("the table");
     eprintln!("{table}");
-    for (k, (name, _)) in TRUTH.iter().enumerate() {
-        assert!(
-            covered[k] * 20 >= 17 * replicates as usize,
-            "{name}: {} of {replicates} intervals hold the truth",
-            covered[k]
-        );
-    }
+    assert!(failed.is_empty(), "{}", failed.join("; "));
 }
