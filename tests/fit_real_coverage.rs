@@ -10,6 +10,9 @@
 //! Writes its table to results/fit-real-coverage.md for docs/fitting.md.
 //!
 //!   TISSUEGROWTH_REPLICATES=20 cargo test --release --test fit_real_coverage -- --ignored --nocapture
+//!
+//! (`TISSUEGROWTH_FIT_CELLS` and `TISSUEGROWTH_SIGMA_X_UM=3,10` change the fit's cells and
+//! the tracing noise levels.)
 
 mod common;
 
@@ -185,7 +188,17 @@ fn on_the_real_outlines_the_intervals_cover_the_truth() {
     table += "| σ_x | 95 % intervals holding v0 | A | D | open intervals (v0, A, D) | held-out areas inside their prediction intervals | seconds |\n|---|---|---|---|---|---|---|\n";
     let mut details = String::new();
     let mut failed = Vec::new();
-    for sigma_x in SIGMA_XS {
+    // `TISSUEGROWTH_SIGMA_X_UM=3,10` sets the levels (µm).
+    let levels: Vec<f64> = std::env::var("TISSUEGROWTH_SIGMA_X_UM")
+        .ok()
+        .map(|v| {
+            v.split(',')
+                .filter_map(|x| x.trim().parse::<f64>().ok())
+                .map(|um| um * 1e-3)
+                .collect()
+        })
+        .unwrap_or_else(|| SIGMA_XS.to_vec());
+    for sigma_x in levels {
         let started = std::time::Instant::now();
         let mut covered = [0usize; 3];
         let mut open = [0usize; 3];
