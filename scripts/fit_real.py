@@ -234,8 +234,9 @@ def table(fit, fit_file, est_file, areas, since):
     resid = ["| day | image | pores | mean measured − fitted A_T (mm²) |", "|---|---|---|---|"]
     resid += [f"| {d} | {i} | {len(v)} | {np.mean(v):+.3f} |" for (d, i), v in sorted(groups.items())]
     runs = int(root.sizes["run"])
+    load = os.getloadavg()[0]
     timing = [f"`make fit-real`: {time.time() - since:.0f} s wall in all on this machine's "
-              f"{os.cpu_count()} cores: the grid's {runs} runs, then the estimate ({a['estimate_evaluations']} parameter "
+              f"{os.cpu_count()} cores (load average {load:.1f} as it ended): the grid's {runs} runs, then the estimate ({a['estimate_evaluations']} parameter "
               f"points, {a['estimate_seconds']:.1f} s), the three profiles and the predictions "
               f"({a['uncertainty_seconds']:.1f} s; {a['runs_asked']} pore runs asked for, {a['runs_computed']} made, "
               f"{a['cache_hits']} from the cache), the fitted model's run and the figures."]

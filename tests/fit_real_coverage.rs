@@ -11,8 +11,10 @@
 //!
 //!   TISSUEGROWTH_REPLICATES=20 cargo test --release --test fit_real_coverage -- --ignored --nocapture
 //!
-//! (`TISSUEGROWTH_FIT_CELLS` and `TISSUEGROWTH_SIGMA_X_UM=3,10` change the fit's cells and
-//! the tracing noise levels.)
+//! (`TISSUEGROWTH_FIT_CELLS`, `TISSUEGROWTH_TRUTH_FACTOR` (the truth's cells over the
+//! fit's), `TISSUEGROWTH_SIGMA_AREA` (mm²) and `TISSUEGROWTH_SIGMA_X_UM=3,10` change the
+//! design: e.g. noise-free data, `TISSUEGROWTH_SIGMA_AREA=1e-9 TISSUEGROWTH_SIGMA_X_UM=1e-6`,
+//! show the discretisation's own bias.)
 
 mod common;
 
@@ -41,10 +43,14 @@ const RHO0: f64 = 0.004;
 const FIT_CELLS: usize = 128;
 
 fn fit_cells() -> usize {
-    std::env::var("TISSUEGROWTH_FIT_CELLS")
+    env_or("TISSUEGROWTH_FIT_CELLS", FIT_CELLS)
+}
+
+fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
+    std::env::var(name)
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(FIT_CELLS)
+        .unwrap_or(default)
 }
 /// Points traced a pore: 64, as the VOID_ files' 21–96.
 const TRACED: usize = 64;
@@ -87,7 +93,7 @@ fn day_of(label: &str) -> f64 {
     digits.parse().expect("a day")
 }
 
-fn measurements(truth: &[StoredRun], sigma_x: f64, seed: u64) -> Measurements {
+fn measurements(truth: &[StoredRun], sigma_area: f64, sigma_x: f64, seed: u64) -> Measurements {
     let mut rng = Normal(seed);
     let (mut areas, mut traces) = (Vec::new(), Vec::new());
     for r in truth {
@@ -103,7 +109,7 @@ fn measurements(truth: &[StoredRun], sigma_x: f64, seed: u64) -> Measurements {
         areas.push(AreaPoint {
             shape: shape.clone(),
             day,
-            area: r.series_of(Series::TissueArea)[k] + SIGMA_AREA * rng.sample(),
+            area: r.series_of(Series::TissueArea)[k] + sigma_area * rng.sample(),
             line: areas.len() + 2,
         });
         traces.push(Trace {
@@ -155,7 +161,9 @@ fn on_the_real_outlines_the_intervals_cover_the_truth() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(20);
-    let (fit_cells, truth_cells) = (fit_cells(), 4 * fit_cells());
+    let factor = env_or("TISSUEGROWTH_TRUTH_FACTOR", 4usize);
+    let sigma_area = env_or("TISSUEGROWTH_SIGMA_AREA", SIGMA_AREA);
+    let (fit_cells, truth_cells) = (fit_cells(), factor * fit_cells());
     let truth_physics = vec![
         format!("rho0: {RHO0}"),
         format!("kf0: {}", TRUTH[0].1 / RHO0),
@@ -182,7 +190,7 @@ fn on_the_real_outlines_the_intervals_cover_the_truth() {
     let mut table = String::from("<!-- block: fit-real-coverage -->\n");
     let _ = writeln!(
         table,
-        "Truth v0 = {} mm/day, A = {} /day, D = {:e} mm²/day on the 41 real outlines at {truth_cells} cells; fitted at {fit_cells} cells; noise σ_A = {SIGMA_AREA} mm² on areas and σ_x on {TRACED} traced front points a pore; day 7 fitted (26 pores), day 14 (15 pores) held out; {replicates} seeded replicates a noise level.\n",
+        "Truth v0 = {} mm/day, A = {} /day, D = {:e} mm²/day on the 41 real outlines at {truth_cells} cells; fitted at {fit_cells} cells; noise σ_A = {sigma_area} mm² on areas and σ_x on {TRACED} traced front points a pore; day 7 fitted (26 pores), day 14 (15 pores) held out; {replicates} seeded replicates a noise level.\n",
         TRUTH[0].1, TRUTH[1].1, TRUTH[2].1
     );
     table += "| σ_x | 95 % intervals holding v0 | A | D | open intervals (v0, A, D) | held-out areas inside their prediction intervals | seconds |\n|---|---|---|---|---|---|---|\n";
@@ -205,7 +213,7 @@ fn on_the_real_outlines_the_intervals_cover_the_truth() {
         let (mut inside, mut held) = (0usize, 0usize);
         let mut rows = String::new();
         for seed in 0..replicates {
-            let data = measurements(&truth, sigma_x, 5000 + seed);
+            let data = measurements(&truth, sigma_area, sigma_x, 5000 + seed);
             let (fitted, held_out) = split(data, &hold_out).expect("day 14 is there to hold out");
             let map = error_map(&grid, &fitted, &options).expect("the map");
             let (e, u) = estimate_with_uncertainty(
