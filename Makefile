@@ -13,7 +13,7 @@ FIT_DATA := --data experiments/data/bidan-synthetic-areas.csv --interface experi
 MANIFESTS := $(filter-out $(FIT_MANIFEST),$(sort $(wildcard experiments/*.yaml))) experiments/outlines/non-star.yaml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep synthetic-data figures movies fit-real fit-real-coverage report charts stability auto-cost plan-check bdf-compare nightly slurm-test test lint pytest bench time-big-sweep clean
+.PHONY: all build deps sweep synthetic-data figures movies fit-real fit-real-coverage report charts stability auto-cost plan-check bdf-compare nightly slurm-test test lint pytest bench time-big-sweep kill-test-big clean
 
 all: build
 
@@ -197,6 +197,15 @@ bench: deps $(VENV)/.installed
 BIG ?= experiments/timing/big-sweep.yaml
 time-big-sweep: build
 	bash scripts/time_big_sweep.sh $(BIG) $(BIN)
+
+# kill -9 at three seeded-random moments of the 20 000-run sweep (two while computing, one
+# while the result file is written from the journal), each followed by the same command:
+# no finished run lost, the file always a valid one, the resumed file bitwise equal to an
+# uninterrupted run's (scripts/kill_test.py; KILL_SEED=N for other moments). A few minutes
+# and about 5 GB in $$TMPDIR; not run by CI (docs/performance.md, "kill -9 during the sweep").
+KILL_BIG ?= experiments/timing/big-sweep-20k.yaml
+kill-test-big: build $(VENV)/.installed
+	$(VENV)/bin/python scripts/kill_test.py $(KILL_BIG) --bin $(BIN)
 
 clean:
 	$(CARGO) clean
