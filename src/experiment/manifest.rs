@@ -22,6 +22,7 @@ use super::build::run_spec;
 use super::error::SceneError;
 use super::params::{show, Params, Source, Typed};
 use super::registry::{self, keys, list_valued, Fallback, Id, Kind, Section};
+use super::text::{Interner, Text};
 use crate::simulation::RunSpec;
 use serde_yaml_ng::{Mapping, Value};
 use std::path::Path;
@@ -52,7 +53,8 @@ pub struct PlannedRun {
     /// What its id is hashed from, as `(dotted key, text)` ([`describe`]): every resolved
     /// parameter of the first layout, defaults included, the geometry as written, and
     /// the parameters added since when not at their defaults.
-    pub params: Vec<(String, String)>,
+    /// Its texts are shared with the manifest's other runs ([`Text`]).
+    pub params: Box<[(Text, Text)]>,
     /// Its `geometry.label`: a name that is not part of its id.
     pub label: Option<String>,
 }
@@ -288,6 +290,7 @@ fn expand(
 ) -> Result<Vec<PlannedRun>, SceneError> {
     let mut runs = Vec::with_capacity(total as usize);
     let mut index = vec![0usize; axes.len()];
+    let mut texts = Interner::default();
     for _ in 0..total {
         let mut p = base.clone();
         for (a, (_, choices)) in axes.iter().enumerate() {
@@ -298,8 +301,13 @@ fn expand(
         let spec = run_spec(&p, src)?;
         let generic = generic_values(&p, src)?;
         let params = describe(&p, &spec, generic);
+        let id = run_id(&params);
+        let params = params
+            .iter()
+            .map(|(k, v)| (texts.get(k), texts.get(v)))
+            .collect();
         runs.push(PlannedRun {
-            id: run_id(&params),
+            id,
             spec,
             params,
             label: p.value(src, &registry::LABEL)?,

@@ -13,9 +13,11 @@ mod params;
 pub mod registry;
 mod scene;
 pub mod shard;
+mod text;
 
 pub use error::SceneError;
 pub use manifest::{load_manifest, parse_manifest, Axis, Manifest, PlannedRun, DEFAULT_MAX_RUNS};
 /// A YAML value's text in messages, for sections read outside this module (`fit:`).
 pub(crate) use params::show;
 pub use scene::{parse_scene, Scene};
+pub use text::Text;

@@ -920,7 +920,7 @@ pub fn list_valued(key: &str) -> bool {
 /// The attributes of a run's parameters (not the geometry's, which are stored as
 /// written), from what it was computed with and its generic values (`params` of the
 /// planned run: a parameter added to the registry alone is there when not at its default).
-pub fn attributes(c: &Computed, planned: &[(String, String)]) -> Vec<(String, Attr)> {
+pub fn attributes(c: &Computed, planned: &[(super::Text, super::Text)]) -> Vec<(String, Attr)> {
     let mut out = Vec::new();
     for p in params() {
         match p.stored {
