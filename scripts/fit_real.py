@@ -27,7 +27,8 @@ from matplotlib.ticker import NullFormatter
 from tgplot import RESULTS, block, plt, run, save, summary
 
 FREE_UNITS = {"v0": "mm/day", "depletion_rate": "1/day", "diffusivity": "mm²/day"}
-SYMBOL = {"v0": "$v_0$", "depletion_rate": "$A$", "diffusivity": "$D$"}
+SYMBOL = {"v0": "$v_0$", "depletion_rate": "$A$", "diffusivity": "$D$"}  # matplotlib's
+PLAIN = {"v0": "v0 = kf0·ρ0", "depletion_rate": "A", "diffusivity": "D"}  # markdown's
 
 
 def fit_of(path):
@@ -218,7 +219,7 @@ def table(fit, fit_file, est_file, areas, since):
         return f"{a[f'estimate_{name}']:.3g} [{ends[0]}, {ends[1]}] {FREE_UNITS[name]}"
 
     lines = ["| parameter | estimate [95 % interval] |", "|---|---|"]
-    lines += [f"| {SYMBOL[n]} | {interval(n)} |" for n in a["free_parameters"].split()]
+    lines += [f"| {PLAIN[n]} | {interval(n)} |" for n in a["free_parameters"].split()]
     lines += [f"| σ̂_A, σ̂_x | {a['estimate_sigma_area']:.3g} mm², {a['estimate_sigma_distance'] * 1e3:.3g} µm |",
               f"| held-out day-{pred.attrs['hold_out_day']:g} areas inside their 95 % prediction intervals | "
               f"{pred.attrs['n_inside']} of {pred.attrs['n_held_out']} |"]

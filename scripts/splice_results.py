@@ -79,7 +79,8 @@ def check() -> list[str]:
                 problems.append(f"{doc.name}: results/{name} is written by no known target")
                 continue
             script = (ROOT / MADE_BY[name][1]).read_text()
-            if f'block("{block}"' not in script:
+            # Python scripts mark blocks with tgplot.block; a Rust test writes the marker.
+            if f'block("{block}"' not in script and f"<!-- block: {block} -->" not in script:
                 problems.append(f"{doc.name}: {MADE_BY[name][1]} writes no block `{block}`")
             if "*Written by `" not in m.group(4):
                 problems.append(f"{doc.name}: the slot {name}#{block} was never filled by its target")

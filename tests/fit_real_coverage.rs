@@ -135,6 +135,11 @@ fn measurements(truth: &[StoredRun], sigma_area: f64, sigma_x: f64, seed: u64) -
     }
 }
 
+/// A noise level in µm for the table, to the nanometre (so 1e-9 mm reads 0).
+fn micrometres(mm: f64) -> f64 {
+    (mm * 1e6).round() / 1e3
+}
+
 fn end_text(e: &IntervalEnd) -> String {
     match e {
         IntervalEnd::At(x) => format!("{x:.3e}"),
@@ -222,7 +227,7 @@ fn on_the_real_outlines_the_intervals_cover_the_truth() {
             .expect("the fit")
             .expect("something is free");
             let u = u.expect("profiles");
-            let mut row = format!("| {} µm | {seed} |", sigma_x * 1e3);
+            let mut row = format!("| {} µm | {seed} |", micrometres(sigma_x));
             for (k, (name, value)) in TRUTH.iter().enumerate() {
                 let p = u
                     .profiles
@@ -266,7 +271,7 @@ fn on_the_real_outlines_the_intervals_cover_the_truth() {
         let _ = writeln!(
             table,
             "| {} µm | {}/{replicates} | {}/{replicates} | {}/{replicates} | {}, {}, {} | {inside}/{held} | {:.0} |",
-            sigma_x * 1e3,
+            micrometres(sigma_x),
             covered[0],
             covered[1],
             covered[2],
@@ -280,7 +285,7 @@ fn on_the_real_outlines_the_intervals_cover_the_truth() {
             if covered[k] * 20 < 17 * replicates as usize {
                 failed.push(format!(
                     "σ_x = {} µm: {name}: {} of {replicates} intervals hold the truth",
-                    sigma_x * 1e3,
+                    micrometres(sigma_x),
                     covered[k]
                 ));
             }
