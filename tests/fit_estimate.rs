@@ -4,6 +4,8 @@
 //! at the grid's best point, lands far closer to the truth than that point, under either
 //! objective; v0 = kf0·rho0 is recovered from data made at another rho0; bounds that
 //! exclude the truth hold the estimate on them, and no run is made outside them.
+
+mod common;
 use tissuegrowth::experiment::{parse_manifest, Manifest};
 use tissuegrowth::fit::data::{AreaPoint, Measurements, Trace};
 use tissuegrowth::fit::estimate::estimate;
@@ -64,14 +66,7 @@ fn measurements(truth: &[StoredRun]) -> Measurements {
             });
         }
     }
-    Measurements {
-        areas,
-        traces,
-        areas_file: "areas.csv".into(),
-        areas_text: String::new(),
-        interface_file: "interface.csv".into(),
-        interface_text: String::new(),
-    }
+    common::measurements(areas, traces)
 }
 
 struct Fitted {

@@ -93,14 +93,7 @@ fn measurements(truth: &[StoredRun], n: Noise) -> Measurements {
             });
         }
     }
-    Measurements {
-        areas,
-        traces,
-        areas_file: "areas.csv".into(),
-        areas_text: String::new(),
-        interface_file: "interface.csv".into(),
-        interface_text: String::new(),
-    }
+    common::measurements(areas, traces)
 }
 
 fn free() -> Vec<Bounded> {

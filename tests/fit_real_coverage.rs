@@ -125,14 +125,7 @@ fn measurements(truth: &[StoredRun], sigma_area: f64, sigma_x: f64, seed: u64) -
             line: traces.len() + 2,
         });
     }
-    Measurements {
-        areas,
-        traces,
-        areas_file: "areas.csv".into(),
-        areas_text: String::new(),
-        interface_file: "interface.csv".into(),
-        interface_text: String::new(),
-    }
+    common::measurements(areas, traces)
 }
 
 /// A noise level in µm for the table, to the nanometre (so 1e-9 mm reads 0).

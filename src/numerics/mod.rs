@@ -206,6 +206,21 @@ pub struct FrontEvent {
     pub area: f64,
 }
 
+impl FrontEvent {
+    /// From its numbers in the order of the layout's `EVENT_NUMBERS` (time, x, y, cells,
+    /// area), as a file stores them.
+    pub fn from_numbers(kind: FrontEventKind, [time, x, y, cells, area]: [f64; 5]) -> Self {
+        FrontEvent {
+            time,
+            kind,
+            x,
+            y,
+            cells,
+            area,
+        }
+    }
+}
+
 /// An interface tracked as points ([`Solver::tracked`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Tracked {

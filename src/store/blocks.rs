@@ -247,14 +247,7 @@ impl BlockReader {
                 let at = |c: usize| numbers[c].get(e).copied().unwrap_or(f64::NAN);
                 per.get_mut(m as usize)
                     .ok_or_else(|| hdf5::Error::from(format!("event {e}: no member {m}")))?
-                    .push(FrontEvent {
-                        time: at(0),
-                        kind,
-                        x: at(1),
-                        y: at(2),
-                        cells: at(3),
-                        area: at(4),
-                    });
+                    .push(FrontEvent::from_numbers(kind, std::array::from_fn(at)));
             }
             Some(per)
         } else {

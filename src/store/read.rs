@@ -148,14 +148,7 @@ fn read_front(g: &Group) -> hdf5::Result<Option<StoredFront>> {
             .parse::<FrontEventKind>()
             .map_err(|_| hdf5::Error::from(format!("event {i}: unknown kind `{k}`")))?;
         let at = |c: usize| numbers[c].get(i).copied().unwrap_or(f64::NAN);
-        events.push(FrontEvent {
-            time: at(0),
-            kind,
-            x: at(1),
-            y: at(2),
-            cells: at(3),
-            area: at(4),
-        });
+        events.push(FrontEvent::from_numbers(kind, std::array::from_fn(at)));
     }
     Ok(Some(StoredFront { component, events }))
 }

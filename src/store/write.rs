@@ -57,16 +57,7 @@ fn write_run(parent: &Group, run: &StoredRun) -> Result<()> {
         .create(TIME)?;
     dimscale::set_scale(&time, TIME)?;
     describe(&time, "day", "output time")?;
-    let s = g
-        .new_dataset_builder()
-        .with_data(ArrayView1::from(&run.s[..]))
-        .create(S)?;
-    dimscale::set_scale(&s, S)?;
-    describe(
-        &s,
-        "mm or rad",
-        "interface parameter: x (trench) or theta (pore)",
-    )?;
+    let s = s_scale(&g, &run.s)?;
     for ((name, units, long), data) in FIELDS.iter().zip(&run.fields) {
         let a = Array2::from_shape_vec((nt, ns), data.clone())
             .map_err(|e| hdf5::Error::from(e.to_string()))?;
@@ -909,6 +900,21 @@ struct BlockWriter {
     next: usize,
 }
 
+/// The interface parameter `s` of a run or a block, a dimension scale.
+fn s_scale(g: &Group, s: &[f64]) -> Result<hdf5::Dataset> {
+    let d = g
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(s))
+        .create(S)?;
+    dimscale::set_scale(&d, S)?;
+    describe(
+        &d,
+        "mm or rad",
+        "interface parameter: x (trench) or theta (pore)",
+    )?;
+    Ok(d)
+}
+
 fn index_scale(g: &Group, name: &str, n: usize, long: &str) -> Result<hdf5::Dataset> {
     let index: Vec<i64> = (0..n as i64).collect();
     let ds = g
@@ -929,16 +935,7 @@ impl BlockWriter {
             let (m, nt, ns) = (b.members, b.outputs, b.s.len());
             let member = index_scale(&g, MEMBER, m, "member of the block")?;
             let output = index_scale(&g, OUTPUT, nt, "index of the output")?;
-            let s = g
-                .new_dataset_builder()
-                .with_data(ArrayView1::from(&b.s[..]))
-                .create(S)?;
-            dimscale::set_scale(&s, S)?;
-            describe(
-                &s,
-                "mm or rad",
-                "interface parameter: x (trench) or theta (pore)",
-            )?;
+            let s = s_scale(&g, &b.s)?;
             let over = |ds: &hdf5::Dataset, dims: &[&hdf5::Dataset]| -> Result<()> {
                 for (i, d) in dims.iter().enumerate() {
                     dimscale::attach(ds, d, i as u32)?;

@@ -157,3 +157,18 @@ impl Normal {
         (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
     }
 }
+
+/// Measured data as the fit reads them, made in a test (no files behind them).
+pub fn measurements(
+    areas: Vec<tissuegrowth::fit::data::AreaPoint>,
+    traces: Vec<tissuegrowth::fit::data::Trace>,
+) -> tissuegrowth::fit::data::Measurements {
+    tissuegrowth::fit::data::Measurements {
+        areas,
+        traces,
+        areas_file: "areas.csv".into(),
+        areas_text: String::new(),
+        interface_file: "interface.csv".into(),
+        interface_text: String::new(),
+    }
+}
