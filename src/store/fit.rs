@@ -7,7 +7,7 @@
 use super::dimscale;
 use super::layout::*;
 use super::record::Attr;
-use super::write::{describe, io, put_attr, replace_whole, text};
+use super::write::{describe, index_scale, io, put_attr, replace_whole, text};
 use crate::measured::{ErrorMap, Estimate, IntervalEnd, Measurements, Prediction, Uncertainty};
 use hdf5::types::VarLenUnicode;
 use hdf5::{Dataset, File, Group, H5Type, Result};
@@ -202,15 +202,10 @@ fn fit_attrs(map: &ErrorMap, data: &Measurements) -> Vec<(String, Attr)> {
 /// `search` (so that `/fit` itself stays a dataset over the grid).
 fn write_trace(fit: &Group, e: &Estimate) -> Result<()> {
     let g = fit.create_group(FIT_SEARCH)?;
-    let index: Vec<i64> = (0..e.trace.len() as i64).collect();
-    let scale = g
-        .new_dataset_builder()
-        .with_data(ArrayView1::from(&index))
-        .create(FIT_EVALUATION)?;
-    dimscale::set_scale(&scale, FIT_EVALUATION)?;
-    describe(
-        &scale,
-        "1",
+    let scale = index_scale(
+        &g,
+        FIT_EVALUATION,
+        e.trace.len(),
         "the estimate's search: each parameter point run, in order",
     )?;
     let columns = [
@@ -284,18 +279,6 @@ fn estimate_attrs(e: &Estimate) -> Vec<(String, Attr)> {
         out.push((format!("{}_start", f.name), Attr::Num(f.start)));
     }
     out
-}
-
-/// A dimension of `n` entries (its coordinate the index) in `g`.
-fn index_scale(g: &Group, name: &str, n: usize, long: &str) -> Result<Dataset> {
-    let index: Vec<i64> = (0..n as i64).collect();
-    let scale = g
-        .new_dataset_builder()
-        .with_data(ArrayView1::from(&index))
-        .create(name)?;
-    dimscale::set_scale(&scale, name)?;
-    describe(&scale, "1", long)?;
-    Ok(scale)
 }
 
 /// `v` as dataset `name` of `g` over `scale`.

@@ -95,13 +95,12 @@ fn write_front(
     dimscale::attach(&ds, s, 1)?;
     describe(&ds, units, long)?;
     let ev = &front.events;
-    let index: Vec<i64> = (0..ev.len() as i64).collect();
-    let scale = g
-        .new_dataset_builder()
-        .with_data(ArrayView1::from(&index[..]))
-        .create(EVENT)?;
-    dimscale::set_scale(&scale, EVENT)?;
-    describe(&scale, "1", "index of the change of the front's topology")?;
+    let scale = index_scale(
+        g,
+        EVENT,
+        ev.len(),
+        "index of the change of the front's topology",
+    )?;
     let columns: [Vec<f64>; 5] = [
         ev.iter().map(|e| e.time).collect(),
         ev.iter().map(|e| e.x).collect(),
@@ -295,13 +294,7 @@ fn bits(v: &[f64]) -> Vec<u64> {
 /// datasets (filled run by run by [`Stacked`]).
 fn write_summary(f: &Group, sum: &Summary) -> Result<(Stacked, AttrColumns)> {
     let n = sum.ids.len();
-    let index: Vec<i64> = (0..n as i64).collect();
-    let run = f
-        .new_dataset_builder()
-        .with_data(ArrayView1::from(&index[..]))
-        .create(RUN)?;
-    dimscale::set_scale(&run, RUN)?;
-    describe(&run, "1", "run index")?;
+    let run = index_scale(f, RUN, n, "run index")?;
     let ids: Vec<VarLenUnicode> = sum.ids.iter().map(|id| text(id)).collect();
     let ds = f
         .new_dataset_builder()
@@ -782,13 +775,7 @@ impl AttrColumns {
                 other,
             });
         }
-        let index: Vec<i64> = (0..columns.len() as i64).collect();
-        let scale = f
-            .new_dataset_builder()
-            .with_data(ArrayView1::from(&index[..]))
-            .create(ATTRIBUTE)?;
-        dimscale::set_scale(&scale, ATTRIBUTE)?;
-        describe(&scale, "1", "index of a per-run attribute")?;
+        let scale = index_scale(f, ATTRIBUTE, columns.len(), "index of a per-run attribute")?;
         let names: Vec<VarLenUnicode> = columns.iter().map(|c| text(&c.name)).collect();
         let ds = f
             .new_dataset_builder()
@@ -915,7 +902,8 @@ fn s_scale(g: &Group, s: &[f64]) -> Result<hdf5::Dataset> {
     Ok(d)
 }
 
-fn index_scale(g: &Group, name: &str, n: usize, long: &str) -> Result<hdf5::Dataset> {
+/// A dimension of `n` entries (its coordinate the index) in `g`.
+pub(super) fn index_scale(g: &Group, name: &str, n: usize, long: &str) -> Result<hdf5::Dataset> {
     let index: Vec<i64> = (0..n as i64).collect();
     let ds = g
         .new_dataset_builder()
