@@ -92,6 +92,24 @@ fn list_item(lines: &[&str], (pl, pi): (usize, usize), index: usize) -> Option<(
     None
 }
 
+/// 1-based `(line, column)` of the first `key: value` in YAML text, block or flow, the
+/// value quoted or not: where a thing named by its value is (a pore by its `label`).
+pub fn locate_value(text: &str, key: &str, value: &str) -> Option<(usize, usize)> {
+    let pattern = format!("{key}:");
+    text.lines().enumerate().find_map(|(i, line)| {
+        let body = strip_comment(line);
+        body.match_indices(&pattern).find_map(|(at, _)| {
+            let rest = body[at + pattern.len()..].trim_start();
+            let rest = rest.trim_start_matches(['"', '\'']);
+            let ends = rest.strip_prefix(value).is_some_and(|after| {
+                after.is_empty() || after.starts_with([',', '}', ' ', '"', '\''])
+            });
+            let boundary = at == 0 || !body.as_bytes()[at - 1].is_ascii_alphanumeric();
+            (ends && boundary).then_some((i + 1, at + 1))
+        })
+    })
+}
+
 fn strip_comment(line: &str) -> &str {
     match line.find(" #") {
         Some(p) => &line[..p],
@@ -123,6 +141,17 @@ mod tests {
         // A key the item does not have is not taken from the next item.
         assert_eq!(locate(text, &["geometry", "[1]", "file"]), None);
         assert_eq!(locate(text, &["geometry", "[3]", "file"]), None);
+    }
+
+    #[test]
+    fn finds_a_key_by_its_value() {
+        use super::locate_value;
+        let text = "geometry:\n  - {shape: outline, label: P1, file: a}\n  - {shape: outline, label: P10}\n  - shape: outline\n    label: \"P2\" # the second\n";
+        assert_eq!(locate_value(text, "label", "P10"), Some((3, 22)));
+        assert_eq!(locate_value(text, "label", "P1"), Some((2, 22)));
+        assert_eq!(locate_value(text, "label", "P2"), Some((5, 5)));
+        assert_eq!(locate_value(text, "label", "P3"), None);
+        assert_eq!(locate_value(text, "abel", "P1"), None);
     }
 
     /// Found by the manifest fuzz test: an empty key used to loop forever.

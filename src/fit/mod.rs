@@ -19,6 +19,7 @@ pub mod optimise;
 pub mod profile;
 pub mod settings;
 
+use crate::experiment::locate::locate_value;
 use crate::experiment::registry;
 use crate::experiment::{Manifest, PlannedRun};
 pub use crate::measured::ErrorMap;
@@ -338,7 +339,7 @@ pub fn check_data(m: &Manifest, data: &Measurements) -> Result<(), FitError> {
     if let Some(k) = pores.iter().find(|k| !measured.contains(&k.shape)) {
         let labelled = m.runs.iter().any(|r| r.label.as_deref() == Some(&k.shape));
         let key = if labelled { "label" } else { "shape" };
-        let at = value_position(&m.text, key, &k.shape)
+        let at = locate_value(&m.text, key, &k.shape)
             .map(|(l, c)| format!(":{l}:{c}"))
             .unwrap_or_default();
         return Err(FitError(format!(
@@ -347,23 +348,6 @@ pub fn check_data(m: &Manifest, data: &Measurements) -> Result<(), FitError> {
         )));
     }
     Ok(())
-}
-
-/// 1-based `(line, column)` of the first `key: value` in YAML text (block or flow).
-fn value_position(text: &str, key: &str, value: &str) -> Option<(usize, usize)> {
-    let pattern = format!("{key}:");
-    text.lines().enumerate().find_map(|(i, line)| {
-        let body = line.split('#').next().unwrap_or("");
-        body.match_indices(&pattern).find_map(|(at, _)| {
-            let rest = body[at + pattern.len()..].trim_start();
-            let rest = rest.trim_start_matches(['"', '\'']);
-            let ends = rest.strip_prefix(value).is_some_and(|after| {
-                after.is_empty() || after.starts_with([',', '}', ' ', '"', '\''])
-            });
-            let boundary = at == 0 || !body.as_bytes()[at - 1].is_ascii_alphanumeric();
-            (ends && boundary).then_some((i + 1, at + 1))
-        })
-    })
 }
 
 /// The traced interfaces compared: each shape's last, unless asked for all.
