@@ -26,13 +26,23 @@ from matplotlib.ticker import NullFormatter
 
 from tgplot import RESULTS, block, plt, run, save, summary
 
-FREE_UNITS = {"v0": "mm/day", "depletion_rate": "1/day", "diffusivity": "mm²/day"}
+# Every fit stores estimate_<name> of each of these, free or not.
+ESTIMATED = ("v0", "depletion_rate", "diffusivity")
 SYMBOL = {"v0": "$v_0$", "depletion_rate": "$A$", "diffusivity": "$D$"}  # matplotlib's
 PLAIN = {"v0": "v0 = kf0·ρ0", "depletion_rate": "A", "diffusivity": "D"}  # markdown's
 
 
 def fit_of(path):
     return xr.open_dataset(path, group="fit", engine="h5netcdf")
+
+
+def interval_text(fit_file, name):
+    """`estimate [lower, upper] units` of a profiled free parameter, from /fit (`open` for
+    an open end; the units its profile's group states)."""
+    a = fit_of(fit_file).attrs
+    units = xr.open_dataset(fit_file, group=f"fit/profile/{name}", engine="h5netcdf").attrs["units"]
+    ends = ["open" if a[f"{side}_{name}_open"] else f"{a[f'{side}_{name}']:.3g}" for side in ("lower", "upper")]
+    return f"{a[f'estimate_{name}']:.3g} [{ends[0]}, {ends[1]}] {units}"
 
 
 def sections(text):
@@ -57,7 +67,7 @@ def estimate_manifest(fit_file, out_file):
     if len(rhos) != 1:
         sys.exit(f"{fit_file}: the runs have several rho0 ({rhos}); the estimate's kf0 = v0 / rho0 needs one")
     rho0 = float(rhos[0])
-    est = {p: float(fit.attrs[f"estimate_{p}"]) for p in FREE_UNITS}
+    est = {p: float(fit.attrs[f"estimate_{p}"]) for p in ESTIMATED}
     end = float(root.time.max())
     here = Path(out_file).resolve().parent
 
@@ -167,9 +177,9 @@ def profiles_figure(fit, fit_file):
             ax.xaxis.set_minor_formatter(NullFormatter())  # minor labels of a short log range overlap
         lo, hi = (p.attrs[s] if not p.attrs[f"{s}_open"] else None for s in ("lower", "upper"))
         shown = lambda v: "open" if v is None else f"{v:.3g}"  # noqa: E731
-        ax.set_title(f"{SYMBOL[name]} = {p.attrs['estimate']:.3g} [{shown(lo)}, {shown(hi)}] {FREE_UNITS[name]}",
+        ax.set_title(f"{SYMBOL[name]} = {p.attrs['estimate']:.3g} [{shown(lo)}, {shown(hi)}] {p.attrs['units']}",
                      fontsize=9)
-        ax.set_xlabel(f"{SYMBOL[name]} ({FREE_UNITS[name]})")
+        ax.set_xlabel(f"{SYMBOL[name]} ({p.attrs['units']})")
         ax.set_ylim(-0.5, max(3 * p.attrs["threshold"], 1.0))
     axes[0, 0].set_ylabel("Δ(−2 log L), others re-optimised")
     axes[0, 0].legend(fontsize=8)
@@ -214,12 +224,8 @@ def table(fit, fit_file, est_file, areas, since):
     pred = xr.open_dataset(fit_file, group="fit/prediction", engine="h5netcdf")
     root = xr.open_dataset(fit_file, engine="h5netcdf")
 
-    def interval(name):
-        ends = ["open" if a[f"{side}_{name}_open"] else f"{a[f'{side}_{name}']:.3g}" for side in ("lower", "upper")]
-        return f"{a[f'estimate_{name}']:.3g} [{ends[0]}, {ends[1]}] {FREE_UNITS[name]}"
-
     lines = ["| parameter | estimate [95 % interval] |", "|---|---|"]
-    lines += [f"| {PLAIN[n]} | {interval(n)} |" for n in a["free_parameters"].split()]
+    lines += [f"| {PLAIN[n]} | {interval_text(fit_file, n)} |" for n in a["free_parameters"].split()]
     lines += [f"| σ̂_A, σ̂_x | {a['estimate_sigma_area']:.3g} mm², {a['estimate_sigma_distance'] * 1e3:.3g} µm |",
               f"| held-out day-{pred.attrs['hold_out_day']:g} areas inside their 95 % prediction intervals | "
               f"{pred.attrs['n_inside']} of {pred.attrs['n_held_out']} |"]

@@ -7,6 +7,7 @@ import xarray as xr
 
 import fig_error_map
 import fig_length
+from fit_real import interval_text
 from tgplot import RESULTS, run, summary
 
 V0 = 0.016
@@ -71,7 +72,6 @@ def timestep_spread():
 
 
 REAL_FIT = RESULTS / "scaffold-pores-fit.h5"
-UNITS = {"v0": "mm/day", "depletion_rate": "1/day", "diffusivity": "mm²/day"}
 
 
 def real_fit():
@@ -83,10 +83,6 @@ def real_fit():
     fit = xr.open_dataset(REAL_FIT, group="fit", engine="h5netcdf")
     a = fit.attrs
 
-    def interval(name):
-        ends = [("open" if a[f"{side}_{name}_open"] else f"{a[f'{side}_{name}']:.3g}") for side in ("lower", "upper")]
-        return f"{a[f'estimate_{name}']:.3g} [{ends[0]}, {ends[1]}] {UNITS[name]}"
-
     pred = xr.open_dataset(REAL_FIT, group="fit/prediction", engine="h5netcdf")
     under = float((pred.measured - pred.predicted).mean())
     lines = ["", "## The model fitted to real scaffold pores", "",
@@ -94,7 +90,7 @@ def real_fit():
              f"points), {pred.attrs['n_held_out']} held out (day {pred.attrs['hold_out_day']:g}); "
              f"{a['objective']}, 95 % profile-likelihood intervals. Computed from {REAL_FIT.name}.", "",
              "| quantity | value |", "|---|---|"]
-    lines += [f"| {name} | {interval(name)} |" for name in a["free_parameters"].split()]
+    lines += [f"| {name} | {interval_text(REAL_FIT, name)} |" for name in a["free_parameters"].split()]
     lines += [
         f"| noise levels (maximum likelihood) | σ_A = {a['estimate_sigma_area']:.3g} mm², "
         f"σ_x = {a['estimate_sigma_distance'] * 1e3:.3g} µm |",

@@ -8,7 +8,7 @@
 //! the truth as often as 95 % intervals should.
 mod common;
 
-use common::Normal;
+use common::{contains, Normal};
 use tissuegrowth::experiment::{parse_manifest, Manifest};
 use tissuegrowth::fit::data::{AreaPoint, Measurements, Trace};
 use tissuegrowth::fit::profile::estimate_with_uncertainty;
@@ -157,18 +157,6 @@ const NOISE: Noise = Noise {
     stride: 2,
     seed: 7,
 };
-
-fn contains(p: &Profile, v: f64) -> bool {
-    let lo = match p.lower {
-        IntervalEnd::At(x) => x,
-        IntervalEnd::Open { .. } => f64::NEG_INFINITY,
-    };
-    let hi = match p.upper {
-        IntervalEnd::At(x) => x,
-        IntervalEnd::Open { .. } => f64::INFINITY,
-    };
-    lo <= v && v <= hi
-}
 
 fn show(p: &Profile) -> String {
     format!(

@@ -18,14 +18,14 @@
 
 mod common;
 
-use common::Normal;
+use common::{contains, Normal};
 use std::fmt::Write as _;
 use tissuegrowth::experiment::{parse_manifest, Manifest};
 use tissuegrowth::fit::data::{AreaPoint, Measurements, Trace};
 use tissuegrowth::fit::profile::estimate_with_uncertainty;
 use tissuegrowth::fit::settings::{from_manifest, split};
 use tissuegrowth::fit::{error_map, shape_of, FitOptions};
-use tissuegrowth::measured::{IntervalEnd, Profile};
+use tissuegrowth::measured::IntervalEnd;
 use tissuegrowth::store::{Field, Series, StoredRun};
 
 const MANIFEST: &str = "experiments/fit/scaffold-pores.yaml";
@@ -140,18 +140,6 @@ fn end_text(e: &IntervalEnd) -> String {
     }
 }
 
-fn contains(p: &Profile, v: f64) -> bool {
-    let lo = match p.lower {
-        IntervalEnd::At(x) => x,
-        IntervalEnd::Open { .. } => f64::NEG_INFINITY,
-    };
-    let hi = match p.upper {
-        IntervalEnd::At(x) => x,
-        IntervalEnd::Open { .. } => f64::INFINITY,
-    };
-    lo <= v && v <= hi
-}
-
 #[test]
 #[ignore = "slow (minutes): make fit-real-coverage"]
 fn on_the_real_outlines_the_intervals_cover_the_truth() {
@@ -234,8 +222,7 @@ fn on_the_real_outlines_the_intervals_cover_the_truth() {
                 );
                 let hit = contains(p, *value);
                 covered[k] += usize::from(hit);
-                let is_open = matches!(p.lower, IntervalEnd::Open { .. })
-                    || matches!(p.upper, IntervalEnd::Open { .. });
+                let is_open = p.lower.is_open() || p.upper.is_open();
                 open[k] += usize::from(is_open);
                 let _ = write!(
                     row,

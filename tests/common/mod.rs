@@ -172,3 +172,17 @@ pub fn measurements(
         interface_text: String::new(),
     }
 }
+
+/// Whether a profile's 95 % interval holds `v` (an open end holds everything beyond it).
+pub fn contains(p: &tissuegrowth::measured::Profile, v: f64) -> bool {
+    use tissuegrowth::measured::IntervalEnd;
+    let lo = match p.lower {
+        IntervalEnd::At(x) => x,
+        IntervalEnd::Open { .. } => f64::NEG_INFINITY,
+    };
+    let hi = match p.upper {
+        IntervalEnd::At(x) => x,
+        IntervalEnd::Open { .. } => f64::INFINITY,
+    };
+    lo <= v && v <= hi
+}
