@@ -161,6 +161,9 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         mut shelf,
         journal_len,
     } = already_stored(m, opts, &journal, &parts)?;
+    // What a kill while the file (or the set-aside file) was written left behind.
+    remove_stale_temporaries(&opts.out);
+    remove_stale_temporaries(&set_aside_path(&opts.out));
     let todo = longest_first(m, &stored);
     let reused = m.runs.len() - todo.len();
     // Opening the journal is the check that the output can be written at all, before
@@ -621,6 +624,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<usize, MergeError> {
     }
     info.shard = None;
     info.created = crate::store::now_utc();
+    remove_stale_temporaries(out);
     // The shards are read run by run as the output is written: memory stays that of one
     // run, whatever the sweep's size.
     write_runs(out, &info, runs.len(), &mut |i, f| {
@@ -632,6 +636,20 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<usize, MergeError> {
         reason: e.to_string(),
     })?;
     Ok(runs.len())
+}
+
+/// Remove the temporaries of `path` that a process killed while writing it left (never
+/// one of a running process), saying so on standard error.
+fn remove_stale_temporaries(path: &Path) {
+    for t in crate::store::remove_stale_temporaries(path) {
+        eprintln!(
+            "tissuegrowth: removed {} ({:.1} MB), the temporary of process {}, which stopped while writing {} and is no longer running",
+            t.path.display(),
+            t.bytes as f64 / 1e6,
+            t.pid,
+            path.display()
+        );
+    }
 }
 
 /// Runs by id, each with the shard file it came from and where it is kept there.

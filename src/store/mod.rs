@@ -23,7 +23,10 @@ mod write;
 pub use fit::write_fit;
 pub use read::{read_file, read_run_ids, Reader, StoreError};
 pub use record::{Attr, Field, Results, Series, StoredFront, StoredRun};
-pub use write::{now_utc, write_file, write_part, write_runs, FileInfo, Visit};
+pub use write::{
+    now_utc, remove_stale_temporaries, write_file, write_part, write_runs, FileInfo,
+    StaleTemporary, Visit,
+};
 
 /// Bytes of metadata HDF5 may cache for a file being read. The cache counts an object
 /// header by its size on disk but holds it decoded, which for the many small datasets of

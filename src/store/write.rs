@@ -462,13 +462,77 @@ impl Stacked {
     }
 }
 
-fn temporary(path: &Path) -> PathBuf {
+/// The prefix of the temporary names of `path`: `NAME.tmp-`, then a process id.
+fn temporary_prefix(path: &Path) -> std::ffi::OsString {
     let mut name = path
         .file_name()
         .map(|n| n.to_os_string())
         .unwrap_or_default();
-    name.push(format!(".tmp-{}", std::process::id()));
+    name.push(".tmp-");
+    name
+}
+
+fn temporary(path: &Path) -> PathBuf {
+    let mut name = temporary_prefix(path);
+    name.push(std::process::id().to_string());
     path.with_file_name(name)
+}
+
+/// A temporary file of `path` that a killed process left behind, and was removed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StaleTemporary {
+    pub path: PathBuf,
+    pub pid: u32,
+    pub bytes: u64,
+}
+
+/// Remove the temporaries of `path` (`NAME.tmp-PID` beside it, as [`replace_whole`]
+/// names them) whose process is no longer running on this machine: what a kill while
+/// the file was written leaves. A temporary of a running process (another write of the
+/// same file, or this one) is kept, and so is every other file. Where whether a process
+/// runs cannot be told (no `/proc`), nothing is removed. Returns what was removed.
+pub fn remove_stale_temporaries(path: &Path) -> Vec<StaleTemporary> {
+    let mut removed = Vec::new();
+    if !Path::new("/proc/self").exists() {
+        return removed;
+    }
+    let prefix = temporary_prefix(path);
+    let prefix = prefix.to_string_lossy();
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return removed;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = name
+            .to_str()
+            .and_then(|n| n.strip_prefix(prefix.as_ref()))
+            .filter(|p| !p.is_empty() && p.bytes().all(|b| b.is_ascii_digit()))
+            .and_then(|p| p.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        let running = pid == std::process::id() || Path::new(&format!("/proc/{pid}")).exists();
+        let Ok(meta) = entry.metadata() else {
+            continue;
+        };
+        if running || !meta.is_file() {
+            continue;
+        }
+        let stale = path.with_file_name(&name);
+        if std::fs::remove_file(&stale).is_ok() {
+            removed.push(StaleTemporary {
+                path: stale,
+                pid,
+                bytes: meta.len(),
+            });
+        }
+    }
+    removed.sort_by(|a, b| a.path.cmp(&b.path));
+    removed
 }
 
 /// Move a finished file into place in one rename; `durable` flushes it to disk first
