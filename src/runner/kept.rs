@@ -3,7 +3,7 @@
 //! run is read back when the file being written asks for it, one at a time.
 
 use crate::store::journal::{self, Entry};
-use crate::store::{Reader, StoredRun};
+use crate::store::{Pass, Reader, StoredRun};
 use std::path::PathBuf;
 
 /// Where one stored run is.
@@ -26,17 +26,24 @@ pub struct Shelf {
 }
 
 impl Shelf {
-    /// Call `f` with run `id`, read from where `kept` says; an error names the file.
+    /// Call `f` with run `id`, read from where `kept` says, as much of it as `pass`
+    /// needs (a result file's bulk data only for [`Pass::Whole`]; a journal's record is
+    /// read whole, its checksum being over all of it); an error names the file.
     pub fn visit(
         &mut self,
         id: &str,
         kept: &Kept,
+        pass: Pass,
         f: &mut dyn FnMut(&StoredRun) -> hdf5::Result<()>,
     ) -> hdf5::Result<()> {
+        let read = |r: &Reader| match pass {
+            Pass::Summary => r.run_summary(id),
+            Pass::Whole => r.run(id),
+        };
         let run = match kept {
-            Kept::File(i) => self.files[*i].run(id).map_err(|e| e.to_string()),
+            Kept::File(i) => read(&self.files[*i]).map_err(|e| e.to_string()),
             Kept::Part(path) => Reader::open(path)
-                .and_then(|r| r.run(id))
+                .and_then(|r| read(&r))
                 .map_err(|e| e.to_string()),
             Kept::Journal(entry) => match &self.journal {
                 Some(j) => j.read(entry, &mut self.buf),

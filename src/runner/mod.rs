@@ -8,7 +8,7 @@ pub mod slurm;
 use crate::experiment::{Manifest, PlannedRun};
 use crate::simulation::{estimate, run_cancellable};
 use crate::store::journal::{self, journal_path, Entry};
-use crate::store::{write_runs, FileInfo, Reader, StoreError, StoredRun};
+use crate::store::{write_runs, FileInfo, Pass, Reader, StoreError, StoredRun};
 use kept::{Kept, Shelf};
 use progress::{Done, Progress};
 use std::collections::HashMap;
@@ -203,10 +203,12 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         )?)
     };
     let mut facts = Facts::new(runs.len());
-    write_runs(&opts.out, &info, runs.len(), &mut |i, f| {
+    write_runs(&opts.out, &info, runs.len(), &mut |i, pass, f| {
         let (id, kept) = &runs[i];
-        shelf.visit(id, kept, &mut |r| {
-            facts.note(i, r);
+        shelf.visit(id, kept, pass, &mut |r| {
+            if pass == Pass::Whole {
+                facts.note(r);
+            }
             f(r)
         })
     })
@@ -239,9 +241,10 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
     })
 }
 
-/// What the report says of the runs written, noted as the file is written.
+/// What the report says of the runs written, noted as the file is written (each run
+/// once, in the pass that reads it whole).
 struct Facts {
-    seen: Vec<bool>,
+    runs: usize,
     failures: Vec<(String, String)>,
     worst_cell_error: f64,
     /// The run, when there is exactly one.
@@ -249,20 +252,16 @@ struct Facts {
 }
 
 impl Facts {
-    fn new(n: usize) -> Self {
+    fn new(runs: usize) -> Self {
         Facts {
-            seen: vec![false; n],
+            runs,
             failures: Vec::new(),
             worst_cell_error: 0.0,
             single: None,
         }
     }
 
-    /// Run `i` (the file reads each run twice: noted once).
-    fn note(&mut self, i: usize, r: &StoredRun) {
-        if std::mem::replace(&mut self.seen[i], true) {
-            return;
-        }
+    fn note(&mut self, r: &StoredRun) {
         let res = r.results();
         if res.failed() {
             self.failures.push((r.id.clone(), res.outcome.clone()));
@@ -270,7 +269,7 @@ impl Facts {
         if !res.max_cell_error.is_nan() {
             self.worst_cell_error = self.worst_cell_error.max(res.max_cell_error);
         }
-        if self.seen.len() == 1 {
+        if self.runs == 1 {
             self.single = Some(r.clone());
         }
     }
@@ -383,9 +382,9 @@ fn set_aside(
         );
         shelf.files.push(earlier);
     }
-    write_runs(&path, info, runs.len(), &mut |i, f| {
+    write_runs(&path, info, runs.len(), &mut |i, pass, f| {
         let (id, kept) = &runs[i];
-        shelf.visit(id, kept, f)
+        shelf.visit(id, kept, pass, f)
     })
     .map_err(|e| write_error(journal, parts, &path, e.to_string()))?;
     Ok(path)
@@ -626,10 +625,11 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<usize, MergeError> {
     info.created = crate::store::now_utc();
     remove_stale_temporaries(out);
     // The shards are read run by run as the output is written: memory stays that of one
-    // run, whatever the sweep's size.
-    write_runs(out, &info, runs.len(), &mut |i, f| {
+    // run, whatever the sweep's size; the first pass reads only the summary's part of
+    // each run, so that each run's bulk data are read once.
+    write_runs(out, &info, runs.len(), &mut |i, pass, f| {
         let (id, kept) = &runs[i];
-        shelf.visit(id, kept, f)
+        shelf.visit(id, kept, pass, f)
     })
     .map_err(|e| MergeError::Write {
         path: shown(out),

@@ -272,7 +272,9 @@ impl BlockReader {
         Ok(b)
     }
 
-    pub fn run(&self, id: &str) -> Result<StoredRun> {
+    /// Run `id`; without its `fields` (and a tracked front's `component`), which are
+    /// then left empty and not read, unless `whole`.
+    pub fn run(&self, id: &str, whole: bool) -> Result<StoredRun> {
         let &i = self
             .index
             .get(id)
@@ -283,7 +285,7 @@ impl BlockReader {
         let ns = b.s.len();
         let time = b.time.row(m).iter().take(nt).copied().collect();
         let slab = |ds: &Dataset| -> Result<Vec<f64>> {
-            if nt * ns == 0 {
+            if nt * ns == 0 || !whole {
                 return Ok(Vec::new());
             }
             Ok(ds
@@ -300,7 +302,7 @@ impl BlockReader {
         };
         let front = match (&b.component, &b.events) {
             (Some(c), Some(events)) => Some(StoredFront {
-                component: if nt * ns == 0 {
+                component: if nt * ns == 0 || !whole {
                     Vec::new()
                 } else {
                     c.read_slice_2d::<i32, _>(s![m, ..nt, ..])?
@@ -469,6 +471,19 @@ mod tests {
             let mut want = want.clone();
             want.attrs.sort_by(|a, b| a.0.cmp(&b.0));
             assert_eq!(bits(&want), bits(got));
+        }
+        // The summary's read is the run without its bulk data, which it does not read.
+        let reader = crate::store::Reader::open(&path).expect("opens");
+        for got in &back {
+            let mut want = got.clone();
+            want.fields.iter_mut().for_each(Vec::clear);
+            if let Some(front) = &mut want.front {
+                front.component.clear();
+            }
+            let summary = reader.run_summary(&got.id).expect("the summary's read");
+            assert_eq!(bits(&want), bits(&summary));
+            // (NaN in an event: compared as printed.)
+            assert_eq!(format!("{:?}", want.front), format!("{:?}", summary.front));
         }
         let f = hdf5::File::open(&path).expect("opens");
         // Three blocks: the first grid, the second, the first with tracked fronts.

@@ -24,7 +24,7 @@ pub use fit::write_fit;
 pub use read::{read_file, read_run_ids, Reader, StoreError};
 pub use record::{Attr, Field, Results, Series, StoredFront, StoredRun};
 pub use write::{
-    now_utc, remove_stale_temporaries, write_file, write_part, write_runs, FileInfo,
+    now_utc, remove_stale_temporaries, write_file, write_part, write_runs, FileInfo, Pass,
     StaleTemporary, Visit,
 };
 

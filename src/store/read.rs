@@ -106,7 +106,9 @@ pub fn read_run_ids(path: &Path) -> Result<Vec<String>, StoreError> {
     Reader::open(path)?.ids()
 }
 
-fn read_run(g: &Group, id: &str) -> hdf5::Result<StoredRun> {
+/// Run `id` of layouts 1 to 3 from its group; without `fields` (and a front's
+/// `component`) unless `whole`.
+fn read_run(g: &Group, id: &str, whole: bool) -> hdf5::Result<StoredRun> {
     let mut attrs = Vec::new();
     for name in g.attr_names()? {
         attrs.push((name.clone(), get_attr(g, &name)?));
@@ -119,22 +121,26 @@ fn read_run(g: &Group, id: &str) -> hdf5::Result<StoredRun> {
         s: read(S)?,
         fields: FIELDS
             .iter()
-            .map(|(n, _, _)| read(n))
+            .map(|(n, _, _)| if whole { read(n) } else { Ok(Vec::new()) })
             .collect::<hdf5::Result<_>>()?,
         series: SERIES
             .iter()
             .map(|(n, _, _)| read(n))
             .collect::<hdf5::Result<_>>()?,
-        front: read_front(g)?,
+        front: read_front(g, whole)?,
     })
 }
 
 /// A tracked front's labels and events, where the run has them (`curve`, layout 3).
-fn read_front(g: &Group) -> hdf5::Result<Option<StoredFront>> {
+fn read_front(g: &Group, whole: bool) -> hdf5::Result<Option<StoredFront>> {
     if !g.link_exists(COMPONENT.0) {
         return Ok(None);
     }
-    let component = g.dataset(COMPONENT.0)?.read_raw::<i32>()?;
+    let component = if whole {
+        g.dataset(COMPONENT.0)?.read_raw::<i32>()?
+    } else {
+        Vec::new()
+    };
     let column = |name: &str| -> hdf5::Result<Vec<f64>> { g.dataset(name)?.read_raw::<f64>() };
     let numbers: Vec<Vec<f64>> = EVENT_NUMBERS
         .iter()
@@ -232,9 +238,21 @@ impl Reader {
 
     /// The run `id`.
     pub fn run(&self, id: &str) -> Result<StoredRun, StoreError> {
+        self.read(id, true)
+    }
+
+    /// The run `id` without its bulk data: `fields` (and a tracked front's `component`)
+    /// are left empty, not read; what the summary of a file needs ([`Pass::Summary`]).
+    ///
+    /// [`Pass::Summary`]: super::Pass::Summary
+    pub fn run_summary(&self, id: &str) -> Result<StoredRun, StoreError> {
+        self.read(id, false)
+    }
+
+    fn read(&self, id: &str, whole: bool) -> Result<StoredRun, StoreError> {
         match &self.runs {
-            Runs::Groups(g) => g.group(id).and_then(|rg| read_run(&rg, id)),
-            Runs::Blocks(b) => b.run(id),
+            Runs::Groups(g) => g.group(id).and_then(|rg| read_run(&rg, id, whole)),
+            Runs::Blocks(b) => b.run(id, whole),
         }
         .map_err(|e| self.err(format!("run {id}"), e))
     }

@@ -581,15 +581,29 @@ pub fn write_part(dir: &Path, run: &StoredRun) -> Result<PathBuf> {
 /// Write a whole result file atomically: a new file under a temporary name, then a
 /// rename over `path`, so readers only ever see a complete file.
 pub fn write_file(path: &Path, info: &FileInfo, runs: &[StoredRun]) -> Result<()> {
-    write_runs(path, info, runs.len(), &mut |i, f| f(&runs[i]))
+    write_runs(path, info, runs.len(), &mut |i, _, f| f(&runs[i]))
 }
 
-/// Hands run `i` of a file being written to the function given.
-pub type Visit<'a> = dyn FnMut(usize, &mut dyn FnMut(&StoredRun) -> Result<()>) -> Result<()> + 'a;
+/// What a pass of [`write_runs`] over the runs reads of each.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pass {
+    /// The first pass, for the summary: a run's attributes, output times, grid `s`,
+    /// series and a tracked front's events. Its `fields` (and its front's `component`)
+    /// are not looked at, so a source may leave them empty rather than read them.
+    Summary,
+    /// The second pass: the whole run.
+    Whole,
+}
 
-/// [`write_file`] for runs that are not all in memory: `visit(i, f)` calls `f` with the
-/// `i`-th of `n` runs, and is asked for each run twice (the summary, then the runs), so
-/// that only one run need be in memory at a time.
+/// Hands run `i` of a file being written to the function given, as much of it as the
+/// pass needs.
+pub type Visit<'a> =
+    dyn FnMut(usize, Pass, &mut dyn FnMut(&StoredRun) -> Result<()>) -> Result<()> + 'a;
+
+/// [`write_file`] for runs that are not all in memory: `visit(i, pass, f)` calls `f`
+/// with the `i`-th of `n` runs, and is asked for each run twice (the summary, then the
+/// runs: [`Pass`]), so that only one run need be in memory at a time and its bulk data
+/// need be read only once.
 pub fn write_runs(path: &Path, info: &FileInfo, n: usize, visit: &mut Visit) -> Result<()> {
     replace_whole(path, |tmp| {
         let f = File::create(tmp)?;
@@ -614,7 +628,7 @@ pub fn write_runs(path: &Path, info: &FileInfo, n: usize, visit: &mut Visit) -> 
         let mut sum = Summary::new(n);
         let finals = final_series();
         for i in 0..n {
-            visit(i, &mut |r| {
+            visit(i, Pass::Summary, &mut |r| {
                 sum.push(r, &finals);
                 Ok(())
             })?;
@@ -623,7 +637,7 @@ pub fn write_runs(path: &Path, info: &FileInfo, n: usize, visit: &mut Visit) -> 
         let mut blocks = BlockWriter::create(&f, &sum.blocks)?;
         drop(sum);
         for i in 0..n {
-            visit(i, &mut |r| {
+            visit(i, Pass::Whole, &mut |r| {
                 blocks.push(r)?;
                 columns.push(r)?;
                 stacked.push(r)
