@@ -58,3 +58,58 @@ fn every_fixture_run_keeps_its_id_and_its_parameters() {
     // The golden file is a test only if it has runs of every kind in it.
     assert!(a.len() >= 250, "{} runs", a.len());
 }
+
+/// A sweep builds each run from the grid when it computes it (`Grid::planned`): the same
+/// run, id, parameters and spec, as the expanded manifest's, for every fixture run; and a
+/// shard's runs are the grid's runs it selects.
+#[test]
+fn the_grid_builds_every_run_as_the_manifest_expands_it() {
+    use tissuegrowth::experiment::{parse_grid, Grid};
+    let mut files: Vec<_> = std::fs::read_dir(DIR)
+        .expect("the fixture directory")
+        .map(|e| e.expect("a directory entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .collect();
+    files.sort();
+    let mut runs = 0;
+    for path in files {
+        let name = path.file_name().and_then(|n| n.to_str()).expect("a name");
+        let text = std::fs::read_to_string(&path).expect("the fixture");
+        let m = parse_manifest(&text, name).unwrap_or_else(|e| panic!("{e}"));
+        let g = parse_grid(&text, name).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(g.len(), m.runs.len(), "{name}");
+        assert_eq!((&g.name, &g.axes), (&m.name, &m.axes), "{name}");
+        for (i, want) in m.runs.iter().enumerate() {
+            let got = g.planned(i);
+            assert_eq!(g.id(i), want.id, "{name} run {i}");
+            assert_eq!(Grid::key_of(&want.id), Some(g.key(i)), "{name} run {i}");
+            assert_eq!(got.id, want.id, "{name} run {i}");
+            assert_eq!(got.params, want.params, "{name} run {i}");
+            assert_eq!(got.label, want.label, "{name} run {i}");
+            assert_eq!(
+                format!("{:?}", got.spec),
+                format!("{:?}", want.spec),
+                "{name} run {i}"
+            );
+        }
+        runs += g.len();
+        if g.len() >= 3 {
+            let keep = [g.len() - 1, 0, 1];
+            let shard = g.select(&keep);
+            let ids: Vec<String> = (0..shard.len()).map(|i| shard.planned(i).id).collect();
+            let want: Vec<String> = keep.iter().map(|&k| m.runs[k].id.clone()).collect();
+            assert_eq!(ids, want, "{name}: a selection of its runs");
+        }
+    }
+    assert!(runs >= 250, "{runs} runs");
+    assert_eq!(Grid::key_of("r0123456789ab"), Some(0x0123_4567_89ab));
+    for not_an_id in [
+        "r0123456789aB",
+        "r0123456789a",
+        "x0123456789ab",
+        "r0123456789abc",
+        "",
+    ] {
+        assert_eq!(Grid::key_of(not_an_id), None, "{not_an_id}");
+    }
+}

@@ -11,7 +11,7 @@ use signal_hook::consts::{SIGINT, SIGTERM};
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
-use tissuegrowth::experiment::{load_manifest, Manifest};
+use tissuegrowth::experiment::{load_grid, Grid};
 use tissuegrowth::runner::{sweep, Options, Report, SweepError};
 
 /// What `main` turns into an exit status.
@@ -29,8 +29,9 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
         Command::Run(args) => run(args),
         Command::Fit(args) => fit(args),
         Command::Plan { manifest } => {
-            let m = load_manifest(&manifest)?;
-            emit(&plan(&m));
+            // Run by run, each line written as it is made: memory is one run's.
+            let g = load_grid(&manifest)?;
+            plan(&g, &mut |text| emit(text));
             Ok(Status::Ok)
         }
         Command::Merge { shards, output } => {
@@ -70,26 +71,26 @@ pub fn try_main(cli: Cli) -> Result<Status, Box<dyn std::error::Error>> {
 
 /// `run`: the sweep of a manifest (or one shard of it) into its file.
 fn run(a: RunArgs) -> Result<Status, Box<dyn std::error::Error>> {
-    let m = load_manifest(&a.manifest)?;
+    let g = load_grid(&a.manifest)?;
     let shard = a
         .shard
         .map(|s| tissuegrowth::experiment::shard::parse_shard(&s))
         .transpose()?;
-    let m = match shard {
-        Some((i, n)) => tissuegrowth::runner::shard(&m, i, n),
-        None => m,
+    let g = match shard {
+        Some((i, n)) => tissuegrowth::runner::shard(&g, i, n),
+        None => g,
     };
     let default_name = match shard {
-        Some((i, n)) => format!("{}.shard-{i}-of-{n}.h5", m.name),
-        None => format!("{}.h5", m.name),
+        Some((i, n)) => format!("{}.shard-{i}-of-{n}.h5", g.name),
+        None => format!("{}.h5", g.name),
     };
     let mut opts = sweep_options(a.output, &default_name, a.jobs, a.force, a.quiet, shard)?;
     opts.existing = a.existing.existing();
     let out = opts.out.clone();
-    let Some(report) = sweep_unless_interrupted(&m, &opts)? else {
+    let Some(report) = sweep_unless_interrupted(&g, &opts)? else {
         return Ok(Status::Interrupted);
     };
-    emit(&summary(&m, &report, &out));
+    emit(&summary(&g.name, &report, &out));
     Ok(status_of(&report))
 }
 
@@ -97,7 +98,9 @@ fn run(a: RunArgs) -> Result<Status, Box<dyn std::error::Error>> {
 /// estimate.
 fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
     use tissuegrowth::fit::settings;
-    let m = load_manifest(&a.manifest)?;
+    let g = load_grid(&a.manifest)?;
+    // The fit takes every run at once.
+    let m = g.manifest();
     // The settings and data are read before anything runs: a typo there should not
     // cost a sweep.
     let fs = settings::overridden(
@@ -127,7 +130,7 @@ fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
     )?;
     opts.existing = a.existing.existing();
     let out = opts.out.clone();
-    let Some(report) = sweep_unless_interrupted(&m, &opts)? else {
+    let Some(report) = sweep_unless_interrupted(&g, &opts)? else {
         return Ok(Status::Interrupted);
     };
     let (_, runs) = tissuegrowth::store::read_file(&out)?;
@@ -184,7 +187,7 @@ fn fit(a: FitArgs) -> Result<Status, Box<dyn std::error::Error>> {
 
 /// `slurm`: the job array and merge job for a manifest, and the command that submits them.
 fn slurm(a: SlurmArgs) -> Result<Status, Box<dyn std::error::Error>> {
-    let m = load_manifest(&a.manifest)?;
+    let m = load_grid(&a.manifest)?;
     let dir = a
         .dir
         .unwrap_or_else(|| PathBuf::from("results").join(format!("{}.slurm", m.name)));
@@ -217,8 +220,8 @@ fn emit(text: &str) {
 }
 
 /// The sweep, or `None` when SIGINT/SIGTERM stopped it (the message says how to resume).
-fn sweep_unless_interrupted(m: &Manifest, opts: &Options) -> Result<Option<Report>, SweepError> {
-    match sweep(m, opts) {
+fn sweep_unless_interrupted(g: &Grid, opts: &Options) -> Result<Option<Report>, SweepError> {
+    match sweep(g, opts) {
         Err(e @ SweepError::Interrupted { .. }) => {
             eprintln!("tissuegrowth: {e}");
             Ok(None)

@@ -2,7 +2,7 @@
 //! fit reports.
 
 use tissuegrowth::experiment::registry;
-use tissuegrowth::experiment::Manifest;
+use tissuegrowth::experiment::{Grid, Manifest};
 use tissuegrowth::fit::settings::{Free, Objective, Settings};
 use tissuegrowth::fit::ErrorMap;
 use tissuegrowth::measured::{Estimate, IntervalEnd, Profile, Uncertainty};
@@ -405,8 +405,12 @@ fn secs(x: f64) -> String {
     }
 }
 
-pub(super) fn plan(m: &Manifest) -> String {
-    let mut s = format!("{}: {} runs", m.name, m.runs.len());
+/// The plan of `g`'s runs, handed to `out` a few hundred lines at a time as each run is
+/// built, so that a plan of any size holds one run.
+pub(super) fn plan(m: &Grid, out: &mut dyn FnMut(&str)) {
+    /// Bytes of text gathered before they are handed on.
+    const CHUNK: usize = 64 << 10;
+    let mut s = format!("{}: {} runs", m.name, m.len());
     if !m.axes.is_empty() {
         let axes: Vec<String> = m
             .axes
@@ -428,7 +432,12 @@ pub(super) fn plan(m: &Manifest) -> String {
     let mut total = 0.0;
     // The auto runs' least and most: their first solves, and every grid of their ladders.
     let (mut autos, mut fewest, mut most) = (0, 0.0, 0.0);
-    for (i, r) in m.runs.iter().enumerate() {
+    for i in 0..m.len() {
+        if s.len() >= CHUNK {
+            out(&s);
+            s.clear();
+        }
+        let r = &m.planned(i);
         let e = estimate(&r.spec);
         total += e.seconds;
         let shown: Vec<String> = r
@@ -504,7 +513,7 @@ pub(super) fn plan(m: &Manifest) -> String {
             secs(most)
         );
     }
-    s
+    out(&s);
 }
 
 fn run_summary(r: &StoredRun) -> String {
@@ -565,14 +574,14 @@ fn run_summary(r: &StoredRun) -> String {
     s
 }
 
-pub(super) fn summary(m: &Manifest, rep: &Report, out: &std::path::Path) -> String {
+pub(super) fn summary(name: &str, rep: &Report, out: &std::path::Path) -> String {
     let mut s = String::new();
     if let Some(run) = &rep.single {
-        s += &format!("scene        {}\n", m.name);
+        s += &format!("scene        {name}\n");
         s += &run_summary(run);
     } else {
         let worst = rep.worst_cell_error;
-        s += &format!("manifest     {} ({} runs)\n", m.name, rep.total);
+        s += &format!("manifest     {name} ({} runs)\n", rep.total);
         s += &format!(
             "computed     {} runs, reused {}\n",
             rep.computed, rep.reused

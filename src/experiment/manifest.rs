@@ -67,6 +67,8 @@ pub struct Axis {
     pub sets: Vec<String>,
 }
 
+/// A manifest with every run expanded ([`PlannedRun`]s in memory: for the fit and the
+/// tests; a sweep and `plan` take its [`Grid`], which builds them one at a time).
 #[derive(Clone, Debug)]
 pub struct Manifest {
     pub name: String,
@@ -75,9 +77,141 @@ pub struct Manifest {
     pub text: String,
     pub axes: Vec<Axis>,
     pub runs: Vec<PlannedRun>,
+    grid: Grid,
 }
 
-pub fn load_manifest(path: &Path) -> Result<Manifest, SceneError> {
+impl AsRef<Grid> for Manifest {
+    fn as_ref(&self) -> &Grid {
+        &self.grid
+    }
+}
+
+/// A manifest's runs, each built when asked for from its indices along the axes
+/// ([`Grid::planned`]), so that what a sweep holds does not grow with the runs'
+/// parameters: 8 bytes a run (its id), and 4 more in a shard (its place in the grid).
+/// Every run was built and checked once when the manifest was parsed, so building one
+/// again cannot fail and gives the same run.
+#[derive(Clone, Debug)]
+pub struct Grid {
+    pub name: String,
+    pub file: String,
+    /// The file's text, verbatim.
+    pub text: String,
+    pub axes: Vec<Axis>,
+    base: Params,
+    choices: Axes,
+    /// Each run's id, as the number its text shows ([`id_text`]).
+    ids: Vec<u64>,
+    /// Each run's place in the whole grid, for a shard (`None`: the whole grid, in order).
+    places: Option<Vec<u32>>,
+}
+
+impl AsRef<Grid> for Grid {
+    fn as_ref(&self) -> &Grid {
+        self
+    }
+}
+
+impl Grid {
+    /// How many runs.
+    pub fn len(&self) -> usize {
+        self.ids.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.ids.is_empty()
+    }
+
+    /// Run `i`'s id.
+    pub fn id(&self, i: usize) -> String {
+        id_text(self.ids[i])
+    }
+
+    /// Run `i`'s id as a number ([`Grid::key_of`] of its text).
+    pub fn key(&self, i: usize) -> u64 {
+        self.ids[i]
+    }
+
+    /// The number of an id's text `r` + 12 hex digits, as this tool makes ids (`None`
+    /// for any other text, which is no run of a grid).
+    pub fn key_of(id: &str) -> Option<u64> {
+        let hex = id.strip_prefix('r')?;
+        if hex.len() != 12 || !hex.bytes().all(|b| matches!(b, b'0'..=b'9' | b'a'..=b'f')) {
+            return None;
+        }
+        u64::from_str_radix(hex, 16).ok()
+    }
+
+    /// Run `i`, built again from its indices along the axes.
+    pub fn planned(&self, i: usize) -> PlannedRun {
+        let place = match &self.places {
+            Some(p) => u64::from(p[i]),
+            None => i as u64,
+        };
+        let src = Source {
+            file: &self.file,
+            text: &self.text,
+        };
+        let built = build_run(src, &self.base, &self.choices, place)
+            .expect("every run of the grid was built and checked when it was parsed");
+        let run = built.planned(&mut Interner::default());
+        debug_assert_eq!(run.id, self.id(i));
+        run
+    }
+
+    /// The runs `keep` (indices of this grid, in the order given): a shard.
+    pub fn select(&self, keep: &[usize]) -> Grid {
+        let place = |i: usize| match &self.places {
+            Some(p) => p[i],
+            None => i as u32,
+        };
+        Grid {
+            ids: keep.iter().map(|&i| self.ids[i]).collect(),
+            places: Some(keep.iter().map(|&i| place(i)).collect()),
+            ..self.without_runs()
+        }
+    }
+
+    fn without_runs(&self) -> Grid {
+        Grid {
+            name: self.name.clone(),
+            file: self.file.clone(),
+            text: self.text.clone(),
+            axes: self.axes.clone(),
+            base: self.base.clone(),
+            choices: self.choices.clone(),
+            ids: Vec::new(),
+            places: None,
+        }
+    }
+
+    /// Every run expanded ([`Manifest`]).
+    pub fn manifest(&self) -> Manifest {
+        let mut texts = Interner::default();
+        let src = Source {
+            file: &self.file,
+            text: &self.text,
+        };
+        let runs = (0..self.len())
+            .map(|i| {
+                let place = self.places.as_ref().map_or(i as u64, |p| u64::from(p[i]));
+                build_run(src, &self.base, &self.choices, place)
+                    .expect("every run of the grid was built and checked when it was parsed")
+                    .planned(&mut texts)
+            })
+            .collect();
+        Manifest {
+            name: self.name.clone(),
+            file: self.file.clone(),
+            text: self.text.clone(),
+            axes: self.axes.clone(),
+            runs,
+            grid: self.clone(),
+        }
+    }
+}
+
+fn read_file(path: &Path) -> Result<(String, String), SceneError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| SceneError {
         file: file.clone(),
@@ -85,7 +219,19 @@ pub fn load_manifest(path: &Path) -> Result<Manifest, SceneError> {
         key: String::new(),
         message: format!("cannot read the file: {e}"),
     })?;
+    Ok((text, file))
+}
+
+pub fn load_manifest(path: &Path) -> Result<Manifest, SceneError> {
+    let (text, file) = read_file(path)?;
     parse_manifest(&text, &file)
+}
+
+/// [`load_manifest`]'s runs as a [`Grid`]: each built and checked, then only its id
+/// kept.
+pub fn load_grid(path: &Path) -> Result<Grid, SceneError> {
+    let (text, file) = read_file(path)?;
+    parse_grid(&text, &file)
 }
 
 /// The values one axis takes: each a set of entries (key, value, origin).
@@ -95,6 +241,26 @@ type Choice = Vec<(String, Value, Vec<String>)>;
 type Axes = Vec<(String, Vec<Choice>)>;
 
 pub fn parse_manifest(text: &str, file: &str) -> Result<Manifest, SceneError> {
+    let mut runs = Vec::new();
+    let grid = parse(text, file, &mut |run| runs.push(run))?;
+    Ok(Manifest {
+        name: grid.name.clone(),
+        file: grid.file.clone(),
+        text: grid.text.clone(),
+        axes: grid.axes.clone(),
+        runs,
+        grid,
+    })
+}
+
+/// [`parse_manifest`]'s runs as a [`Grid`]: each is built and checked (the errors are
+/// [`parse_manifest`]'s), then only its id kept.
+pub fn parse_grid(text: &str, file: &str) -> Result<Grid, SceneError> {
+    parse(text, file, &mut |_| {})
+}
+
+/// The manifest's grid, each of its runs handed to `keep` once checked.
+fn parse(text: &str, file: &str, keep: &mut dyn FnMut(PlannedRun)) -> Result<Grid, SceneError> {
     let src = Source { file, text };
     let root = root_mapping(src)?;
     let name = match root.get("name") {
@@ -105,9 +271,8 @@ pub fn parse_manifest(text: &str, file: &str) -> Result<Manifest, SceneError> {
     let max_runs = max_runs(src, &root)?;
     let (base, axes) = parameters(src, &root)?;
     let total = grid_size(src, &axes, max_runs)?;
-    let runs = expand(src, &base, &axes, total)?;
-    refuse_repeats(file, &runs)?;
-    Ok(Manifest {
+    let ids = expand(src, &base, &axes, total, keep)?;
+    Ok(Grid {
         name,
         file: file.to_string(),
         text: text.to_string(),
@@ -125,7 +290,10 @@ pub fn parse_manifest(text: &str, file: &str) -> Result<Manifest, SceneError> {
                 }
             })
             .collect(),
-        runs,
+        base,
+        choices: axes,
+        ids,
+        places: None,
     })
 }
 
@@ -281,64 +449,89 @@ fn grid_size(src: Source, axes: &Axes, max_runs: u64) -> Result<u64, SceneError>
     Ok(total)
 }
 
-/// Every run of the grid, the last axis varying fastest, each checked and given its id.
+/// Every run of the grid, the last axis varying fastest, each checked and given its id,
+/// and handed to `keep` (its texts shared with the runs before: [`Text`]); their ids, two
+/// runs with one id refused.
 fn expand(
     src: Source,
     base: &Params,
     axes: &Axes,
     total: u64,
-) -> Result<Vec<PlannedRun>, SceneError> {
-    let mut runs = Vec::with_capacity(total as usize);
-    let mut index = vec![0usize; axes.len()];
+    keep: &mut dyn FnMut(PlannedRun),
+) -> Result<Vec<u64>, SceneError> {
+    let mut ids = Vec::with_capacity(total as usize);
+    let mut seen = std::collections::HashMap::with_capacity(total as usize);
+    let mut repeat = None;
     let mut texts = Interner::default();
-    for _ in 0..total {
-        let mut p = base.clone();
-        for (a, (_, choices)) in axes.iter().enumerate() {
-            for (k, v, origin) in &choices[index[a]] {
-                p.insert(k.clone(), v.clone(), origin.clone());
-            }
+    for place in 0..total {
+        let built = build_run(src, base, axes, place)?;
+        if let Some(j) = seen.insert(built.key, place) {
+            repeat.get_or_insert((j, place, built.key));
         }
-        let spec = run_spec(&p, src)?;
-        let generic = generic_values(&p, src)?;
-        let params = describe(&p, &spec, generic);
-        let id = run_id(&params);
-        let params = params
-            .iter()
-            .map(|(k, v)| (texts.get(k), texts.get(v)))
-            .collect();
-        runs.push(PlannedRun {
-            id,
-            spec,
-            params,
-            label: p.value(src, &registry::LABEL)?,
-        });
-        // Odometer: the last axis varies fastest.
-        for a in (0..axes.len()).rev() {
-            index[a] += 1;
-            if index[a] < axes[a].1.len() {
-                break;
-            }
-            index[a] = 0;
-        }
+        ids.push(built.key);
+        keep(built.planned(&mut texts));
     }
-    Ok(runs)
+    // Two runs with one id would be one run stored twice: a list repeats a value.
+    if let Some((j, i, key)) = repeat {
+        return Err(file_error(
+            src.file,
+            format!(
+                "runs {j} and {i} have identical parameters (id {}): a list repeats a value",
+                id_text(key)
+            ),
+        ));
+    }
+    Ok(ids)
 }
 
-/// Two runs with one id would be one run stored twice: a list repeats a value.
-fn refuse_repeats(file: &str, runs: &[PlannedRun]) -> Result<(), SceneError> {
-    let mut seen = std::collections::HashMap::new();
-    for (i, r) in runs.iter().enumerate() {
-        if let Some(j) = seen.insert(r.id.clone(), i) {
-            return Err(file_error(
-                file,
-                format!(
-                    "runs {j} and {i} have identical parameters (id {}): a list repeats a value",
-                    r.id
-                ),
-            ));
+/// A run built from its parameters, before its texts are shared.
+struct Built {
+    key: u64,
+    spec: RunSpec,
+    params: Vec<(String, String)>,
+    label: Option<String>,
+}
+
+impl Built {
+    fn planned(self, texts: &mut Interner) -> PlannedRun {
+        PlannedRun {
+            id: id_text(self.key),
+            spec: self.spec,
+            params: self
+                .params
+                .iter()
+                .map(|(k, v)| (texts.get(k), texts.get(v)))
+                .collect(),
+            label: self.label,
         }
     }
-    Ok(())
+}
+
+/// The run at `place` of the grid (the last axis varying fastest), checked and given
+/// its id.
+fn build_run(src: Source, base: &Params, axes: &Axes, place: u64) -> Result<Built, SceneError> {
+    let mut index = vec![0usize; axes.len()];
+    let mut rest = place;
+    for (a, (_, choices)) in axes.iter().enumerate().rev() {
+        let n = choices.len() as u64;
+        index[a] = (rest % n) as usize;
+        rest /= n;
+    }
+    let mut p = base.clone();
+    for (a, (_, choices)) in axes.iter().enumerate() {
+        for (k, v, origin) in &choices[index[a]] {
+            p.insert(k.clone(), v.clone(), origin.clone());
+        }
+    }
+    let spec = run_spec(&p, src)?;
+    let generic = generic_values(&p, src)?;
+    let params = describe(&p, &spec, generic);
+    Ok(Built {
+        key: run_key(&params),
+        spec,
+        params,
+        label: p.value(src, &registry::LABEL)?,
+    })
 }
 
 fn yaml_error(file: &str, e: &serde_yaml_ng::Error) -> SceneError {
@@ -653,12 +846,18 @@ fn generic_values(p: &Params, src: Source) -> Result<Vec<(String, String)>, Scen
     Ok(out)
 }
 
-/// `r` and the first 12 hex digits of the FNV-1a hash of the parameters.
-fn run_id(params: &[(String, String)]) -> String {
+/// The first 12 hex digits of the FNV-1a hash of the parameters: the run's id
+/// ([`id_text`]).
+fn run_key(params: &[(String, String)]) -> u64 {
     let h = super::hash::fnv1a(
         params
             .iter()
             .flat_map(|(k, v)| k.bytes().chain([b'=']).chain(v.bytes()).chain([b';'])),
     );
-    format!("r{:012x}", h >> 16)
+    h >> 16
+}
+
+/// A run's id: `r` and the 12 hex digits of its key.
+fn id_text(key: u64) -> String {
+    format!("r{key:012x}")
 }

@@ -16,7 +16,10 @@ pub mod shard;
 mod text;
 
 pub use error::SceneError;
-pub use manifest::{load_manifest, parse_manifest, Axis, Manifest, PlannedRun, DEFAULT_MAX_RUNS};
+pub use manifest::{
+    load_grid, load_manifest, parse_grid, parse_manifest, Axis, Grid, Manifest, PlannedRun,
+    DEFAULT_MAX_RUNS,
+};
 /// A YAML value's text in messages, for sections read outside this module (`fit:`).
 pub(crate) use params::show;
 pub use scene::{parse_scene, Scene};

@@ -11,8 +11,9 @@ use std::path::PathBuf;
 pub enum Kept {
     /// In the result file `Shelf::files[i]`.
     File(usize),
-    /// In the journal.
-    Journal(Entry),
+    /// In the journal: its record's payload, `len` bytes from byte `offset` (a
+    /// [`journal::Entry`] but for the id, which the sweep knows).
+    Journal { offset: u64, len: u64 },
     /// In a part file of an earlier version (`OUT.h5.parts/<id>.h5`).
     Part(PathBuf),
 }
@@ -26,6 +27,19 @@ pub struct Shelf {
 }
 
 impl Shelf {
+    /// The file a run kept as `kept` is in, for messages.
+    pub fn file_of(&self, kept: &Kept) -> String {
+        match kept {
+            Kept::File(i) => self.files[*i].path().display().to_string(),
+            Kept::Part(path) => path.display().to_string(),
+            Kept::Journal { .. } => self
+                .journal
+                .as_ref()
+                .map(|j| j.path().display().to_string())
+                .unwrap_or_default(),
+        }
+    }
+
     /// Call `f` with run `id`, read from where `kept` says, as much of it as `pass`
     /// needs (a result file's bulk data only for [`Pass::Whole`]; a journal's record is
     /// read whole, its checksum being over all of it); an error names the file.
@@ -45,8 +59,15 @@ impl Shelf {
             Kept::Part(path) => Reader::open(path)
                 .and_then(|r| read(&r))
                 .map_err(|e| e.to_string()),
-            Kept::Journal(entry) => match &self.journal {
-                Some(j) => j.read(entry, &mut self.buf),
+            Kept::Journal { offset, len } => match &self.journal {
+                Some(j) => {
+                    let entry = Entry {
+                        id: id.to_string(),
+                        offset: *offset,
+                        len: *len,
+                    };
+                    j.read(&entry, &mut self.buf)
+                }
                 None => Err(format!("run {id}: the journal is not open")),
             },
         }

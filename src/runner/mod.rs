@@ -5,9 +5,9 @@ mod kept;
 mod progress;
 pub mod slurm;
 
-use crate::experiment::{Manifest, PlannedRun};
+use crate::experiment::Grid;
 use crate::simulation::{estimate, run_cancellable};
-use crate::store::journal::{self, journal_path, Entry};
+use crate::store::journal::{self, journal_path};
 use crate::store::{write_runs, FileInfo, Pass, Reader, StoreError, StoredRun};
 use kept::{Kept, Shelf};
 use progress::{Done, Progress};
@@ -149,8 +149,11 @@ fn read_parts(dir: &Path) -> Vec<(String, Kept)> {
     found
 }
 
-/// Run every run of `m` not already stored, then write the result file.
-pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
+/// Run every run of `g` not already stored, then write the result file. Each run's spec
+/// is built when it is computed ([`Grid::planned`]); what the sweep holds of each run is
+/// where it is kept (a few dozen bytes), so that memory hardly grows with the runs.
+pub fn sweep(g: &impl AsRef<Grid>, opts: &Options) -> Result<Report, SweepError> {
+    let g = g.as_ref();
     let start = Instant::now();
     let journal = journal_path(&opts.out);
     let parts = parts_dir(&opts.out);
@@ -160,18 +163,18 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         info: old_info,
         mut shelf,
         journal_len,
-    } = already_stored(m, opts, &journal, &parts)?;
+    } = already_stored(g, opts, &journal, &parts)?;
     // What a kill while the file (or the set-aside file) was written left behind.
     remove_stale_temporaries(&opts.out);
     remove_stale_temporaries(&set_aside_path(&opts.out));
-    let todo = longest_first(m, &stored);
-    let reused = m.runs.len() - todo.len();
+    let todo = longest_first(g, &stored);
+    let reused = g.len() - todo.len();
     // Opening the journal is the check that the output can be written at all, before
     // anything is computed.
     let writer = journal::Writer::open(&journal, journal_len)
         .map_err(|reason| write_error(&journal, &parts, &journal, reason))?;
-    let progress = Progress::new(m.runs.len(), reused, opts.quiet);
-    let (new_runs, journal_seconds) = compute(&todo, opts, writer, &parts, progress)?;
+    let progress = Progress::new(g.len(), reused, opts.quiet);
+    let (new_runs, journal_seconds) = compute(g, &todo, opts, writer, &parts, progress)?;
     let computed = new_runs.len();
     if computed > 0 && shelf.journal.is_none() {
         shelf.journal = Some(
@@ -179,15 +182,12 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
                 .map_err(|reason| write_error(&journal, &parts, &journal, reason))?,
         );
     }
-    for e in new_runs {
-        stored.insert(e.id.clone(), Kept::Journal(e));
+    for (i, kept) in new_runs {
+        stored[i] = Some(kept);
     }
-    let runs: Vec<(String, Kept)> = m
-        .runs
-        .iter()
-        .filter_map(|p| stored.remove(&p.id).map(|k| (p.id.clone(), k)))
-        .collect();
-    let info = file_info(m, opts);
+    // The runs to write, in the manifest's order.
+    let runs: Vec<usize> = (0..g.len()).filter(|&i| stored[i].is_some()).collect();
+    let info = file_info(g, opts);
     let t = Instant::now();
     let not_in_manifest = unwanted.len();
     // Set aside first: a failure there leaves the previous result file as it was.
@@ -203,9 +203,12 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
         )?)
     };
     let mut facts = Facts::new(runs.len());
-    write_runs(&opts.out, &info, runs.len(), &mut |i, pass, f| {
-        let (id, kept) = &runs[i];
-        shelf.visit(id, kept, pass, &mut |r| {
+    write_runs(&opts.out, &info, runs.len(), &mut |j, pass, f| {
+        let i = runs[j];
+        let kept = stored[i]
+            .as_ref()
+            .ok_or_else(|| hdf5::Error::from("a run to write is not stored"))?;
+        shelf.visit(&g.id(i), kept, pass, &mut |r| {
             if pass == Pass::Whole {
                 facts.note(r);
             }
@@ -219,15 +222,15 @@ pub fn sweep(m: &Manifest, opts: &Options) -> Result<Report, SweepError> {
     drop(shelf);
     let _ = std::fs::remove_file(&journal);
     let _ = std::fs::remove_dir_all(&parts);
-    if opts.cancel.load(Ordering::Relaxed) && runs.len() < m.runs.len() {
+    if opts.cancel.load(Ordering::Relaxed) && runs.len() < g.len() {
         return Err(SweepError::Interrupted {
             done: runs.len(),
-            total: m.runs.len(),
+            total: g.len(),
             out: opts.out.display().to_string(),
         });
     }
     Ok(Report {
-        total: m.runs.len(),
+        total: g.len(),
         computed,
         reused,
         not_in_manifest,
@@ -277,8 +280,8 @@ impl Facts {
 
 /// What an existing output, the journal and the parts of an interrupted sweep hold.
 struct Stored {
-    /// The runs of the manifest (none with `force`), by id.
-    runs: HashMap<String, Kept>,
+    /// Where each run of the grid is kept, if it is (none with `force`).
+    runs: Vec<Option<Kept>>,
     /// The runs it no longer has.
     unwanted: Vec<(String, Kept)>,
     /// The existing output's description of itself.
@@ -289,74 +292,94 @@ struct Stored {
     journal_len: u64,
 }
 
-/// The runs of `m` that the existing output, the journal and the parts already hold, and
-/// those they hold that `m` no longer has. A file of another manifest is refused unless
+impl Stored {
+    /// Note that run `id` is kept as `kept`: a later source wins (a run in the journal
+    /// was finished after the file was written).
+    fn put(
+        &mut self,
+        index: &HashMap<u64, usize>,
+        unwanted: &mut HashMap<String, usize>,
+        id: String,
+        kept: Kept,
+    ) {
+        if let Some(&i) = Grid::key_of(&id).and_then(|k| index.get(&k)) {
+            self.runs[i] = Some(kept);
+        } else if let Some(&k) = unwanted.get(&id) {
+            self.unwanted[k].1 = kept;
+        } else {
+            unwanted.insert(id.clone(), self.unwanted.len());
+            self.unwanted.push((id, kept));
+        }
+    }
+}
+
+/// The runs of `g` that the existing output, the journal and the parts already hold, and
+/// those they hold that `g` no longer has. A file of another manifest is refused unless
 /// `existing.replace`. Damage in the journal is said on standard error; those runs are
 /// computed again.
 fn already_stored(
-    m: &Manifest,
+    g: &Grid,
     opts: &Options,
     journal: &Path,
     parts: &Path,
 ) -> Result<Stored, SweepError> {
-    // Later sources win: a run in the journal was finished after the file was written.
-    let mut found: Vec<(String, Kept)> = Vec::new();
-    let mut info = None;
-    let mut shelf = Shelf::default();
-    if opts.out.exists() {
-        // Refuse a file that is not ours (or is damaged) before touching anything.
+    let mut stored = Stored {
+        runs: (0..g.len()).map(|_| None).collect(),
+        unwanted: Vec::new(),
+        info: None,
+        shelf: Shelf::default(),
+        journal_len: 0,
+    };
+    // Refuse a file that is not ours (or is damaged) before reading anything else.
+    let existing = if opts.out.exists() {
         let reader = Reader::open(&opts.out).map_err(SweepError::Existing)?;
         let ids = reader.ids().map_err(SweepError::Existing)?;
         let file_info = reader.info();
-        if let Some(theirs) = file_info.as_ref().filter(|i| i.name != m.name) {
+        if let Some(theirs) = file_info.as_ref().filter(|i| i.name != g.name) {
             if !opts.existing.replace {
                 return Err(SweepError::OtherManifest {
                     path: opts.out.display().to_string(),
                     theirs: theirs.name.clone(),
-                    ours: m.name.clone(),
+                    ours: g.name.clone(),
                     aside: set_aside_path(&opts.out).display().to_string(),
                 });
             }
         }
-        info = file_info;
-        found.extend(ids.into_iter().map(|id| (id, Kept::File(0))));
-        shelf.files.push(reader);
-    }
-    found.extend(read_parts(parts));
+        stored.info = file_info;
+        Some((reader, ids))
+    } else {
+        None
+    };
     let scan = journal::scan(journal).map_err(|reason| SweepError::Journal { reason })?;
     for p in &scan.problems {
         eprintln!("tissuegrowth: {p}");
     }
     if !scan.entries.is_empty() {
-        shelf.journal =
+        stored.shelf.journal =
             Some(journal::Reader::open(journal).map_err(|reason| SweepError::Journal { reason })?);
     }
-    found.extend(
-        scan.entries
-            .into_iter()
-            .map(|e| (e.id.clone(), Kept::Journal(e))),
-    );
-    let wanted: std::collections::HashSet<&str> = m.runs.iter().map(|r| r.id.as_str()).collect();
-    let mut stored = Stored {
-        runs: HashMap::new(),
-        unwanted: Vec::new(),
-        info,
-        shelf,
-        journal_len: scan.good_len,
-    };
-    let mut unwanted: HashMap<String, usize> = HashMap::new();
-    for (id, kept) in found {
-        if wanted.contains(id.as_str()) {
-            stored.runs.insert(id, kept);
-        } else if let Some(&k) = unwanted.get(&id) {
-            stored.unwanted[k].1 = kept;
-        } else {
-            unwanted.insert(id.clone(), stored.unwanted.len());
-            stored.unwanted.push((id, kept));
+    stored.journal_len = scan.good_len;
+    let index: HashMap<u64, usize> = (0..g.len()).map(|i| (g.key(i), i)).collect();
+    let mut unwanted = HashMap::new();
+    // Later sources win: a run in the journal was finished after the file was written.
+    if let Some((reader, ids)) = existing {
+        for id in ids {
+            stored.put(&index, &mut unwanted, id, Kept::File(0));
         }
+        stored.shelf.files.push(reader);
+    }
+    for (id, kept) in read_parts(parts) {
+        stored.put(&index, &mut unwanted, id, kept);
+    }
+    for e in scan.entries {
+        let kept = Kept::Journal {
+            offset: e.offset,
+            len: e.len,
+        };
+        stored.put(&index, &mut unwanted, e.id, kept);
     }
     if opts.force {
-        stored.runs.clear();
+        stored.runs.iter_mut().for_each(|k| *k = None);
     }
     Ok(stored)
 }
@@ -390,20 +413,16 @@ fn set_aside(
     Ok(path)
 }
 
-/// The runs still to compute, longest first, taken one at a time by whichever worker is
-/// free: the greedy schedule that keeps one slow run from being started last.
-fn longest_first<'m>(m: &'m Manifest, stored: &HashMap<String, Kept>) -> Vec<&'m PlannedRun> {
-    let mut todo: Vec<&PlannedRun> = m
-        .runs
-        .iter()
-        .filter(|r| !stored.contains_key(&r.id))
+/// The runs still to compute (their indices in `g`), longest first, taken one at a time
+/// by whichever worker is free: the greedy schedule that keeps one slow run from being
+/// started last.
+fn longest_first(g: &Grid, stored: &[Option<Kept>]) -> Vec<usize> {
+    let mut todo: Vec<(usize, f64)> = (0..g.len())
+        .filter(|&i| stored[i].is_none())
+        .map(|i| (i, estimate(&g.planned(i).spec).cell_updates))
         .collect();
-    let cost: HashMap<&str, f64> = todo
-        .iter()
-        .map(|r| (r.id.as_str(), estimate(&r.spec).cell_updates))
-        .collect();
-    todo.sort_by(|a, b| cost[b.id.as_str()].total_cmp(&cost[a.id.as_str()]));
-    todo
+    todo.sort_by(|a, b| b.1.total_cmp(&a.1));
+    todo.into_iter().map(|(i, _)| i).collect()
 }
 
 /// A write to `path` failed: the runs finished so far stay in the journal (and in the
@@ -428,24 +447,27 @@ fn write_error(journal: &Path, parts: &Path, path: &Path, reason: String) -> Swe
     }
 }
 
-/// What the writer thread did: the journal's records of the runs it wrote, in the order
-/// they finished, whether it stopped on an error, and the seconds it spent writing.
+/// What the writer thread did: the runs it wrote (their indices in the grid) and where
+/// their records are, in the order they finished, whether it stopped on an error, and
+/// the seconds it spent writing.
 struct Written {
-    runs: Vec<Entry>,
+    runs: Vec<(usize, Kept)>,
     result: Result<(), String>,
     seconds: f64,
 }
 
-/// Compute `todo` on `opts.jobs` workers; each finished run is appended to the journal as
-/// soon as it arrives, so that an interrupted sweep keeps it. The journal's records of
-/// the runs computed and the seconds spent writing them.
+/// Compute the runs `todo` of `g` on `opts.jobs` workers (each builds the spec of the
+/// run it takes); each finished run is appended to the journal as soon as it arrives, so
+/// that an interrupted sweep keeps it. Where the runs computed are kept, and the seconds
+/// spent writing them.
 fn compute(
-    todo: &[&PlannedRun],
+    g: &Grid,
+    todo: &[usize],
     opts: &Options,
     writer: journal::Writer,
     parts: &Path,
     progress: Progress,
-) -> Result<(Vec<Entry>, f64), SweepError> {
+) -> Result<(Vec<(usize, Kept)>, f64), SweepError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs)
         .build()
@@ -454,19 +476,20 @@ fn compute(
             reason: e.to_string(),
         })?;
     let path = writer.path().to_path_buf();
-    let (tx, rx) = mpsc::sync_channel::<StoredRun>(2 * opts.jobs.max(1));
+    let (tx, rx) = mpsc::sync_channel::<(usize, StoredRun)>(2 * opts.jobs.max(1));
     let writer = spawn_writer(rx, writer, progress);
     let next = AtomicUsize::new(0);
     pool.scope(|scope| {
         for _ in 0..opts.jobs {
             let (tx, next, cancel) = (tx.clone(), &next, &opts.cancel);
             scope.spawn(move |_| {
-                while let Some(planned) = todo.get(next.fetch_add(1, Ordering::Relaxed)) {
+                while let Some(&i) = todo.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    let planned = g.planned(i);
                     let Some(rec) = run_cancellable(&planned.spec, cancel) else {
                         break;
                     };
                     // A closed channel means the writer stopped on an error: stop computing.
-                    if tx.send(StoredRun::new(planned, &rec)).is_err() {
+                    if tx.send((i, StoredRun::new(&planned, &rec))).is_err() {
                         break;
                     }
                 }
@@ -490,7 +513,7 @@ fn compute(
 /// journal flushed to disk in groups ([`journal::Writer::sync_due`]); a run is reported
 /// finished once flushed. Until the channel closes or a write fails.
 fn spawn_writer(
-    rx: mpsc::Receiver<StoredRun>,
+    rx: mpsc::Receiver<(usize, StoredRun)>,
     mut journal: journal::Writer,
     progress: Progress,
 ) -> std::thread::JoinHandle<Written> {
@@ -513,10 +536,16 @@ fn spawn_writer(
                 Some(due) => rx.recv_timeout(due.saturating_duration_since(Instant::now())),
             };
             match next {
-                Ok(r) => {
+                Ok((i, r)) => {
                     let t = Instant::now();
                     match journal.append(&r) {
-                        Ok(entry) => done.push(entry),
+                        Ok(e) => done.push((
+                            i,
+                            Kept::Journal {
+                                offset: e.offset,
+                                len: e.len,
+                            },
+                        )),
                         Err(e) => break Err(e),
                     }
                     write_seconds += t.elapsed().as_secs_f64();
@@ -546,29 +575,26 @@ fn spawn_writer(
     })
 }
 
-fn file_info(m: &Manifest, opts: &Options) -> FileInfo {
+fn file_info(g: &Grid, opts: &Options) -> FileInfo {
     FileInfo {
-        name: m.name.clone(),
-        manifest: m.text.clone(),
-        manifest_file: m.file.clone(),
-        axes: m.axes.iter().map(|a| (a.key.clone(), a.len)).collect(),
+        name: g.name.clone(),
+        manifest: g.text.clone(),
+        manifest_file: g.file.clone(),
+        axes: g.axes.iter().map(|a| (a.key.clone(), a.len)).collect(),
         created: crate::store::now_utc(),
         shard: opts.shard.map(|(i, n)| format!("{i}/{n}")),
         tool_version: env!("CARGO_PKG_VERSION").into(),
     }
 }
 
-/// The manifest restricted to shard `i` of `n`, balanced by each run's estimated cost.
-pub fn shard(m: &Manifest, i: usize, n: usize) -> Manifest {
-    let costs: Vec<f64> = m
-        .runs
-        .iter()
-        .map(|r| estimate(&r.spec).cell_updates)
+/// The manifest's grid restricted to shard `i` of `n`, balanced by each run's estimated
+/// cost.
+pub fn shard(g: &impl AsRef<Grid>, i: usize, n: usize) -> Grid {
+    let g = g.as_ref();
+    let costs: Vec<f64> = (0..g.len())
+        .map(|k| estimate(&g.planned(k).spec).cell_updates)
         .collect();
-    let keep = crate::experiment::shard::shard_indices(&costs, i, n);
-    let mut sliced = m.clone();
-    sliced.runs = keep.into_iter().map(|k| m.runs[k].clone()).collect();
-    sliced
+    g.select(&crate::experiment::shard::shard_indices(&costs, i, n))
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -609,17 +635,20 @@ pub enum MergeError {
 /// run again.
 pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<usize, MergeError> {
     let (mut info, mut by_id, mut shelf) = read_shards(inputs, out)?;
-    let m = crate::experiment::parse_manifest(&info.manifest, &info.manifest_file)
+    let g = crate::experiment::parse_grid(&info.manifest, &info.manifest_file)
         .map_err(MergeError::Manifest2)?;
-    check_complete(&m, &by_id)?;
-    let mut runs = Vec::with_capacity(m.runs.len());
-    for p in &m.runs {
-        if let Some((_, kept)) = by_id.remove(&p.id) {
-            runs.push((p.id.clone(), kept));
+    check_complete(&g, &by_id)?;
+    let mut runs = Vec::with_capacity(g.len());
+    for i in 0..g.len() {
+        if let Some(kept) = by_id.remove(&g.id(i)) {
+            runs.push((i, kept));
         }
     }
-    if let Some((id, (file, _))) = by_id.into_iter().next() {
-        return Err(MergeError::Stray { id, file });
+    if let Some((id, kept)) = by_id.into_iter().next() {
+        return Err(MergeError::Stray {
+            id,
+            file: shelf.file_of(&kept),
+        });
     }
     info.shard = None;
     info.created = crate::store::now_utc();
@@ -627,9 +656,9 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<usize, MergeError> {
     // The shards are read run by run as the output is written: memory stays that of one
     // run, whatever the sweep's size; the first pass reads only the summary's part of
     // each run, so that each run's bulk data are read once.
-    write_runs(out, &info, runs.len(), &mut |i, pass, f| {
-        let (id, kept) = &runs[i];
-        shelf.visit(id, kept, pass, f)
+    write_runs(out, &info, runs.len(), &mut |j, pass, f| {
+        let (i, kept) = &runs[j];
+        shelf.visit(&g.id(*i), kept, pass, f)
     })
     .map_err(|e| MergeError::Write {
         path: shown(out),
@@ -652,8 +681,8 @@ fn remove_stale_temporaries(path: &Path) {
     }
 }
 
-/// Runs by id, each with the shard file it came from and where it is kept there.
-type ShardRuns = HashMap<String, (String, Kept)>;
+/// Runs by id, each where it is kept among the shards (`Kept::File(k)`: the shelf's k-th).
+type ShardRuns = HashMap<String, Kept>;
 
 fn shown(p: &Path) -> String {
     p.display().to_string()
@@ -684,14 +713,14 @@ fn read_shards(inputs: &[PathBuf], out: &Path) -> Result<(FileInfo, ShardRuns, S
         }
         let k = shelf.files.len();
         for id in reader.ids().map_err(MergeError::Read)? {
-            if let Some((other, _)) = by_id.get(&id) {
+            if let Some(other) = by_id.get(&id) {
                 return Err(MergeError::Overlap {
+                    a: shelf.file_of(other),
                     id,
-                    a: other.clone(),
                     b: shown(input),
                 });
             }
-            by_id.insert(id, (shown(input), Kept::File(k)));
+            by_id.insert(id, Kept::File(k));
         }
         shelf.files.push(reader);
     }
@@ -725,13 +754,11 @@ fn same_sweep(a: &str, fa: &FileInfo, b: &str, fb: &FileInfo) -> Result<(), Merg
     Ok(())
 }
 
-/// Every run of `m` is in one of the shards.
-fn check_complete(m: &Manifest, by_id: &ShardRuns) -> Result<(), MergeError> {
-    let missing: Vec<&str> = m
-        .runs
-        .iter()
-        .map(|r| r.id.as_str())
-        .filter(|id| !by_id.contains_key(*id))
+/// Every run of `g` is in one of the shards.
+fn check_complete(g: &Grid, by_id: &ShardRuns) -> Result<(), MergeError> {
+    let missing: Vec<String> = (0..g.len())
+        .map(|i| g.id(i))
+        .filter(|id| !by_id.contains_key(id))
         .collect();
     if missing.is_empty() {
         return Ok(());
@@ -739,7 +766,7 @@ fn check_complete(m: &Manifest, by_id: &ShardRuns) -> Result<(), MergeError> {
     let mut list = missing
         .iter()
         .take(20)
-        .copied()
+        .map(String::as_str)
         .collect::<Vec<_>>()
         .join(", ");
     if missing.len() > 20 {
@@ -747,7 +774,7 @@ fn check_complete(m: &Manifest, by_id: &ShardRuns) -> Result<(), MergeError> {
     }
     Err(MergeError::Missing {
         count: missing.len(),
-        total: m.runs.len(),
+        total: g.len(),
         list,
     })
 }

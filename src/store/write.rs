@@ -126,18 +126,19 @@ fn write_front(
     describe(&ds, units, long)
 }
 
-/// The summary's columns of every run, gathered in a first pass over the runs so that
-/// the file can then be written one run at a time: a few numbers and names per run,
-/// whatever the size of its data.
+/// What the first pass over the runs learns of them, so that the file can then be
+/// written one run at a time: the summary's columns that are there and those that vary,
+/// the output times, the blocks' sizes and the attributes' kinds. Nothing of it is kept
+/// per run (the second pass writes the columns as the runs go by), so that it does not
+/// grow with their number.
 struct Summary {
-    ids: Vec<String>,
-    numbers: Vec<Column<f64>>,
-    names: Vec<Column<String>>,
+    runs: usize,
+    /// By their values' bits: NaN one value, -0 another than 0.
+    numbers: Vec<Probe<u64>>,
+    names: Vec<Probe<String>>,
     /// Each distinct output-time vector once (runs of a sweep mostly share one).
     times: std::collections::HashSet<Vec<u64>>,
-    /// The last value of each of [`FINAL_OF`]'s series, per run.
-    finals: Vec<Vec<f64>>,
-    /// The blocks of runs on one grid, and each run's block and member.
+    /// The blocks of runs on one grid.
     blocks: Blocks,
     /// Every per-run attribute's name, with the kinds of value it takes.
     attributes: std::collections::BTreeMap<String, Kinds>,
@@ -162,19 +163,23 @@ struct BlockPlan {
     events: usize,
 }
 
+/// A run's block: by its grid's bits and whether it tracks a front.
+type BlockKey = (Vec<u64>, bool);
+
 #[derive(Default)]
 struct Blocks {
     plans: Vec<BlockPlan>,
-    by_key: std::collections::HashMap<(Vec<u64>, bool), usize>,
-    /// Per run, its block and member.
-    place: Vec<(usize, usize)>,
+    by_key: std::collections::HashMap<BlockKey, usize>,
+}
+
+fn block_key(r: &StoredRun) -> BlockKey {
+    (bits(&r.s), r.front.is_some())
 }
 
 impl Blocks {
     fn push(&mut self, r: &StoredRun) {
-        let key = (bits(&r.s), r.front.is_some());
         let next = self.plans.len();
-        let k = *self.by_key.entry(key).or_insert(next);
+        let k = *self.by_key.entry(block_key(r)).or_insert(next);
         if k == next {
             self.plans.push(BlockPlan {
                 s: r.s.clone(),
@@ -185,27 +190,37 @@ impl Blocks {
             });
         }
         let b = &mut self.plans[k];
-        self.place.push((k, b.members));
         b.members += 1;
         b.outputs = b.outputs.max(r.time.len());
         b.events += r.front.as_ref().map_or(0, |f| f.events.len());
     }
 }
 
-struct Column<T> {
+/// A summary column as the first pass sees it: whether some run has the attribute, the
+/// first run's value, and whether another run's differs.
+struct Probe<T> {
     name: &'static str,
-    values: Vec<T>,
     /// Some run has the attribute.
     present: bool,
+    first: Option<T>,
+    varies: bool,
 }
 
-impl<T> Column<T> {
-    /// An empty column with room for `n` runs.
-    fn new(name: &'static str, n: usize) -> Self {
-        Column {
+impl<T: PartialEq> Probe<T> {
+    fn new(name: &'static str) -> Self {
+        Probe {
             name,
-            values: Vec::with_capacity(n),
             present: false,
+            first: None,
+            varies: false,
+        }
+    }
+
+    fn see(&mut self, value: T, present: bool) {
+        self.present |= present;
+        match &self.first {
+            None => self.first = Some(value),
+            Some(f) => self.varies |= *f != value,
         }
     }
 }
@@ -224,40 +239,40 @@ fn final_series() -> Vec<usize> {
 }
 
 impl Summary {
-    fn new(n: usize) -> Self {
+    fn new() -> Self {
         let (numbers, names) = summary_columns();
         Summary {
-            ids: Vec::with_capacity(n),
-            numbers: numbers
-                .into_iter()
-                .map(|name| Column::new(name, n))
-                .collect(),
-            names: names.into_iter().map(|name| Column::new(name, n)).collect(),
+            runs: 0,
+            numbers: numbers.into_iter().map(Probe::new).collect(),
+            names: names.into_iter().map(Probe::new).collect(),
             times: Default::default(),
-            finals: vec![Vec::with_capacity(n); FINAL_OF.len()],
             blocks: Blocks::default(),
             attributes: Default::default(),
         }
     }
 
-    fn push(&mut self, r: &StoredRun, finals: &[usize]) {
-        self.ids.push(r.id.clone());
+    fn push(&mut self, r: &StoredRun) {
+        self.runs += 1;
         for c in &mut self.numbers {
             let a = r.attr(c.name);
-            c.present |= a.is_some();
-            c.values.push(a.and_then(Attr::as_f64).unwrap_or(f64::NAN));
+            // By their bits: NaN is one value, -0 another than 0.
+            c.see(
+                a.and_then(Attr::as_f64).unwrap_or(f64::NAN).to_bits(),
+                a.is_some(),
+            );
         }
         for c in &mut self.names {
             let a = r.attr(c.name);
-            c.present |= a.is_some();
-            c.values
-                .push(a.and_then(Attr::as_text).unwrap_or("").to_string());
+            let v = a.and_then(Attr::as_text).unwrap_or("");
+            let present = a.is_some();
+            match &c.first {
+                // Compared without a copy: most runs repeat the first's.
+                Some(f) if f == v => c.present |= present,
+                _ => c.see(v.to_string(), present),
+            }
         }
         if !self.times.contains(&bits(&r.time)) {
             self.times.insert(bits(&r.time));
-        }
-        for (column, &k) in self.finals.iter_mut().zip(finals) {
-            column.push(r.series[k].last().copied().unwrap_or(f64::NAN));
         }
         self.blocks.push(r);
         for (name, a) in &r.attrs {
@@ -290,74 +305,137 @@ fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
 }
 
-/// The per-run summary over the `run` dimension at the root, and the stacked series'
-/// datasets (filled run by run by [`Stacked`]).
-fn write_summary(f: &Group, sum: &Summary) -> Result<(Stacked, AttrColumns)> {
-    let n = sum.ids.len();
+/// Runs of the summary's columns held before they are written.
+const SUMMARY_BLOCK_RUNS: usize = 4096;
+
+/// A column over `run` and its values not yet written.
+struct ColumnOut {
+    ds: hdf5::Dataset,
+    values: Buffer,
+}
+
+impl ColumnOut {
+    fn new(ds: hdf5::Dataset, t: ColumnType) -> Self {
+        ColumnOut {
+            ds,
+            values: Buffer::new(t),
+        }
+    }
+}
+
+/// The summary's columns over `run` (the ids, the summary's numbers and names, each run's
+/// block and member), written a block of runs at a time as the second pass goes by.
+struct SummaryColumns {
+    id: ColumnOut,
+    numbers: Vec<(&'static str, ColumnOut)>,
+    names: Vec<(&'static str, ColumnOut)>,
+    block: ColumnOut,
+    member: ColumnOut,
+    first: usize,
+    filled: usize,
+}
+
+impl SummaryColumns {
+    fn push(&mut self, r: &StoredRun, (block, member): (usize, usize)) -> Result<()> {
+        if let Buffer::Text(v) = &mut self.id.values {
+            v.push(text(&r.id));
+        }
+        for (name, c) in self.numbers.iter_mut().chain(self.names.iter_mut()) {
+            c.values.push(r.attr(name));
+        }
+        for (c, v) in [(&mut self.block, block), (&mut self.member, member)] {
+            if let Buffer::I64(values) = &mut c.values {
+                values.push(v as i64);
+            }
+        }
+        self.filled += 1;
+        if self.filled == SUMMARY_BLOCK_RUNS {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<()> {
+        if self.filled == 0 {
+            return Ok(());
+        }
+        let columns = [&mut self.id, &mut self.block, &mut self.member]
+            .into_iter()
+            .chain(self.numbers.iter_mut().map(|(_, c)| c))
+            .chain(self.names.iter_mut().map(|(_, c)| c));
+        for c in columns {
+            c.values.write(&c.ds, self.first)?;
+        }
+        self.first += self.filled;
+        self.filled = 0;
+        Ok(())
+    }
+}
+
+/// The per-run summary over the `run` dimension at the root (its datasets, filled run by
+/// run by [`SummaryColumns`]), and the stacked series' datasets (by [`Stacked`]).
+fn write_summary(f: &Group, sum: &Summary) -> Result<(SummaryColumns, Stacked, AttrColumns)> {
+    let n = sum.runs;
     let run = index_scale(f, RUN, n, "run index")?;
-    let ids: Vec<VarLenUnicode> = sum.ids.iter().map(|id| text(id)).collect();
-    let ds = f
-        .new_dataset_builder()
-        .with_data(ArrayView1::from(&ids[..]))
-        .create(ID)?;
+    let ds = f.new_dataset::<VarLenUnicode>().shape(n).create(ID)?;
     dimscale::attach(&ds, &run, 0)?;
     describe(&ds, "", "run id; its data: blocks/<block>, its member")?;
+    let id = ColumnOut::new(ds, ColumnType::Text);
     // A geometry key none of the runs' shapes takes (a radius in a sweep of trenches) is
     // no column; with no runs at all, every column is there, empty.
     let present = |p: bool| n == 0 || p;
     // Parameters that vary, and the outcome, are the stacked series' coordinates.
     let (parameters, parameter_names) = crate::experiment::registry::summary_columns();
     let mut varying = Vec::new();
+    let mut numbers = Vec::new();
     for c in sum.numbers.iter().filter(|c| present(c.present)) {
-        let v = &c.values;
-        if parameters.contains(&c.name) && v.iter().any(|x| x.to_bits() != v[0].to_bits()) {
+        if parameters.contains(&c.name) && c.varies {
             varying.push(c.name);
         }
-        let ds = f
-            .new_dataset_builder()
-            .with_data(ArrayView1::from(&v[..]))
-            .create(c.name)?;
+        let ds = f.new_dataset::<f64>().shape(n).create(c.name)?;
         dimscale::attach(&ds, &run, 0)?;
+        numbers.push((c.name, ColumnOut::new(ds, ColumnType::F64)));
     }
+    let mut names = Vec::new();
     for c in sum.names.iter().filter(|c| present(c.present)) {
-        let v = &c.values;
-        if c.name == OUTCOME || (parameter_names.contains(&c.name) && v.iter().any(|x| x != &v[0]))
-        {
+        if c.name == OUTCOME || (parameter_names.contains(&c.name) && c.varies) {
             varying.push(c.name);
         }
-        let v: Vec<VarLenUnicode> = v.iter().map(|s| text(s)).collect();
-        let ds = f
-            .new_dataset_builder()
-            .with_data(ArrayView1::from(&v[..]))
-            .create(c.name)?;
+        let ds = f.new_dataset::<VarLenUnicode>().shape(n).create(c.name)?;
         dimscale::attach(&ds, &run, 0)?;
+        names.push((c.name, ColumnOut::new(ds, ColumnType::Text)));
     }
-    let (blocks, members): (Vec<i64>, Vec<i64>) = sum
-        .blocks
-        .place
-        .iter()
-        .map(|&(b, m)| (b as i64, m as i64))
-        .unzip();
-    for (name, v, long) in [
-        (BLOCK, &blocks, "the run's block: the group blocks/<block>"),
-        (MEMBER, &members, "the run's member in its block"),
+    let mut places = Vec::with_capacity(2);
+    for (name, long) in [
+        (BLOCK, "the run's block: the group blocks/<block>"),
+        (MEMBER, "the run's member in its block"),
     ] {
-        let ds = f
-            .new_dataset_builder()
-            .with_data(ArrayView1::from(&v[..]))
-            .create(name)?;
+        let ds = f.new_dataset::<i64>().shape(n).create(name)?;
         dimscale::attach(&ds, &run, 0)?;
         describe(&ds, "1", long)?;
+        places.push(ColumnOut::new(ds, ColumnType::I64));
     }
-    let columns = AttrColumns::create(f, sum, &run)?;
+    let member = places.pop().expect("two columns");
+    let block = places.pop().expect("two columns");
+    let columns = SummaryColumns {
+        id,
+        numbers,
+        names,
+        block,
+        member,
+        first: 0,
+        filled: 0,
+    };
+    let attributes = AttrColumns::create(f, sum, &run)?;
     let stacked = write_stacked(f, sum, &run, &varying)?;
-    Ok((stacked, columns))
+    Ok((columns, stacked, attributes))
 }
 
 /// Every run's series over (run, time) at the root, `time` the union of the runs'
 /// output times (NaN where a run has none: it ended first, or its outputs differ), and
-/// their last values as summary columns. Each stacked series names the summary columns
-/// that vary (and the outcome) as its coordinates, so that xarray puts them on `run`.
+/// their last values as summary columns (filled run by run by [`Stacked`]). Each stacked
+/// series names the summary columns that vary (and the outcome) as its coordinates, so
+/// that xarray puts them on `run`.
 fn write_stacked(
     f: &Group,
     sum: &Summary,
@@ -376,7 +454,7 @@ fn write_stacked(
     for (name, units, long) in SERIES {
         let ds = f
             .new_dataset::<f64>()
-            .shape((sum.ids.len(), times.len()))
+            .shape((sum.runs, times.len()))
             .create(*name)?;
         dimscale::attach(&ds, run, 0)?;
         dimscale::attach(&ds, &time, 1)?;
@@ -386,22 +464,27 @@ fn write_stacked(
         }
         datasets.push(ds);
     }
-    for (name, (v, k)) in FINAL_OF.iter().zip(sum.finals.iter().zip(final_series())) {
+    let mut finals = Vec::with_capacity(FINAL_OF.len());
+    for (name, k) in FINAL_OF.iter().zip(final_series()) {
         let ds = f
-            .new_dataset_builder()
-            .with_data(ArrayView1::from(&v[..]))
+            .new_dataset::<f64>()
+            .shape(sum.runs)
             .create(format!("{name}{FINAL}").as_str())?;
         dimscale::attach(&ds, run, 0)?;
         let (_, units, long) = SERIES[k];
         describe(&ds, units, &format!("{long}, at the run's last output"))?;
+        finals.push((k, ds, Vec::new()));
     }
-    Ok(Stacked::new(datasets, times))
+    Ok(Stacked::new(datasets, times, finals))
 }
 
-/// The stacked series, written a block of runs at a time as the runs go by.
+/// The stacked series and their final values, written a block of runs at a time as the
+/// runs go by.
 struct Stacked {
     datasets: Vec<hdf5::Dataset>,
     times: Vec<f64>,
+    /// Per final value, its series' index, its column and the block's values.
+    finals: Vec<(usize, hdf5::Dataset, Vec<f64>)>,
     /// Per series, the rows of the block not yet written.
     block: Vec<Array2<f64>>,
     /// The first run of the block, and how many rows of it are filled.
@@ -413,12 +496,17 @@ struct Stacked {
 const STACKED_BLOCK_BYTES: usize = 8 << 20;
 
 impl Stacked {
-    fn new(datasets: Vec<hdf5::Dataset>, times: Vec<f64>) -> Self {
+    fn new(
+        datasets: Vec<hdf5::Dataset>,
+        times: Vec<f64>,
+        finals: Vec<(usize, hdf5::Dataset, Vec<f64>)>,
+    ) -> Self {
         let rows = (STACKED_BLOCK_BYTES / (8 * times.len().max(1) * SERIES.len())).max(1);
         Stacked {
             block: vec![Array2::from_elem((rows, times.len()), f64::NAN); datasets.len()],
             datasets,
             times,
+            finals,
             first: 0,
             filled: 0,
         }
@@ -438,6 +526,9 @@ impl Stacked {
                 row[j] = *v;
             }
         }
+        for (k, _, values) in &mut self.finals {
+            values.push(r.series[*k].last().copied().unwrap_or(f64::NAN));
+        }
         self.filled += 1;
         if self.filled == self.block[0].nrows() {
             self.flush()?;
@@ -455,6 +546,10 @@ impl Stacked {
                 block.slice(ndarray::s![..self.filled, ..]),
                 ndarray::s![a..b, ..],
             )?;
+        }
+        for (_, ds, values) in &mut self.finals {
+            ds.write_slice(ArrayView1::from(&values[..]), ndarray::s![a..b])?;
+            values.clear();
         }
         self.first = b;
         self.filled = 0;
@@ -625,27 +720,36 @@ pub fn write_runs(path: &Path, info: &FileInfo, n: usize, visit: &mut Visit) -> 
         if let Some(shard) = &info.shard {
             put_attr(&f, "shard", &Attr::Text(shard.clone()))?;
         }
-        let mut sum = Summary::new(n);
-        let finals = final_series();
+        let mut sum = Summary::new();
         for i in 0..n {
             visit(i, Pass::Summary, &mut |r| {
-                sum.push(r, &finals);
+                sum.push(r);
                 Ok(())
             })?;
         }
-        let (mut stacked, mut columns) = write_summary(&f, &sum)?;
-        let mut blocks = BlockWriter::create(&f, &sum.blocks)?;
-        drop(sum);
+        if sum.runs != n {
+            return Err(hdf5::Error::from(format!(
+                "{} runs given for {n}",
+                sum.runs
+            )));
+        }
+        let (mut summary, mut stacked, mut columns) = write_summary(&f, &sum)?;
+        let mut blocks = BlockWriter::create(&f, sum.blocks)?;
         for i in 0..n {
             visit(i, Pass::Whole, &mut |r| {
-                blocks.push(r)?;
+                let place = blocks.push(r)?;
+                summary.push(r, place)?;
                 columns.push(r)?;
                 stacked.push(r)
             })?;
         }
+        if blocks.next != n {
+            return Err(hdf5::Error::from("fewer runs than the first pass saw"));
+        }
+        summary.flush()?;
         stacked.flush()?;
         columns.flush()?;
-        drop((stacked, columns, blocks));
+        drop((summary, stacked, columns, blocks));
         f.close()
     })
 }
@@ -790,7 +894,7 @@ fn reserved(name: &str) -> bool {
 
 impl AttrColumns {
     fn create(f: &Group, sum: &Summary, run: &hdf5::Dataset) -> Result<Self> {
-        let n = sum.ids.len();
+        let n = sum.runs;
         let (numbers, names) = summary_columns();
         let mut columns = Vec::with_capacity(sum.attributes.len());
         for (name, k) in &sum.attributes {
@@ -953,15 +1057,21 @@ struct BlockOut {
     component: Option<hdf5::Dataset>,
     /// `event_member`, the numbers over `event`, `event_kind`.
     events: Option<(hdf5::Dataset, Vec<hdf5::Dataset>, hdf5::Dataset)>,
+    /// Its members (the first pass's count).
+    members: usize,
     nt: usize,
     ns: usize,
     next_event: usize,
 }
 
-/// Every block of a file, each run written as the member the first pass gave it.
+/// Every block of a file, each run written as the next member of its block, in the
+/// order of the first pass.
 struct BlockWriter {
     blocks: Vec<BlockOut>,
-    place: Vec<(usize, usize)>,
+    by_key: std::collections::HashMap<BlockKey, usize>,
+    /// Per block, the members written.
+    members: Vec<usize>,
+    /// Runs written.
     next: usize,
 }
 
@@ -993,7 +1103,7 @@ pub(super) fn index_scale(g: &Group, name: &str, n: usize, long: &str) -> Result
 }
 
 impl BlockWriter {
-    fn create(f: &Group, blocks: &Blocks) -> Result<Self> {
+    fn create(f: &Group, blocks: Blocks) -> Result<Self> {
         let parent = f.create_group(BLOCKS)?;
         let mut out = Vec::with_capacity(blocks.plans.len());
         for (k, b) in blocks.plans.iter().enumerate() {
@@ -1078,33 +1188,34 @@ impl BlockWriter {
                 series,
                 component,
                 events,
+                members: m,
                 nt,
                 ns,
                 next_event: 0,
             });
         }
         Ok(BlockWriter {
+            members: vec![0; out.len()],
             blocks: out,
-            place: blocks.place.clone(),
+            by_key: blocks.by_key,
             next: 0,
         })
     }
 
-    /// Write the next run (in the order of the first pass) as its member.
-    fn push(&mut self, r: &StoredRun) -> Result<()> {
-        let (k, m) = *self
-            .place
-            .get(self.next)
-            .ok_or_else(|| hdf5::Error::from("more runs than the first pass saw"))?;
-        self.next += 1;
+    /// Write the next run (in the order of the first pass) as the next member of its
+    /// block; its block and member.
+    fn push(&mut self, r: &StoredRun) -> Result<(usize, usize)> {
+        let not_seen =
+            || hdf5::Error::from(format!("run {}: not the run the first pass saw", r.id));
+        let k = *self.by_key.get(&block_key(r)).ok_or_else(not_seen)?;
+        let m = self.members[k];
         let b = &mut self.blocks[k];
         let (nt, ns, rt) = (b.nt, b.ns, r.time.len());
-        if r.s.len() != ns || rt > nt {
-            return Err(hdf5::Error::from(format!(
-                "run {}: not the run the first pass saw",
-                r.id
-            )));
+        if m >= b.members || r.s.len() != ns || rt > nt {
+            return Err(not_seen());
         }
+        self.members[k] += 1;
+        self.next += 1;
         let one = ndarray::s![m..m + 1];
         b.id.write_slice(ArrayView1::from(&[text(&r.id)][..]), one)?;
         b.outputs
@@ -1121,7 +1232,7 @@ impl BlockWriter {
             ds.write_slice(ArrayView1::from(&padded(v)[..]), row)?;
         }
         if nt * ns == 0 {
-            return Ok(());
+            return Ok((k, m));
         }
         let slab = ndarray::s![m, .., ..];
         let grid = |v: Vec<f64>| {
@@ -1159,6 +1270,6 @@ impl BlockWriter {
                 b.next_event += ev.len();
             }
         }
-        Ok(())
+        Ok((k, m))
     }
 }
