@@ -746,6 +746,7 @@ pub fn write_runs(path: &Path, info: &FileInfo, n: usize, visit: &mut Visit) -> 
         if blocks.next != n {
             return Err(hdf5::Error::from("fewer runs than the first pass saw"));
         }
+        blocks.flush()?;
         summary.flush()?;
         stacked.flush()?;
         columns.flush()?;
@@ -1050,6 +1051,11 @@ impl AttrColumns {
 /// One block's datasets, filled member by member.
 struct BlockOut {
     id: hdf5::Dataset,
+    /// The ids of the members from `ids_first` on, not yet written: written a few
+    /// thousand at a time, since each write of texts costs HDF5 a conversion buffer of
+    /// its own (2 MB allocated and cleared), which per run was most of the writing.
+    ids: Vec<VarLenUnicode>,
+    ids_first: usize,
     outputs: hdf5::Dataset,
     time: hdf5::Dataset,
     fields: Vec<hdf5::Dataset>,
@@ -1062,6 +1068,20 @@ struct BlockOut {
     nt: usize,
     ns: usize,
     next_event: usize,
+}
+
+impl BlockOut {
+    fn flush_ids(&mut self) -> Result<()> {
+        if self.ids.is_empty() {
+            return Ok(());
+        }
+        let (a, b) = (self.ids_first, self.ids_first + self.ids.len());
+        self.id
+            .write_slice(ArrayView1::from(&self.ids[..]), ndarray::s![a..b])?;
+        self.ids_first = b;
+        self.ids.clear();
+        Ok(())
+    }
 }
 
 /// Every block of a file, each run written as the next member of its block, in the
@@ -1182,6 +1202,8 @@ impl BlockWriter {
             };
             out.push(BlockOut {
                 id,
+                ids: Vec::new(),
+                ids_first: 0,
                 outputs,
                 time,
                 fields,
@@ -1202,6 +1224,11 @@ impl BlockWriter {
         })
     }
 
+    /// Write the ids not yet written.
+    fn flush(&mut self) -> Result<()> {
+        self.blocks.iter_mut().try_for_each(BlockOut::flush_ids)
+    }
+
     /// Write the next run (in the order of the first pass) as the next member of its
     /// block; its block and member.
     fn push(&mut self, r: &StoredRun) -> Result<(usize, usize)> {
@@ -1217,7 +1244,10 @@ impl BlockWriter {
         self.members[k] += 1;
         self.next += 1;
         let one = ndarray::s![m..m + 1];
-        b.id.write_slice(ArrayView1::from(&[text(&r.id)][..]), one)?;
+        b.ids.push(text(&r.id));
+        if b.ids.len() == SUMMARY_BLOCK_RUNS {
+            b.flush_ids()?;
+        }
         b.outputs
             .write_slice(ArrayView1::from(&[rt as i64][..]), one)?;
         let padded = |v: &[f64]| {
