@@ -18,7 +18,8 @@ after each kill with the same command:
 After each kill: (a) every run that the progress (one line per run on standard error)
 had reported finished is in the journal or the result file; (b) the result file, if there
 is one, passes `tissuegrowth check`. A leftover temporary of the killed process is said
-and removed. Last, the resumed file is compared with the reference by
+and left: the next run into the same file must remove it and say so, and none may be left
+after the last. Last, the resumed file is compared with the reference by
 scripts/compare_results.py. Every number is printed, with the load average; exit 1 on
 any failure. Not run by CI: it takes minutes."""
 import argparse
@@ -170,6 +171,7 @@ def main():
     print("             " + (re.search(r"^sweep time.*$", s.stdout(), re.M) or [""])[0])
 
     known = set()  # runs reported finished, or found stored, before some kill
+    stale, errs = [], []  # temporaries the kills left; every stderr, to find their removal
     rows = []
     killed_at_compute = None
     for k in range(3):
@@ -214,8 +216,11 @@ def main():
               f"{len(known | reported)} by any so far; {len(in_journal)} in the journal; {check}; "
               f"lost {len(lost)}; leftover temporaries: {', '.join(t.name for t in tmps) or 'none'}")
         for t in tmps:
-            print(f"             removing {t.name} ({t.stat().st_size / 1e6:.0f} MB), left by the killed process")
-            t.unlink()
+            # The next command into the same output removes it (its process is dead).
+            print(f"             {t.name} ({t.stat().st_size / 1e6:.0f} MB) left by the killed process: "
+                  "the next run must remove it")
+            stale.append(t.name)
+        errs.append(err)
         rows.append((tag, len(known | reported), len(in_journal), writing))
         known = kept
         if k == 1:
@@ -224,6 +229,14 @@ def main():
     # Resume: the same command, to the end.
     s = Sweep(args, out, tag="resume")
     rc = s.finish()
+    errs.append(s.err_path.read_text())
+    for name in stale:
+        said = any(re.search(rf"removed \S*{re.escape(name)} ", e) for e in errs)
+        print(f"stale        {name}: {'removed by the next run, which said so' if said else 'NOT said removed'}")
+        if not said:
+            failures.append(f"no run said it removed the stale temporary {name}")
+    if temporaries(out):
+        failures.append(f"temporaries left after the resume: {', '.join(t.name for t in temporaries(out))}")
     so = s.stdout()
     reused, computed = count(r"reused (\d+)", so), count(r"computed\s+(\d+)", so)
     print(f"resume       {s.end - s.start:.1f} s wall, status {rc}: reused {reused}, recomputed {computed} "
