@@ -12,18 +12,28 @@ use tissuegrowth::experiment::parse_manifest;
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/ids");
 const GOLDEN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/ids.txt");
 
-fn listing() -> String {
+/// The fixture manifests, `(file name, text)`, in the order of their names.
+fn fixtures() -> Vec<(String, String)> {
     let mut files: Vec<_> = std::fs::read_dir(DIR)
         .expect("the fixture directory")
         .map(|e| e.expect("a directory entry").path())
         .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
         .collect();
     files.sort();
+    files
+        .iter()
+        .map(|path| {
+            let name = path.file_name().and_then(|n| n.to_str()).expect("a name");
+            let text = std::fs::read_to_string(path).expect("the fixture");
+            (name.to_string(), text)
+        })
+        .collect()
+}
+
+fn listing() -> String {
     let mut out = String::new();
-    for path in files {
-        let name = path.file_name().and_then(|n| n.to_str()).expect("a name");
-        let text = std::fs::read_to_string(&path).expect("the fixture");
-        let m = parse_manifest(&text, name).unwrap_or_else(|e| panic!("{e}"));
+    for (name, text) in fixtures() {
+        let m = parse_manifest(&text, &name).unwrap_or_else(|e| panic!("{e}"));
         for run in &m.runs {
             let params: Vec<String> = run.params.iter().map(|(k, v)| format!("{k}={v}")).collect();
             writeln!(out, "{name} {} {}", run.id, params.join(";")).expect("a string");
@@ -65,18 +75,10 @@ fn every_fixture_run_keeps_its_id_and_its_parameters() {
 #[test]
 fn the_grid_builds_every_run_as_the_manifest_expands_it() {
     use tissuegrowth::experiment::{parse_grid, Grid};
-    let mut files: Vec<_> = std::fs::read_dir(DIR)
-        .expect("the fixture directory")
-        .map(|e| e.expect("a directory entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
-        .collect();
-    files.sort();
     let mut runs = 0;
-    for path in files {
-        let name = path.file_name().and_then(|n| n.to_str()).expect("a name");
-        let text = std::fs::read_to_string(&path).expect("the fixture");
-        let m = parse_manifest(&text, name).unwrap_or_else(|e| panic!("{e}"));
-        let g = parse_grid(&text, name).unwrap_or_else(|e| panic!("{e}"));
+    for (name, text) in fixtures() {
+        let m = parse_manifest(&text, &name).unwrap_or_else(|e| panic!("{e}"));
+        let g = parse_grid(&text, &name).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(g.len(), m.runs.len(), "{name}");
         assert_eq!((&g.name, &g.axes), (&m.name, &m.axes), "{name}");
         for (i, want) in m.runs.iter().enumerate() {

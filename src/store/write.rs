@@ -44,13 +44,44 @@ pub(super) fn describe(ds: &hdf5::Dataset, units: &str, long_name: &str) -> Resu
     put_attr(ds, "long_name", &Attr::Text(long_name.into()))
 }
 
+/// A dataset `name` of `data` over one dimension, `scale`, with its units and long name.
+fn over_one<T: hdf5::H5Type>(
+    g: &Group,
+    name: &str,
+    data: &[T],
+    scale: &hdf5::Dataset,
+    (units, long): (&str, &str),
+) -> Result<()> {
+    let ds = g
+        .new_dataset_builder()
+        .with_data(ArrayView1::from(data))
+        .create(name)?;
+    dimscale::attach(&ds, scale, 0)?;
+    describe(&ds, units, long)
+}
+
+/// A dataset `name` of `data`, row-major over (time, s), with its units and long name.
+fn over_time_and_s<T: hdf5::H5Type + Clone>(
+    g: &Group,
+    name: &str,
+    data: &[T],
+    (time, s): (&hdf5::Dataset, &hdf5::Dataset),
+    (units, long): (&str, &str),
+) -> Result<()> {
+    let a = Array2::from_shape_vec((time.size(), s.size()), data.to_vec())
+        .map_err(|e| hdf5::Error::from(e.to_string()))?;
+    let ds = g.new_dataset_builder().with_data(&a).create(name)?;
+    dimscale::attach(&ds, time, 0)?;
+    dimscale::attach(&ds, s, 1)?;
+    describe(&ds, units, long)
+}
+
 /// Write one run as group `parent/<id>`, as layouts 1 to 3 did (now only part files).
 fn write_run(parent: &Group, run: &StoredRun) -> Result<()> {
     let g = parent.create_group(&run.id)?;
     for (k, v) in &run.attrs {
         put_attr(&g, k, v)?;
     }
-    let (nt, ns) = (run.time.len(), run.s.len());
     let time = g
         .new_dataset_builder()
         .with_data(ArrayView1::from(&run.time[..]))
@@ -59,23 +90,13 @@ fn write_run(parent: &Group, run: &StoredRun) -> Result<()> {
     describe(&time, "day", "output time")?;
     let s = s_scale(&g, &run.s)?;
     for ((name, units, long), data) in FIELDS.iter().zip(&run.fields) {
-        let a = Array2::from_shape_vec((nt, ns), data.clone())
-            .map_err(|e| hdf5::Error::from(e.to_string()))?;
-        let ds = g.new_dataset_builder().with_data(&a).create(*name)?;
-        dimscale::attach(&ds, &time, 0)?;
-        dimscale::attach(&ds, &s, 1)?;
-        describe(&ds, units, long)?;
+        over_time_and_s(&g, name, data, (&time, &s), (units, long))?;
     }
     for ((name, units, long), data) in SERIES.iter().zip(&run.series) {
-        let ds = g
-            .new_dataset_builder()
-            .with_data(ArrayView1::from(&data[..]))
-            .create(*name)?;
-        dimscale::attach(&ds, &time, 0)?;
-        describe(&ds, units, long)?;
+        over_one(&g, name, data, &time, (units, long))?;
     }
     if let Some(front) = &run.front {
-        write_front(&g, front, (&time, &s), (nt, ns))?;
+        write_front(&g, front, (&time, &s))?;
     }
     Ok(())
 }
@@ -85,15 +106,9 @@ fn write_front(
     g: &Group,
     front: &super::record::StoredFront,
     (time, s): (&hdf5::Dataset, &hdf5::Dataset),
-    (nt, ns): (usize, usize),
 ) -> Result<()> {
     let (name, units, long) = COMPONENT;
-    let a = Array2::from_shape_vec((nt, ns), front.component.clone())
-        .map_err(|e| hdf5::Error::from(e.to_string()))?;
-    let ds = g.new_dataset_builder().with_data(&a).create(name)?;
-    dimscale::attach(&ds, time, 0)?;
-    dimscale::attach(&ds, s, 1)?;
-    describe(&ds, units, long)?;
+    over_time_and_s(g, name, &front.component, (time, s), (units, long))?;
     let ev = &front.events;
     let scale = index_scale(
         g,
@@ -109,21 +124,11 @@ fn write_front(
         ev.iter().map(|e| e.area).collect(),
     ];
     for ((name, units, long), data) in EVENT_NUMBERS.iter().zip(&columns) {
-        let ds = g
-            .new_dataset_builder()
-            .with_data(ArrayView1::from(&data[..]))
-            .create(*name)?;
-        dimscale::attach(&ds, &scale, 0)?;
-        describe(&ds, units, long)?;
+        over_one(g, name, data, &scale, (units, long))?;
     }
     let (name, units, long) = EVENT_KIND;
     let kinds: Vec<VarLenUnicode> = ev.iter().map(|e| text(e.kind.name())).collect();
-    let ds = g
-        .new_dataset_builder()
-        .with_data(ArrayView1::from(&kinds[..]))
-        .create(name)?;
-    dimscale::attach(&ds, &scale, 0)?;
-    describe(&ds, units, long)
+    over_one(g, name, &kinds, &scale, (units, long))
 }
 
 /// What the first pass over the runs learns of them, so that the file can then be
@@ -960,12 +965,13 @@ impl AttrColumns {
         }
         let scale = index_scale(f, ATTRIBUTE, columns.len(), "index of a per-run attribute")?;
         let names: Vec<VarLenUnicode> = columns.iter().map(|c| text(&c.name)).collect();
-        let ds = f
-            .new_dataset_builder()
-            .with_data(ArrayView1::from(&names[..]))
-            .create(ATTRIBUTE_NAME)?;
-        dimscale::attach(&ds, &scale, 0)?;
-        describe(&ds, "", "name of a per-run attribute: its column over run")?;
+        over_one(
+            f,
+            ATTRIBUTE_NAME,
+            &names,
+            &scale,
+            ("", "name of a per-run attribute: its column over run"),
+        )?;
         let kind = f
             .new_dataset::<i8>()
             .shape((n, columns.len()))

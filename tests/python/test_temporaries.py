@@ -40,16 +40,21 @@ def temporaries(tmp_path, out, dead, alive):
     return files
 
 
-def test_run_removes_a_dead_processes_temporary_and_keeps_a_live_ones(tool, tmp_path):
-    (tmp_path / "m.yaml").write_text(MANIFEST)
-    dead, alive = dead_pid(), os.getpid()
-    files = temporaries(tmp_path, "out.h5", dead, alive)
-    proc = tool("run", "m.yaml", "-o", "out.h5", "-q")
+def only_the_dead_ones_removed(files, proc, dead):
+    """The dead process's temporary gone and said so; the others kept, and not named."""
     assert not files["dead"].exists()
     assert files["alive"].exists() and files["other_output"].exists() and files["not_a_pid"].exists()
     assert f"removed {files['dead'].name}" in proc.stderr
     assert f"process {dead}" in proc.stderr
     assert files["alive"].name not in proc.stderr
+
+
+def test_run_removes_a_dead_processes_temporary_and_keeps_a_live_ones(tool, tmp_path):
+    (tmp_path / "m.yaml").write_text(MANIFEST)
+    dead, alive = dead_pid(), os.getpid()
+    files = temporaries(tmp_path, "out.h5", dead, alive)
+    proc = tool("run", "m.yaml", "-o", "out.h5", "-q")
+    only_the_dead_ones_removed(files, proc, dead)
     with h5py.File(tmp_path / "out.h5", "r") as f:
         assert f.attrs["run_count"] == 2
     # Nothing stale left: a second run says nothing of temporaries.
@@ -74,8 +79,6 @@ def test_merge_removes_a_dead_processes_temporary_and_keeps_a_live_ones(tool, tm
     dead, alive = dead_pid(), os.getpid()
     files = temporaries(tmp_path, "merged.h5", dead, alive)
     proc = tool("merge", "s1.h5", "s2.h5", "-o", "merged.h5")
-    assert not files["dead"].exists()
-    assert files["alive"].exists() and files["other_output"].exists() and files["not_a_pid"].exists()
-    assert f"removed {files['dead'].name}" in proc.stderr
+    only_the_dead_ones_removed(files, proc, dead)
     with h5py.File(tmp_path / "merged.h5", "r") as f:
         assert f.attrs["run_count"] == 2
