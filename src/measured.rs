@@ -119,6 +119,37 @@ pub struct Estimate {
     pub seconds: f64,
     /// Each distinct point run, in order: `[A, D, v0, objective]` (NaN: left out).
     pub trace: Vec<[f64; 4]>,
+    /// With `fit.refine` above 1: how the runs were corrected.
+    pub correction: Option<Correction>,
+}
+
+/// The estimate's correction of its runs to finer runs (`crate::fit::discretisation`):
+/// how large the last round's corrections were, and what the estimate was before.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Correction {
+    /// The finer runs' cells over the fit's.
+    pub factor: usize,
+    pub rounds: usize,
+    /// Root mean square and largest |correction| of the traced points' distances (mm),
+    /// and the largest of the areas' (mm²).
+    pub rms_distance: f64,
+    pub max_distance: f64,
+    pub max_area: f64,
+    /// The free parameters' values before any correction, in the estimate's order.
+    pub uncorrected: Vec<f64>,
+}
+
+impl Correction {
+    pub fn new(factor: usize, uncorrected: Vec<f64>) -> Self {
+        Correction {
+            factor,
+            rounds: 0,
+            rms_distance: 0.0,
+            max_distance: 0.0,
+            max_area: 0.0,
+            uncorrected,
+        }
+    }
 }
 
 /// One end of a profile-likelihood interval.

@@ -214,3 +214,56 @@ fn bounds_that_exclude_the_truth_hold_the_estimate_on_them() {
         }
     }
 }
+
+#[test]
+fn runs_corrected_to_finer_runs_leave_a_fraction_of_the_discretisation_bias() {
+    // The estimate's D is off by the fit's runs' coarser discretisation (above: 0.023 in
+    // log10 D). These runs are on the paper's front, whose error converges at first order
+    // where the square and the cross have corners (docs/numerics.md): corrected at the
+    // estimate to runs of 2× and 3× the cells, about a half and a third of it should be
+    // left (not 4×: the truth's own cells, where the correction would meet it exactly).
+    // Measured: 0.0229 uncorrected, 0.0113 and 0.0033.
+    let f = fitted(|t| t);
+    let plain = estimate_of(&f, &Settings::default());
+    let (pa, pd) = off(plain.depletion_rate, plain.diffusivity);
+    assert!(plain.correction.is_none());
+    let mut left = pd;
+    for (refine, most) in [(2, 0.6), (3, 0.45)] {
+        let refined = estimate_of(
+            &f,
+            &Settings {
+                refine,
+                ..Settings::default()
+            },
+        );
+        let (ra, rd) = off(refined.depletion_rate, refined.diffusivity);
+        let c = refined
+            .correction
+            .as_ref()
+            .expect("the correction's record");
+        eprintln!(
+            "refine {refine}: plain off by {pa:.5} in A, {pd:.4} in log10 D; corrected (A = {:.6}, D = {:.4e}) off by {ra:.5}, {rd:.4}; points moved {:.2e} mm rms, {:.2e} at most, areas {:.2e} mm²; {} points",
+            refined.depletion_rate,
+            refined.diffusivity,
+            c.rms_distance,
+            c.max_distance,
+            c.max_area,
+            refined.evaluations
+        );
+        assert!(
+            rd < most * pd && rd < left,
+            "refine {refine}: log D off by {rd}, {pd} uncorrected"
+        );
+        left = rd;
+        assert!(ra < 1e-3, "A off by {ra}");
+        assert!(refined.converged);
+        // The search before the correction is the plain one, to the last bit.
+        let plain_values: Vec<f64> = plain.free.iter().map(|x| x.value).collect();
+        assert_eq!(c.uncorrected, plain_values);
+        assert_eq!(
+            (c.factor, c.rounds),
+            (refine, tissuegrowth::fit::discretisation::ROUNDS)
+        );
+        assert!(c.max_distance > 0.0 && c.rms_distance <= c.max_distance);
+    }
+}

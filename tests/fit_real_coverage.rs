@@ -1,7 +1,8 @@
 //! Recovery and coverage of the real-data fit (`make fit-real-coverage`; slow, so ignored
 //! by `cargo test`): synthetic data made on the 41 REAL traced outlines of
 //! experiments/fit/scaffold-pores.yaml at a known (v0, A, D) off its grid, by runs of 4×
-//! the fit's cells, with Gaussian noise of the likelihood's own kind (areas + N(0, σ_A²),
+//! the fit's cells (twice the cells its residuals are corrected to, `fit.refine`, where
+//! that is more), with Gaussian noise of the likelihood's own kind (areas + N(0, σ_A²),
 //! traced points moved across the front, along its normal, by N(0, σ_x²)), each pore on
 //! its own imaging day, then fitted exactly as the real analysis is (its 256 cells): day 7
 //! fitted, day 14 held out and predicted, v0, A and D free with the manifest's bounds and
@@ -248,7 +249,13 @@ fn end_text(e: &IntervalEnd) -> String {
 #[test]
 #[ignore = "slow (minutes): make fit-real-coverage"]
 fn on_the_real_outlines_the_intervals_cover_the_truth() {
-    let factor = env_or("TISSUEGROWTH_TRUTH_FACTOR", 4usize);
+    let m0 = manifest(&[format!("rho0: {RHO0}")], fit_cells());
+    let refine = from_manifest(&m0)
+        .expect("the manifest's fit section")
+        .refine;
+    // Finer than the runs the fit corrects its own to (`fit.refine`), so that the
+    // correction's runs are not the truth's.
+    let factor = env_or("TISSUEGROWTH_TRUTH_FACTOR", (2 * refine).max(4));
     let sigma_area = env_or("TISSUEGROWTH_SIGMA_AREA", SIGMA_AREA);
     let (fit_cells, truth_cells) = (fit_cells(), factor * fit_cells());
     let truth_physics = vec![
@@ -277,10 +284,11 @@ fn on_the_real_outlines_the_intervals_cover_the_truth() {
     let mut table = String::from("<!-- block: fit-real-coverage -->\n");
     let _ = writeln!(
         table,
-        "Truth v0 = {} mm/day, A = {} /day, D = {:e} mm²/day on the 41 real outlines at {truth_cells} cells; fitted at {fit_cells} cells, as the real analysis; noise σ_A = {sigma_area} mm² on areas and σ_x on {TRACED} traced front points a pore; day 7 fitted (26 pores), day 14 (15 pores) held out. Coverage asserted (at least 17 in 20) for the likelihood's own kind of noise; isotropic noise reported beside it.\n",
+        "Truth v0 = {} mm/day, A = {} /day, D = {:e} mm²/day on the 41 real outlines at {truth_cells} cells; fitted at {fit_cells} cells, as the real analysis (residuals corrected to runs of {} cells: `fit.refine`); noise σ_A = {sigma_area} mm² on areas and σ_x on {TRACED} traced front points a pore; day 7 fitted (26 pores), day 14 (15 pores) held out. Coverage asserted (at least 17 in 20) for the likelihood's own kind of noise; isotropic noise reported beside it.\n",
         TRUTH[0].1,
         TRUTH[1].1,
         TRUTH[2].1,
+        refine * fit_cells,
     );
     table += "| σ_x | noise | 95 % intervals holding v0 | A | D | open intervals (v0, A, D) | held-out areas inside their prediction intervals | asserted | seconds |\n|---|---|---|---|---|---|---|---|---|\n";
     let mut details = String::new();

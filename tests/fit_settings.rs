@@ -260,3 +260,25 @@ fn a_held_out_day_splits_the_data_or_is_refused_where_it_was_set() {
         "{e}"
     );
 }
+
+#[test]
+fn refine_sets_the_correction_and_bad_values_are_refused_with_file_line_and_key() {
+    let s = settings(&format!("{GRID}fit:\n  refine: 4\n")).unwrap();
+    assert_eq!(s.refine, 4);
+    // Without: no correction.
+    assert_eq!(Settings::default().refine, 1);
+    for bad in ["0", "17", "2.5", "fine"] {
+        refused(
+            &format!("fit:\n  refine: {bad}\n"),
+            "fit.refine",
+            9,
+            &["expected a whole factor of cells from 1 (no correction) to 16"],
+        );
+    }
+    refused(
+        "fit:\n  objective: epsilon\n  refine: 2\n",
+        "fit.refine",
+        10,
+        &["corrects the likelihood's residuals: it needs `objective: likelihood`"],
+    );
+}

@@ -71,3 +71,7 @@ fit:
     diffusivity: {lower: 1e-6, upper: 1e-1, scale: log}
   profile: {points: 15}
   hold_out: {day: 14}
+  # The residuals corrected, at the estimate, to runs of 4x the cells (1024): D is read
+  # from the corners at the um level, where 256 cells' own error counts (docs/fitting.md,
+  # "Discretisation").
+  refine: 4

@@ -127,6 +127,23 @@ fn estimate_lines(e: &Estimate) -> String {
         },
         e.seconds
     );
+    if let Some(c) = &e.correction {
+        let before: Vec<String> = e
+            .free
+            .iter()
+            .zip(&c.uncorrected)
+            .map(|(f, v)| format!("{} = {v:.6e}", f.name))
+            .collect();
+        s += &format!(
+            "  corrected      to runs of {}x the cells, {} rounds: points moved {:.2e} mm rms, {:.2e} at most; areas {:.2e} mm^2 at most; before it {}\n",
+            c.factor,
+            c.rounds,
+            c.rms_distance,
+            c.max_distance,
+            c.max_area,
+            before.join(", ")
+        );
+    }
     s
 }
 

@@ -148,19 +148,24 @@ pub(crate) fn evaluator<'a>(
     Evaluator::new(pores, templates, free, comparison, held, o.jobs, &o.cancel).map(Some)
 }
 
-/// The estimate: the objective minimised from the grid's best point.
+/// The estimate: the objective minimised from the grid's best point (or from `from`, the
+/// free parameters' values, when given).
 pub(crate) fn search(
     ev: &mut Evaluator,
     map: &ErrorMap,
     s: &Settings,
+    from: Option<&[f64]>,
 ) -> Result<Estimate, FitError> {
     let started = std::time::Instant::now();
     let free = ev.free().to_vec();
     let physics0 = ev.template_physics().clone();
-    let start: Vec<f64> = free
-        .iter()
-        .map(|b| b.free.of(&physics0).clamp(b.lower, b.upper))
-        .collect();
+    let start: Vec<f64> = match from {
+        Some(v) => v.to_vec(),
+        None => free
+            .iter()
+            .map(|b| b.free.of(&physics0).clamp(b.lower, b.upper))
+            .collect(),
+    };
     // Every distinct point once, in the order first asked for (the projection onto the
     // bounds and the restart ask for some twice; the evaluator runs them once anyway).
     let mut seen: HashMap<Vec<u64>, (f64, Option<PointErrors>)> = HashMap::new();
@@ -262,6 +267,7 @@ pub(crate) fn search(
         converged: m.converged,
         seconds: started.elapsed().as_secs_f64(),
         trace,
+        correction: None,
     })
 }
 

@@ -7,6 +7,7 @@
 //! cache counts how often that happened.
 
 use super::data::AreaPoint;
+use super::discretisation::PoreCorrection;
 use super::objective::{Excluded, ModelRun};
 use super::settings::Bounded;
 use super::{Comparison, FitError, PointErrors, ShapeErrors};
@@ -52,6 +53,8 @@ pub(crate) struct Evaluator<'a> {
     cancel: &'a AtomicBool,
     cache: HashMap<(Vec<u64>, usize), PoreOutcome>,
     stats: CacheStats,
+    /// Per fitted pore, what its residuals are moved by (`super::discretisation`).
+    corrections: Option<Vec<PoreCorrection>>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -85,6 +88,7 @@ impl<'a> Evaluator<'a> {
             cancel,
             cache: HashMap::new(),
             stats: CacheStats::default(),
+            corrections: None,
         })
     }
 
@@ -111,6 +115,52 @@ impl<'a> Evaluator<'a> {
         self.held
     }
 
+    /// The pores `which` run at `values`, on `factor`× the manifest's cells; `None` when
+    /// interrupted.
+    fn run(&self, values: &[f64], which: &[usize], factor: usize) -> Option<Vec<StoredRun>> {
+        let (templates, free, cancel) = (&self.templates, &self.free, self.cancel);
+        self.pool.install(|| {
+            which
+                .par_iter()
+                .map(|&p| {
+                    let mut planned = templates[p].clone();
+                    for (b, &v) in free.iter().zip(values) {
+                        b.free.set(&mut planned.spec.physics, v);
+                    }
+                    planned.spec.numerics.cells *= factor;
+                    crate::simulation::run_cancellable(&planned.spec, cancel)
+                        .map(|rec| StoredRun::new(&planned, &rec))
+                })
+                .collect()
+        })
+    }
+
+    /// Each fitted pore's correction to runs `factor`× finer at `values` (`Err` when a
+    /// pore cannot be compared there), or `None` when interrupted.
+    pub(crate) fn corrections_at(
+        &self,
+        values: &[f64],
+        factor: usize,
+    ) -> Option<Result<Vec<PoreCorrection>, Excluded>> {
+        let which: Vec<usize> = (0..self.fitted).collect();
+        let coarse = self.run(values, &which, 1)?;
+        let fine = self.run(values, &which, factor)?;
+        Some(
+            which
+                .iter()
+                .map(|&p| PoreCorrection::of(self.comparison, &self.pores[p], &coarse[p], &fine[p]))
+                .collect(),
+        )
+    }
+
+    /// Move the fitted pores' residuals by `corrections` from now on. The runs made so
+    /// far were compared without them, so they are forgotten (and made again if asked
+    /// for).
+    pub(crate) fn set_corrections(&mut self, corrections: Vec<PoreCorrection>) {
+        self.corrections = Some(corrections);
+        self.cache.clear();
+    }
+
     /// Make sure the pores `which` are run at `values`; false when interrupted.
     fn ensure(&mut self, values: &[f64], which: &[usize]) -> bool {
         let key: Vec<u64> = values.iter().map(|v| v.to_bits()).collect();
@@ -124,29 +174,17 @@ impl<'a> Evaluator<'a> {
         if missing.is_empty() {
             return true;
         }
-        let (templates, free, cancel) = (&self.templates, &self.free, self.cancel);
-        let made: Option<Vec<StoredRun>> = self.pool.install(|| {
-            missing
-                .par_iter()
-                .map(|&p| {
-                    let mut planned = templates[p].clone();
-                    for (b, &v) in free.iter().zip(values) {
-                        b.free.set(&mut planned.spec.physics, v);
-                    }
-                    crate::simulation::run_cancellable(&planned.spec, cancel)
-                        .map(|rec| StoredRun::new(&planned, &rec))
-                })
-                .collect()
-        });
         // Interrupted: nothing remembered.
-        let Some(made) = made else {
+        let Some(made) = self.run(values, &missing, 1) else {
             return false;
         };
         self.stats.computed += missing.len();
         for (&p, run) in missing.iter().zip(&made) {
             let model = ModelRun::new(run);
             let errors = if p < self.fitted {
-                self.comparison.compare_shape(&self.pores[p], Some(run))
+                let correction = self.corrections.as_ref().map(|c| &c[p]);
+                self.comparison
+                    .compare_shape(&self.pores[p], Some(run), correction)
             } else {
                 Err(Excluded::Missing)
             };

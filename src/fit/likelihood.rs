@@ -61,46 +61,149 @@ impl Residuals {
     }
 }
 
-/// Squared area residuals of one run against its shape's measured `(day, area)`.
-pub fn area_residuals(model: &ModelRun, areas: &[(f64, f64)]) -> Residuals {
+/// Squared area residuals of one run against its shape's measured `(day, area)`, each
+/// model area moved by its `correction` when there is one (aligned with `areas`).
+pub fn area_residuals(
+    model: &ModelRun,
+    areas: &[(f64, f64)],
+    correction: Option<&[f64]>,
+) -> Residuals {
+    let corrected = |k: usize, a: f64| correction.map_or(a, |c| a + c[k]);
     Residuals {
         rss_area: areas
             .iter()
-            .map(|&(day, a)| (model.area_at(day) - a).powi(2))
+            .enumerate()
+            .map(|(k, &(day, a))| (corrected(k, model.area_at(day)) - a).powi(2))
             .sum(),
         n_area: areas.len(),
         ..Residuals::default()
     }
 }
 
+/// The run's front on `day` as the distances are taken to it: a pore's closed polyline,
+/// a trench's with its neighbouring periods (so a point near x = 0 or the period finds
+/// the front across the seam); and whether it is closed.
+fn front_for_distances(model: &ModelRun, day: f64) -> Result<(Vec<[f64; 2]>, bool), Excluded> {
+    let front = model.front_at(day)?;
+    let closed = model.is_pore();
+    if closed {
+        return Ok((front, closed));
+    }
+    let p = model.period();
+    let repeated = front
+        .iter()
+        .map(|q| [q[0] - p, q[1]])
+        .chain(front.iter().copied())
+        .chain(front.iter().map(|q| [q[0] + p, q[1]]))
+        .collect();
+    Ok((repeated, closed))
+}
+
 /// Squared distances of one traced interface's points to the run's front on its day.
+/// With a `correction` (one per point) the residual is the point's signed distance moved
+/// by it, `s + c`, instead of the distance `|s|`: how [`crate::fit`] corrects its runs'
+/// discretisation error to that of finer runs (docs/fitting.md, "Discretisation").
 pub fn front_residuals(
     model: &ModelRun,
     day: f64,
     trace: &[[f64; 2]],
+    correction: Option<&[f64]>,
 ) -> Result<Residuals, Excluded> {
-    let mut front = model.front_at(day)?;
-    let closed = model.is_pore();
-    if !closed {
-        // A trench repeats along x: its neighbouring periods, so a point near x = 0 or
-        // the period finds the front across the seam.
-        let p = model.period();
-        let one = front.clone();
-        front = one
-            .iter()
-            .map(|q| [q[0] - p, q[1]])
-            .chain(one.iter().copied())
-            .chain(one.iter().map(|q| [q[0] + p, q[1]]))
-            .collect();
-    }
-    Ok(Residuals {
-        rss_distance: trace
+    let (front, closed) = front_for_distances(model, day)?;
+    let rss_distance = match correction {
+        None => trace
             .iter()
             .map(|&q| distance_to_polyline(q, &front, closed).powi(2))
             .sum(),
+        Some(c) => trace
+            .iter()
+            .zip(c)
+            .map(|(&q, &c)| (signed_distance_to_polyline(q, &front, closed) + c).powi(2))
+            .sum(),
+    };
+    Ok(Residuals {
+        rss_distance,
         n_distance: trace.len(),
         ..Residuals::default()
     })
+}
+
+/// The signed distances of a traced interface's points to the run's front on its day.
+pub fn signed_distances(
+    model: &ModelRun,
+    day: f64,
+    trace: &[[f64; 2]],
+) -> Result<Vec<f64>, Excluded> {
+    let (front, closed) = front_for_distances(model, day)?;
+    Ok(trace
+        .iter()
+        .map(|&q| signed_distance_to_polyline(q, &front, closed))
+        .collect())
+}
+
+/// The distance from `q` to the polyline `p`, positive on the left of its direction of
+/// travel and negative on its right. Where the nearest point is a vertex, the side is
+/// taken from the sum of its two segments' unit normals (the angle-weighted
+/// pseudo-normal), which tells the sides apart on both sides of a corner.
+pub fn signed_distance_to_polyline(q: [f64; 2], p: &[[f64; 2]], closed: bool) -> f64 {
+    let n = p.len();
+    if n < 2 {
+        return distance_to_polyline(q, p, closed);
+    }
+    let segments = if closed { n } else { n - 1 };
+    let mut best = (f64::INFINITY, 0usize, 0.0f64);
+    for i in 0..segments {
+        let (a, b) = (p[i], p[(i + 1) % n]);
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let len2 = dx * dx + dy * dy;
+        let t = if len2 > 0.0 {
+            (((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        // As `nearest_on_segment` and `distance_to_segment` take it, so that |s| is the
+        // distance bit for bit.
+        let d = (q[0] - (a[0] + t * dx)).hypot(q[1] - (a[1] + t * dy));
+        if d < best.0 {
+            best = (d, i, t);
+        }
+    }
+    let (d, i, t) = best;
+    let left_normal = |k: usize| -> [f64; 2] {
+        let (a, b) = (p[k % n], p[(k + 1) % n]);
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let l = dx.hypot(dy);
+        if l > 0.0 {
+            [-dy / l, dx / l]
+        } else {
+            [0.0, 0.0]
+        }
+    };
+    let (foot_vertex, before, after) = if t <= 0.0 {
+        (i, (i + segments - 1) % segments, i)
+    } else if t >= 1.0 {
+        ((i + 1) % n, i, (i + 1) % segments)
+    } else {
+        let m = left_normal(i);
+        let a = p[i];
+        let side = (q[0] - a[0]) * m[0] + (q[1] - a[1]) * m[1];
+        return if side < 0.0 { -d } else { d };
+    };
+    // An open polyline's end vertex has one segment.
+    let ends = !closed && ((t <= 0.0 && i == 0) || (t >= 1.0 && i + 1 == segments));
+    let (na, nb) = (left_normal(before), left_normal(after));
+    let m = if ends {
+        left_normal(i)
+    } else {
+        [na[0] + nb[0], na[1] + nb[1]]
+    };
+    let v = p[foot_vertex];
+    let side = (q[0] - v[0]) * m[0] + (q[1] - v[1]) * m[1];
+    if side < 0.0 {
+        -d
+    } else {
+        d
+    }
 }
 
 /// Distance from `q` to the nearest point of the polyline `p` (closed: the last point
@@ -143,6 +246,49 @@ mod tests {
         }
         assert!((res.sigma_area() - s2.sqrt()).abs() < 1e-15);
         assert_eq!(Residuals::default().neg2_log_likelihood(), 0.0);
+    }
+
+    #[test]
+    fn signed_distances_are_the_distances_with_the_side_of_the_polyline() {
+        // Counter-clockwise: the left is inside.
+        let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let points = [
+            [0.5, 0.2],
+            [-0.1, 0.5],
+            [2.0, 2.0],
+            [0.9, 0.95],
+            [1.1, -0.3],
+            [0.5, 0.5],
+            [0.02, 0.01],
+        ];
+        for q in points {
+            let d = distance_to_polyline(q, &square, true);
+            let s = signed_distance_to_polyline(q, &square, true);
+            let inside = (0.0..=1.0).contains(&q[0]) && (0.0..=1.0).contains(&q[1]);
+            assert_eq!(s.abs(), d, "{q:?}");
+            assert_eq!(s > 0.0, inside, "{q:?}: {s}");
+        }
+        // Outside beyond a corner, where the nearest point is the vertex itself.
+        assert!(signed_distance_to_polyline([1.5, 1.2], &square, true) < 0.0);
+        // Clockwise: the sides swap.
+        let cw: Vec<[f64; 2]> = square.iter().rev().copied().collect();
+        assert!(signed_distance_to_polyline([0.5, 0.2], &cw, true) < 0.0);
+        // A reflex corner (an L): inside and outside near its inner vertex (1, 1).
+        let l = [
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [2.0, 1.0],
+            [1.0, 1.0],
+            [1.0, 2.0],
+            [0.0, 2.0],
+        ];
+        assert!(signed_distance_to_polyline([0.9, 0.9], &l, true) > 0.0);
+        assert!(signed_distance_to_polyline([1.1, 1.1], &l, true) < 0.0);
+        // Open: a line along x, the left above it, past its ends too.
+        let line = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]];
+        assert!(signed_distance_to_polyline([0.5, 0.3], &line, false) > 0.0);
+        assert!(signed_distance_to_polyline([1.0, -0.3], &line, false) < 0.0);
+        assert!(signed_distance_to_polyline([2.5, 0.1], &line, false) > 0.0);
     }
 
     #[test]

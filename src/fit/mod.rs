@@ -11,6 +11,7 @@
 //! pairs runs with shapes and grid points and weighs the parts.
 
 pub mod data;
+pub mod discretisation;
 pub mod estimate;
 pub mod evaluate;
 pub mod likelihood;
@@ -393,6 +394,24 @@ struct OverGrid {
 }
 
 impl Comparison<'_> {
+    /// A shape's measured `(day, area)`, in the data's order.
+    pub(crate) fn shape_areas(&self, shape: &str) -> Vec<(f64, f64)> {
+        self.data
+            .areas
+            .iter()
+            .filter(|p| p.shape == shape)
+            .map(|p| (p.day, p.area))
+            .collect()
+    }
+
+    /// A shape's traced interfaces, in the data's order.
+    pub(crate) fn shape_traces<'s>(
+        &'s self,
+        shape: &'s str,
+    ) -> impl Iterator<Item = &'s data::Trace> + 's {
+        self.data.traces.iter().filter(move |t| t.shape == shape)
+    }
+
     fn over_grid(&self, grid: &RunsByPoint, a_values: &[f64], d_values: &[f64]) -> OverGrid {
         let (na, nd) = (a_values.len(), d_values.len());
         let mut out = OverGrid {
@@ -432,40 +451,36 @@ impl Comparison<'_> {
             self.shapes
                 .iter()
                 .zip(runs)
-                .map(|(shape, run)| self.compare_shape(shape, *run)),
+                .map(|(shape, run)| self.compare_shape(shape, *run, None)),
         )
     }
 
     /// The discrepancies of one shape's run with its data, each part apart (so that
     /// [`combine`] sums them in one order whether the runs are compared together or one
-    /// at a time).
+    /// at a time); the likelihood's residuals moved by `correction` when there is one.
     pub(crate) fn compare_shape(
         &self,
         shape: &str,
         run: Option<&StoredRun>,
+        correction: Option<&discretisation::PoreCorrection>,
     ) -> Result<ShapeErrors, Excluded> {
         let model = ModelRun::new(run.ok_or(Excluded::Missing)?);
         if model.failed() {
             return Err(Excluded::Failed);
         }
-        let areas: Vec<(f64, f64)> = self
-            .data
-            .areas
-            .iter()
-            .filter(|p| p.shape == shape)
-            .map(|p| (p.day, p.area))
-            .collect();
+        let areas = self.shape_areas(shape);
         let mut kappa = Vec::new();
         for t in self.traces.iter().filter(|t| t.shape == shape) {
             kappa.push(epsilon_kappa(&model, t.day, &t.points, self.kappa_window)?);
         }
         let mut fronts = Vec::new();
-        for t in self.data.traces.iter().filter(|t| t.shape == shape) {
-            fronts.push(front_residuals(&model, t.day, &t.points)?);
+        for (k, t) in self.shape_traces(shape).enumerate() {
+            let c = correction.map(|c| &c.fronts[k][..]);
+            fronts.push(front_residuals(&model, t.day, &t.points, c)?);
         }
         Ok(ShapeErrors {
             pta: epsilon_pta(&model, &areas),
-            area: area_residuals(&model, &areas),
+            area: area_residuals(&model, &areas, correction.map(|c| &c.areas[..])),
             kappa,
             fronts,
         })

@@ -19,6 +19,7 @@
 //! observation's noise.
 
 use super::data::AreaPoint;
+use super::discretisation;
 use super::estimate::{evaluator, search};
 use super::evaluate::Evaluator;
 use super::optimise::{self, nelder_mead};
@@ -26,7 +27,8 @@ use super::settings::{Bounded, Objective, Settings};
 use super::{compared_traces, Comparison, FitError, FitOptions, PointErrors};
 use crate::experiment::PlannedRun;
 use crate::measured::{
-    ErrorMap, Estimate, IntervalEnd, Measurements, Predicted, Prediction, Profile, Uncertainty,
+    Correction, ErrorMap, Estimate, IntervalEnd, Measurements, Predicted, Prediction, Profile,
+    Uncertainty,
 };
 use crate::store::StoredRun;
 use std::collections::HashSet;
@@ -78,7 +80,10 @@ pub fn estimate_with_uncertainty(
     let Some(mut ev) = evaluator(planned, runs, map, s, o, &comparison, held)? else {
         return Ok(None);
     };
-    let e = search(&mut ev, map, s)?;
+    let mut e = search(&mut ev, map, s, None)?;
+    if s.refine > 1 {
+        e = corrected(&mut ev, map, s, e)?;
+    }
     let profiling = s.objective == Objective::Likelihood && s.profile_points > 0;
     if !profiling && held.is_empty() {
         return Ok(Some((e, None)));
@@ -89,6 +94,54 @@ pub fn estimate_with_uncertainty(
         Err(_) if ev.cancelled() => Ok(Some((e, None))),
         Err(err) => Err(err),
     }
+}
+
+/// The estimate `e` searched again with the residuals corrected to runs `s.refine`× finer,
+/// the correction made [`discretisation::ROUNDS`] times, each at the estimate before it.
+fn corrected(
+    ev: &mut Evaluator,
+    map: &ErrorMap,
+    s: &Settings,
+    mut e: Estimate,
+) -> Result<Estimate, FitError> {
+    let values = |e: &Estimate| -> Vec<f64> { e.free.iter().map(|f| f.value).collect() };
+    let started = std::time::Instant::now();
+    let first_seconds = e.seconds;
+    let mut record = Correction::new(s.refine, values(&e));
+    for _ in 0..discretisation::ROUNDS {
+        match discretisation::correct(ev, &values(&e), s.refine, &mut record) {
+            None => {
+                return Err(FitError(
+                    "the estimate was interrupted; the grid's maps are stored".into(),
+                ))
+            }
+            Some(Err(why)) => {
+                return Err(FitError(format!(
+                    "the runs {}× finer at the estimate could not be compared with the data ({}): correct with a smaller fit.refine, or none",
+                    s.refine,
+                    why.name()
+                )))
+            }
+            Some(Ok(())) => {}
+        }
+        let start = values(&e);
+        let again = search(ev, map, s, Some(&start))?;
+        // The grid's start stays the estimate's start; the evaluations, their trace (each
+        // round's points under its own correction) and the time are the whole search's.
+        let starts: Vec<f64> = e.free.iter().map(|f| f.start).collect();
+        let (start_value, mut trace) = (e.start_value, std::mem::take(&mut e.trace));
+        trace.extend_from_slice(&again.trace);
+        e = again;
+        for (f, s0) in e.free.iter_mut().zip(starts) {
+            f.start = s0;
+        }
+        e.start_value = start_value;
+        e.evaluations = trace.len();
+        e.trace = trace;
+    }
+    e.seconds = first_seconds + started.elapsed().as_secs_f64();
+    e.correction = Some(record);
+    Ok(e)
 }
 
 /// The profiles of the estimate `e` (when asked for), and the predictions of `held`.

@@ -11,6 +11,7 @@
 //!     v0: {lower: 0.004, upper: 0.064, scale: log}
 //!   profile: {points: 15}          # per free parameter; 0: no profiles
 //!   hold_out: {day: 14}            # not fitted: predicted, with intervals
+//!   refine: 4                      # residuals corrected to runs of 4× the cells
 //! ```
 //!
 //! `v0 = kf0·rho0` is the initial normal speed: under every secretion law the interface
@@ -214,7 +215,13 @@ pub struct Settings {
     /// Points of each free parameter's profile likelihood (0: no profiles).
     pub profile_points: usize,
     pub hold_out: Option<HoldOut>,
+    /// The finer runs' cells over the fit's, which the likelihood's residuals are
+    /// corrected to at the estimate (1: no correction; `super::discretisation`).
+    pub refine: usize,
 }
+
+/// `fit.refine` at most: a correction's runs cost its square in time.
+pub const MAX_REFINE: u64 = 16;
 
 impl Default for Settings {
     fn default() -> Self {
@@ -223,11 +230,12 @@ impl Default for Settings {
             free: None,
             profile_points: DEFAULT_PROFILE_POINTS,
             hold_out: None,
+            refine: 1,
         }
     }
 }
 
-const FIT_KEYS: &[&str] = &["objective", "free", "profile", "hold_out"];
+const FIT_KEYS: &[&str] = &["objective", "free", "profile", "hold_out", "refine"];
 const BOUND_KEYS: &[&str] = &["lower", "upper", "scale"];
 const PROFILE_KEYS: &[&str] = &["points"];
 const HOLD_OUT_KEYS: &[&str] = &["day"];
@@ -315,6 +323,19 @@ pub fn from_manifest(m: &Manifest) -> Result<Settings, SceneError> {
                     position: locate(&m.text, at),
                 });
             }
+            "refine" => {
+                let n = v.as_u64().filter(|n| (1..=MAX_REFINE).contains(n));
+                let Some(n) = n else {
+                    return Err(err(
+                        &["fit", k],
+                        format!(
+                            "expected a whole factor of cells from 1 (no correction) to {MAX_REFINE}, got {}",
+                            show(v)
+                        ),
+                    ));
+                };
+                s.refine = n as usize;
+            }
             other => {
                 return Err(err(
                     &["fit", other],
@@ -325,6 +346,12 @@ pub fn from_manifest(m: &Manifest) -> Result<Settings, SceneError> {
                 ))
             }
         }
+    }
+    if s.refine > 1 && s.objective != Objective::Likelihood {
+        return Err(err(
+            &["fit", "refine"],
+            "corrects the likelihood's residuals: it needs `objective: likelihood`".into(),
+        ));
     }
     Ok(s)
 }

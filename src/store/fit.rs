@@ -272,6 +272,16 @@ fn estimate_attrs(e: &Estimate) -> Vec<(String, Attr)> {
         ),
         ("estimate_seconds".into(), Attr::Num(e.seconds)),
     ];
+    if let Some(c) = &e.correction {
+        out.push(("refine".into(), Attr::Int(c.factor as i64)));
+        out.push(("refine_rounds".into(), Attr::Int(c.rounds as i64)));
+        out.push(("refine_rms_distance".into(), Attr::Num(c.rms_distance)));
+        out.push(("refine_max_distance".into(), Attr::Num(c.max_distance)));
+        out.push(("refine_max_area".into(), Attr::Num(c.max_area)));
+        for (f, v) in e.free.iter().zip(&c.uncorrected) {
+            out.push((format!("{}_uncorrected", f.name), Attr::Num(*v)));
+        }
+    }
     for f in &e.free {
         out.push((format!("{}_lower", f.name), Attr::Num(f.lower)));
         out.push((format!("{}_upper", f.name), Attr::Num(f.upper)));

@@ -45,7 +45,10 @@
 /// 4: the per-run groups `runs/<id>` are gone: each run's data are a member of a block
 /// of runs on one grid (`blocks/<k>`), its attributes columns over `run` at the root;
 /// every stored number is the same, bit for bit, where it now lives.
-pub const LAYOUT_VERSION: i64 = 4;
+/// 5: adds to `/fit`, for an estimate corrected to finer runs (`fit.refine`), `refine`,
+/// `refine_rounds`, `refine_rms_distance`, `refine_max_distance`, `refine_max_area` and
+/// `<name>_uncorrected`; every earlier name is unchanged.
+pub const LAYOUT_VERSION: i64 = 5;
 /// The last layout with one group per run (`runs/<id>`); files up to it are read as such,
 /// and the part files of sweeps before the journal are of it.
 pub const LAYOUT_RUN_GROUPS: i64 = 3;

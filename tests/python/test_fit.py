@@ -89,7 +89,7 @@ def test_the_map_is_a_labelled_xarray_dataset_and_adds_up(fitted):
     assert ds.attrs["areas_csv"] == AREAS.read_text()
     assert ds.attrs["interface_csv"] == INTERFACE.read_text()
     with h5py.File(out, "r") as f:
-        assert f.attrs["layout_version"] == 4
+        assert f.attrs["layout_version"] == 5
 
 
 def test_a_second_fit_replaces_the_first_and_keeps_the_runs(binary, fitted, tmp_path):

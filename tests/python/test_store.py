@@ -66,7 +66,7 @@ def test_h5py_sees_the_documented_layout(sweep_file, tool):
     assert len(ids) == 4
     with h5py.File(path, "r") as f:
         assert f.attrs["tool"] == "tissuegrowth"
-        assert f.attrs["layout_version"] == 4
+        assert f.attrs["layout_version"] == 5
         assert f.attrs["manifest"] == SWEEP
         assert f.attrs["run_count"] == 4
         assert f.attrs["axes"] == "geometry=2 physics.diffusivity=2"
@@ -175,16 +175,16 @@ def test_older_layouts_are_still_read_and_unknown_newer_layouts_refused(sweep_fi
     assert "computed     0 runs, reused 4" in out.stdout
     for new in [old, tmp_path / "merged.h5"]:
         with h5py.File(new, "r") as f:
-            assert f.attrs["layout_version"] == 4
+            assert f.attrs["layout_version"] == 5
         diffs, counts = differences(FIXTURE / "layout3.h5", new, ignore=())
         assert diffs == [] and counts["runs"] == 4 and counts["attributes"] > 4 * 35, (diffs, counts)
     newer = tmp_path / "newer.h5"
     shutil.copy(sweep_file[0], newer)
     with h5py.File(newer, "r+") as f:
-        f.attrs["layout_version"] = 5
+        f.attrs["layout_version"] = 6
     proc = tool("check", newer, check=False)
     assert proc.returncode == 2
-    assert "written with layout version 5, this tool reads 1 to 4" in proc.stderr
+    assert "written with layout version 6, this tool reads 1 to 5" in proc.stderr
 
 
 def test_a_run_reads_as_its_layout_3_group_did(tool, tmp_path):
@@ -259,7 +259,7 @@ def test_a_front_that_pinches_stores_its_voids_and_events(tool, tmp_path):
     np.testing.assert_allclose(ds["N"].values, n0 * np.exp(-0.05 * t) - lost, rtol=1e-12)
     assert float(ds["cell_number_error"].max()) < 1e-12
     with h5py.File(tmp_path / "h.h5", "r") as f:
-        assert f.attrs["layout_version"] == 4
+        assert f.attrs["layout_version"] == 5
     # `check` recomputes the balance with the stored events.
     out = tool("check", "h.h5").stdout
     assert "result: ok" in out
