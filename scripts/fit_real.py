@@ -229,6 +229,12 @@ def table(fit, fit_file, est_file, areas, since):
     lines += [f"| σ̂_A, σ̂_x | {a['estimate_sigma_area']:.3g} mm², {a['estimate_sigma_distance'] * 1e3:.3g} µm |",
               f"| held-out day-{pred.attrs['hold_out_day']:g} areas inside their 95 % prediction intervals | "
               f"{pred.attrs['n_inside']} of {pred.attrs['n_held_out']} |"]
+    if "refine" in a:  # corrected to finer runs (docs/fitting.md, "Discretisation")
+        before = ", ".join(f"{PLAIN[n].split(' ')[0]} {a[f'{n}_uncorrected']:.3g}"
+                           for n in a["free_parameters"].split())
+        lines += [f"| residuals corrected to runs of {a['refine']}× the cells | traced points moved "
+                  f"{a['refine_rms_distance'] * 1e3:.2f} µm rms, {a['refine_max_distance'] * 1e3:.2f} µm at most; "
+                  f"areas {a['refine_max_area']:.1e} mm² at most; uncorrected estimate: {before} |"]
     # Residuals by imaging day and image: where the model misses.
     est = xr.open_dataset(est_file, engine="h5netcdf")
     labels = list(est.label.values)

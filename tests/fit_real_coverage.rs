@@ -249,10 +249,9 @@ fn end_text(e: &IntervalEnd) -> String {
 #[test]
 #[ignore = "slow (minutes): make fit-real-coverage"]
 fn on_the_real_outlines_the_intervals_cover_the_truth() {
-    let m0 = manifest(&[format!("rho0: {RHO0}")], fit_cells());
-    let refine = from_manifest(&m0)
-        .expect("the manifest's fit section")
-        .refine;
+    let text = std::fs::read_to_string(MANIFEST).expect("the real manifest");
+    let real = parse_manifest(&text, MANIFEST).expect("the real manifest parses");
+    let refine = from_manifest(&real).expect("its fit section").refine;
     // Finer than the runs the fit corrects its own to (`fit.refine`), so that the
     // correction's runs are not the truth's.
     let factor = env_or("TISSUEGROWTH_TRUTH_FACTOR", (2 * refine).max(4));
