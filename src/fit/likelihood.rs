@@ -13,6 +13,7 @@
 //! the profile likelihood of the model parameters, in closed form.
 
 use super::objective::{Excluded, ModelRun};
+use crate::geometry::outline::{distance_to_segment, segment_parameter};
 use std::f64::consts::TAU;
 
 /// The residual sums of squares of a comparison and how many residuals each has.
@@ -154,16 +155,9 @@ pub fn signed_distance_to_polyline(q: [f64; 2], p: &[[f64; 2]], closed: bool) ->
     let mut best = (f64::INFINITY, 0usize, 0.0f64);
     for i in 0..segments {
         let (a, b) = (p[i], p[(i + 1) % n]);
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let len2 = dx * dx + dy * dy;
-        let t = if len2 > 0.0 {
-            (((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        // As `nearest_on_segment` and `distance_to_segment` take it, so that |s| is the
-        // distance bit for bit.
-        let d = (q[0] - (a[0] + t * dx)).hypot(q[1] - (a[1] + t * dy));
+        let t = segment_parameter(q, a, b);
+        // As `distance_to_segment` takes it, so that |s| is the distance bit for bit.
+        let d = distance_to_segment(q, a, b);
         if d < best.0 {
             best = (d, i, t);
         }
@@ -215,7 +209,7 @@ pub fn distance_to_polyline(q: [f64; 2], p: &[[f64; 2]], closed: bool) -> f64 {
     }
     let segments = if closed { n } else { n - 1 };
     (0..segments)
-        .map(|i| crate::geometry::outline::distance_to_segment(q, p[i], p[(i + 1) % n]))
+        .map(|i| distance_to_segment(q, p[i], p[(i + 1) % n]))
         .fold(f64::INFINITY, f64::min)
 }
 

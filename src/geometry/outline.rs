@@ -257,14 +257,19 @@ fn dot(x: [f64; 2], o: [f64; 2], y: [f64; 2]) -> f64 {
 
 /// The point of segment `[a, b]` nearest to `p` (`a` when the segment is a point).
 pub fn nearest_on_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    let t = segment_parameter(p, a, b);
+    [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
+}
+
+/// Where along segment `[a, b]` the point nearest `p` lies: 0 at `a`, 1 at `b`.
+pub fn segment_parameter(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
+    if len2 > 0.0 {
         (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0)
     } else {
         0.0
-    };
-    [a[0] + t * dx, a[1] + t * dy]
+    }
 }
 
 /// The distance from `p` to segment `[a, b]`.
