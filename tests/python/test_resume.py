@@ -237,10 +237,11 @@ def test_a_file_of_an_earlier_binary_resumes_with_nothing_recomputed(tool, tmp_p
 
     # The file is rewritten at this build's layout (3 added the root's stacked series and
     # the geometry's summary columns, derived from the runs'; 4 moved each run's datasets
-    # into its block and its attributes into columns over `run`); every number the
-    # fixture holds is, bit for bit, where layout 4 keeps it, its wall times included.
+    # into its block and its attributes into columns over `run`; 5 added only optional
+    # attributes of /fit); every number the fixture holds is, bit for bit, where layouts 4
+    # and 5 keep it, its wall times included.
     with h5py.File(fixture / "resume.h5", "r") as old, h5py.File(tmp_path / "resume.h5", "r") as new:
-        assert (old.attrs["layout_version"], new.attrs["layout_version"]) == (2, 4)
+        assert (old.attrs["layout_version"], new.attrs["layout_version"]) == (2, 5)
     diffs, counts = differences(fixture / "resume.h5", tmp_path / "resume.h5", ignore=())
     assert diffs == [] and counts["runs"] == 15 and counts["datasets"] == 15 * 12, (diffs, counts)
 
