@@ -43,22 +43,39 @@ const TRUTH: [(&str, f64); 3] = [
     ("diffusivity", 7.3e-4),
 ];
 const RHO0: f64 = 0.004;
-/// The real manifest's cells.
-fn manifest_cells() -> usize {
-    let text = std::fs::read_to_string(MANIFEST).expect("the real manifest");
-    parse_manifest(&text, MANIFEST)
-        .expect("the real manifest parses")
-        .runs[0]
-        .spec
-        .numerics
-        .cells
+/// The real manifest: its text, its fit section's `refine`, and its runs' cells (the
+/// fit's, unless `TISSUEGROWTH_FIT_CELLS` says otherwise).
+struct Real {
+    text: String,
+    refine: usize,
+    cells: usize,
 }
 
-/// The fit's runs: the real analysis's cells unless `TISSUEGROWTH_FIT_CELLS` says
-/// otherwise. The truth's are 4× finer, so that discretisation error is part of what the
-/// fit meets, as with real data.
-fn fit_cells() -> usize {
-    env_or("TISSUEGROWTH_FIT_CELLS", manifest_cells())
+impl Real {
+    fn load() -> Self {
+        let text = std::fs::read_to_string(MANIFEST).expect("the real manifest");
+        let m = parse_manifest(&text, MANIFEST).expect("the real manifest parses");
+        let refine = from_manifest(&m).expect("its fit section").refine;
+        let cells = m.runs[0].spec.numerics.cells;
+        Real {
+            text,
+            refine,
+            cells,
+        }
+    }
+
+    /// The real manifest with its physics block replaced and its cells set.
+    fn with(&self, physics: &[String], cells: usize) -> Manifest {
+        let text = &self.text;
+        let start = text.find("\nphysics:\n").expect("a physics block") + 1;
+        let end = text.find("\nnumerics:").expect("a numerics line") + 1;
+        let block: String = physics.iter().map(|l| format!("  {l}\n")).collect();
+        let text = format!("{}physics:\n{block}{}", &text[..start], &text[end..]).replace(
+            &format!("cells: {}", self.cells),
+            &format!("cells: {cells}"),
+        );
+        parse_manifest(&text, MANIFEST).expect("the edited manifest parses")
+    }
 }
 
 fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
@@ -76,19 +93,6 @@ const TRACED: usize = 64;
 /// corners' shape at the µm level, where the fit's own discretisation error (0.2 µm RMS at
 /// 256 cells) and the noise's kind both start to matter (docs/fitting.md).
 const SIGMA_AREA: f64 = 0.01;
-
-/// The real manifest with its physics block replaced and its cells set.
-fn manifest(physics: &[String], cells: usize) -> Manifest {
-    let text = std::fs::read_to_string(MANIFEST).expect("the real manifest");
-    let start = text.find("\nphysics:\n").expect("a physics block") + 1;
-    let end = text.find("\nnumerics:").expect("a numerics line") + 1;
-    let block: String = physics.iter().map(|l| format!("  {l}\n")).collect();
-    let text = format!("{}physics:\n{block}{}", &text[..start], &text[end..]).replace(
-        &format!("cells: {}", manifest_cells()),
-        &format!("cells: {cells}"),
-    );
-    parse_manifest(&text, MANIFEST).expect("the edited manifest parses")
-}
 
 fn run_all(m: &Manifest) -> Vec<StoredRun> {
     use rayon::prelude::*;
@@ -249,27 +253,29 @@ fn end_text(e: &IntervalEnd) -> String {
 #[test]
 #[ignore = "slow (minutes): make fit-real-coverage"]
 fn on_the_real_outlines_the_intervals_cover_the_truth() {
-    let text = std::fs::read_to_string(MANIFEST).expect("the real manifest");
-    let real = parse_manifest(&text, MANIFEST).expect("the real manifest parses");
-    let refine = from_manifest(&real).expect("its fit section").refine;
+    let real = Real::load();
+    let refine = real.refine;
     // Finer than the runs the fit corrects its own to (`fit.refine`), so that the
     // correction's runs are not the truth's.
     let factor = env_or("TISSUEGROWTH_TRUTH_FACTOR", (2 * refine).max(4));
     let sigma_area = env_or("TISSUEGROWTH_SIGMA_AREA", SIGMA_AREA);
-    let (fit_cells, truth_cells) = (fit_cells(), factor * fit_cells());
+    // The truth's cells are finer, so that discretisation error is part of what the fit
+    // meets, as with real data.
+    let fit_cells = env_or("TISSUEGROWTH_FIT_CELLS", real.cells);
+    let truth_cells = factor * fit_cells;
     let truth_physics = vec![
         format!("rho0: {RHO0}"),
         format!("kf0: {}", TRUTH[0].1 / RHO0),
         format!("depletion_rate: {}", TRUTH[1].1),
         format!("diffusivity: {}", TRUTH[2].1),
     ];
-    let truth = run_all(&manifest(&truth_physics, truth_cells));
+    let truth = run_all(&real.with(&truth_physics, truth_cells));
     let grid_physics = vec![
         format!("rho0: {RHO0}"),
         "depletion_rate: [0.025, 0.1]".into(),
         "diffusivity: [1e-4, 3.1622776601683795e-3]".into(),
     ];
-    let m = manifest(&grid_physics, fit_cells);
+    let m = real.with(&grid_physics, fit_cells);
     let grid = run_all(&m);
     let settings = from_manifest(&m).expect("the manifest's fit section");
     let hold_out = settings

@@ -13,7 +13,7 @@
 //! the profile likelihood of the model parameters, in closed form.
 
 use super::objective::{Excluded, ModelRun};
-use crate::geometry::outline::{distance_to_segment, segment_parameter};
+use crate::geometry::outline::{distance_to_segment, point_on_segment, segment_parameter};
 use std::f64::consts::TAU;
 
 /// The residual sums of squares of a comparison and how many residuals each has.
@@ -156,8 +156,10 @@ pub fn signed_distance_to_polyline(q: [f64; 2], p: &[[f64; 2]], closed: bool) ->
     for i in 0..segments {
         let (a, b) = (p[i], p[(i + 1) % n]);
         let t = segment_parameter(q, a, b);
-        // As `distance_to_segment` takes it, so that |s| is the distance bit for bit.
-        let d = distance_to_segment(q, a, b);
+        // As `distance_to_segment` takes it (from the same foot), so that |s| is the
+        // distance bit for bit.
+        let f = point_on_segment(a, b, t);
+        let d = (q[0] - f[0]).hypot(q[1] - f[1]);
         if d < best.0 {
             best = (d, i, t);
         }
@@ -185,10 +187,10 @@ pub fn signed_distance_to_polyline(q: [f64; 2], p: &[[f64; 2]], closed: bool) ->
     };
     // An open polyline's end vertex has one segment.
     let ends = !closed && ((t <= 0.0 && i == 0) || (t >= 1.0 && i + 1 == segments));
-    let (na, nb) = (left_normal(before), left_normal(after));
     let m = if ends {
         left_normal(i)
     } else {
+        let (na, nb) = (left_normal(before), left_normal(after));
         [na[0] + nb[0], na[1] + nb[1]]
     };
     let v = p[foot_vertex];

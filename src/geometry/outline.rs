@@ -257,7 +257,11 @@ fn dot(x: [f64; 2], o: [f64; 2], y: [f64; 2]) -> f64 {
 
 /// The point of segment `[a, b]` nearest to `p` (`a` when the segment is a point).
 pub fn nearest_on_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    let t = segment_parameter(p, a, b);
+    point_on_segment(a, b, segment_parameter(p, a, b))
+}
+
+/// The point at parameter `t` of segment `[a, b]` (0 at `a`, 1 at `b`).
+pub fn point_on_segment(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
     [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
 }
 
