@@ -91,12 +91,17 @@ pub fn advance(
         }
         Integrator::SspRk3 => {
             st.k2.resize(n, 0.0);
-            for i in 0..n {
-                st.stage[i] = u[i] + 0.25 * dt * (k0[i] + st.k1[i]);
+            // `k1` enters both sums only as `k0 + k1`: kept in its place, summed once.
+            // (`k1 + k0` is `k0 + k1` to the bit.)
+            let stage = st.stage.iter_mut().zip(&mut st.k1);
+            for ((s, k1), (&u, &k0)) in stage.zip(u.iter().zip(k0)) {
+                *k1 += k0;
+                *s = u + 0.25 * dt * *k1;
             }
             rhs(t + 0.5 * dt, &st.stage, &mut st.k2);
-            for i in 0..n {
-                out[i] = u[i] + (dt / 6.0) * (k0[i] + st.k1[i] + 4.0 * st.k2[i]);
+            let sums = st.k1.iter().zip(&st.k2);
+            for ((o, &u), (&k01, &k2)) in out.iter_mut().zip(u).zip(sums) {
+                *o = u + (dt / 6.0) * (k01 + 4.0 * k2);
             }
         }
         Integrator::Euler => unreachable!(),

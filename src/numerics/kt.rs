@@ -7,7 +7,7 @@
 //! factor: the fluxes telescope, `Σ zeta Δs` is constant to round-off in every
 //! Runge–Kutta stage, and `N(t) = e^{−A t} Σ zeta Δs = N0 e^{−A t}` to round-off.
 
-use super::boundary::{fill_ghosts, pad, Ends, Parity, GHOSTS};
+use super::boundary::{edges, fill_ghosts, Edges, Ends, Parity, GHOSTS};
 use super::driver::{Discretisation, Driver, Part, PhysicsParts, Speeds};
 use super::imex::Matrix;
 use super::integrators::Integrator;
@@ -39,8 +39,7 @@ struct Workspace {
     limiter: Limiter,
     ends: Ends,
     sec: Secretion,
-    pad_r: Vec<f64>,
-    pad_s: Vec<f64>,
+    /// `eta = e^{−At} zeta`, padded by its ghosts (`r` and `sigma` are read in place).
     pad_e: Vec<f64>,
     /// Half each cell's limited slope (padded by one cell each side).
     slope_r: Vec<f64>,
@@ -296,8 +295,6 @@ impl<P: Parameterisation> Driver<KtSystem<P>> {
             limiter: Limiter::Minmod,
             ends: Ends::Periodic,
             sec: Secretion::new(&grid, phys.kf0),
-            pad_r: vec![0.0; n + 2 * GHOSTS],
-            pad_s: vec![0.0; n + 2 * GHOSTS],
             pad_e: vec![0.0; n + 2 * GHOSTS],
             slope_r: vec![0.0; n + 2],
             slope_s: vec![0.0; n + 2],
@@ -498,20 +495,28 @@ fn rhs<P: Parameterisation, const SPEEDS: bool, const UNIT_KF: bool>(
             .sec
             .stiffness(phys, n, |i| eta[i].abs() / p.metric(r[i], sigma[i]).powi(3));
     }
-    pad(sigma, &mut ws.pad_s, ends, Parity::Odd);
+    // `r` and `sigma` are read in place; the ghosts beyond each end come from their
+    // edges (what padded copies would hold there, without the copies).
+    let edge_s = edges(sigma, ends, Parity::Odd);
     // A parameterisation whose fluxes ignore `r` gets it at the faces as zeros.
-    if P::FLUX_USES_R {
-        pad(r, &mut ws.pad_r, ends, Parity::Even);
-    }
+    let edge_r = if P::FLUX_USES_R {
+        edges(r, ends, Parity::Even)
+    } else {
+        Edges::ZERO
+    };
     let (dr, rest) = du.split_at_mut(n);
     let (dsig, dzeta) = rest.split_at_mut(n);
     // The slopes and the cells' `r_t` (a division per cell, and one more for the rate
     // of a closing pore) in one pass, so that the divisions overlap the limiters' work.
     match limiter {
-        Limiter::Minmod => cell_pass::<P, SPEEDS, UNIT_KF>(p, r, ws, dr, minmod),
-        Limiter::Mc => cell_pass::<P, SPEEDS, UNIT_KF>(p, r, ws, dr, |a, b| {
-            minmod(minmod(2.0 * a, 2.0 * b), 0.5 * (a + b))
-        }),
+        Limiter::Minmod => {
+            cell_pass::<P, SPEEDS, UNIT_KF>(p, r, sigma, [&edge_r, &edge_s], ws, dr, minmod)
+        }
+        Limiter::Mc => {
+            cell_pass::<P, SPEEDS, UNIT_KF>(p, r, sigma, [&edge_r, &edge_s], ws, dr, |a, b| {
+                minmod(minmod(2.0 * a, 2.0 * b), 0.5 * (a + b))
+            })
+        }
     }
     if SPEEDS && P::CAN_CLOSE {
         secretion_and_source.1 = max_of(&ws.rate);
@@ -523,55 +528,88 @@ fn rhs<P: Parameterisation, const SPEEDS: bool, const UNIT_KF: bool>(
         source: secretion_and_source.1,
         ..Speeds::default()
     };
-    // Face k lies between cells k − 1 (left, padded index k + 1) and k (right, k + 2),
-    // k = 0..=n: on a periodic grid face n repeats face 0 from the same numbers, so the
-    // fluxes telescope exactly.
-    // Equal-length views let the compiler drop every bounds check in the face loop.
-    let m = n + 1;
-    let (r_l, r_r) = (&ws.pad_r[1..m + 1], &ws.pad_r[2..m + 2]);
-    let (s_l, s_r) = (&ws.pad_s[1..m + 1], &ws.pad_s[2..m + 2]);
-    let (e_l, e_r) = (&ws.pad_e[1..m + 1], &ws.pad_e[2..m + 2]);
-    let (k_l, k_r) = (&ws.sec.kf[1..m + 1], &ws.sec.kf[2..m + 2]);
-    let (dr_l, dr_r) = (&ws.slope_r[0..m], &ws.slope_r[1..m + 1]);
-    let (ds_l, ds_r) = (&ws.slope_s[0..m], &ws.slope_s[1..m + 1]);
-    let (de_l, de_r) = (&ws.slope_e[0..m], &ws.slope_e[1..m + 1]);
-    let (flux_s, flux_e) = (&mut ws.flux_s[0..m], &mut ws.flux_e[0..m]);
-    let (wave, diffusion) = (&mut ws.wave[0..m], &mut ws.diffusion[0..m]);
-    for k in 0..m {
-        let (rl, rr) = if P::FLUX_USES_R {
-            (r_l[k] + dr_l[k], r_r[k] - dr_r[k])
-        } else {
-            (r_l[k], r_r[k])
-        };
-        // The half slopes: `u ± slope/2` at the cell's two faces.
-        let sl = s_l[k] + ds_l[k];
-        let sr = s_r[k] - ds_r[k];
-        let el = e_l[k] + de_l[k];
-        let er = e_r[k] - de_r[k];
-        let (kl, kr) = if UNIT_KF {
-            (1.0, 1.0)
-        } else {
-            (k_l[k], k_r[k])
-        };
-        let (fsl, fel, al) = p.flux_and_speed(rl, sl, el, kl);
-        let (fsr, fer, ar) = p.flux_and_speed(rr, sr, er, kr);
-        let a = al.max(ar);
-        // Rusanov (local Lax–Friedrichs) flux: the KT flux with the one local speed.
-        let h_s = 0.5 * (fsl + fsr) - 0.5 * a * (sr - sl);
-        let h_e = 0.5 * (fel + fer) - 0.5 * a * (er - el);
-        let q = p.parabolic_flux(
-            d,
-            0.5 * (r_l[k] + r_r[k]),
-            0.5 * (s_l[k] + s_r[k]),
-            (s_r[k] - s_l[k]) * inv_ds,
-            0.5 * (e_l[k] + e_r[k]),
-            (e_r[k] - e_l[k]) * inv_ds,
-        );
-        flux_s[k] = h_s;
-        flux_e[k] = h_e - q.flux;
+    // Face k lies between cells k − 1 and k, k = 0..=n; in the padded arrays (`eta`,
+    // `kf`) those are k + 1 and k + 2, and their half slopes `slope_*[k]`, `[k + 1]`.
+    // Faces 0 and n read a ghost from the edges; on a periodic grid face n repeats face
+    // 0 from the same numbers, so the fluxes telescope exactly.
+    let (pe, kf) = (&ws.pad_e, &ws.sec.kf);
+    let (sr_, ss_, se_) = (&ws.slope_r, &ws.slope_s, &ws.slope_e);
+    let side = |cell_r: f64, cell_s: f64, padded: usize| Side {
+        r: cell_r,
+        dr: if P::FLUX_USES_R { sr_[padded - 1] } else { 0.0 },
+        s: cell_s,
+        ds: ss_[padded - 1],
+        e: pe[padded],
+        de: se_[padded - 1],
+        kf: if UNIT_KF { 1.0 } else { kf[padded] },
+    };
+    let first = face::<P, UNIT_KF>(
+        p,
+        d,
+        inv_ds,
+        side(edge_r.left[1], edge_s.left[1], 1),
+        side(edge_r.left[2], edge_s.left[2], 2),
+    );
+    let last = face::<P, UNIT_KF>(
+        p,
+        d,
+        inv_ds,
+        side(edge_r.right[1], edge_s.right[1], n + 1),
+        side(edge_r.right[2], edge_s.right[2], n + 2),
+    );
+    // Faces 1..n − 1 over equal-length views, so the compiler drops every bounds check.
+    let m = n - 1;
+    let (r_l, r_r) = if P::FLUX_USES_R {
+        (&r[0..m], &r[1..m + 1])
+    } else {
+        // Not read: any slices of the right length.
+        (&sigma[0..m], &sigma[1..m + 1])
+    };
+    let (s_l, s_r) = (&sigma[0..m], &sigma[1..m + 1]);
+    let (e_l, e_r) = (&pe[2..m + 2], &pe[3..m + 3]);
+    let (k_l, k_r) = (&kf[2..m + 2], &kf[3..m + 3]);
+    let (dr_l, dr_r) = (&sr_[1..m + 1], &sr_[2..m + 2]);
+    let (ds_l, ds_r) = (&ss_[1..m + 1], &ss_[2..m + 2]);
+    let (de_l, de_r) = (&se_[1..m + 1], &se_[2..m + 2]);
+    let (flux_s, flux_e) = (&mut ws.flux_s[..], &mut ws.flux_e[..]);
+    let (wave, diffusion) = (&mut ws.wave[..], &mut ws.diffusion[..]);
+    let mut store = |k: usize, f: Face| {
+        flux_s[k] = f.flux_s;
+        flux_e[k] = f.flux_e;
         if SPEEDS {
-            wave[k] = a + q.drift.abs();
-            diffusion[k] = q.diffusion;
+            wave[k] = f.wave;
+            diffusion[k] = f.diffusion;
+        }
+    };
+    store(0, first);
+    store(n, last);
+    let (fs, fe) = (&mut flux_s[1..m + 1], &mut flux_e[1..m + 1]);
+    let (wv, df) = (&mut wave[1..m + 1], &mut diffusion[1..m + 1]);
+    for k in 0..m {
+        let at =
+            |r: &[f64], dr: &[f64], s: &[f64], ds: &[f64], e: &[f64], de: &[f64], kf: &[f64]| {
+                Side {
+                    r: if P::FLUX_USES_R { r[k] } else { 0.0 },
+                    dr: if P::FLUX_USES_R { dr[k] } else { 0.0 },
+                    s: s[k],
+                    ds: ds[k],
+                    e: e[k],
+                    de: de[k],
+                    kf: if UNIT_KF { 1.0 } else { kf[k] },
+                }
+            };
+        let f = face::<P, UNIT_KF>(
+            p,
+            d,
+            inv_ds,
+            at(r_l, dr_l, s_l, ds_l, e_l, de_l, k_l),
+            at(r_r, dr_r, s_r, ds_r, e_r, de_r, k_r),
+        );
+        fs[k] = f.flux_s;
+        fe[k] = f.flux_e;
+        if SPEEDS {
+            wv[k] = f.wave;
+            df[k] = f.diffusion;
         }
     }
     if SPEEDS {
@@ -598,54 +636,141 @@ fn rhs<P: Parameterisation, const SPEEDS: bool, const UNIT_KF: bool>(
     sp
 }
 
-/// Half the limited slopes of the padded `r`, `sigma` and `eta` (as
-/// [`super::reconstruction::limited_slopes`] writes the slopes, `slope` the limiter;
-/// halved once per cell rather than at each of its two faces) and each
-/// cell's `r_t` into `dr`, with `SPEEDS` of a closing pore also `|r_t / r|` into
-/// `ws.rate`: one pass over the cells, then the two ghosts' slopes.
+/// One cell's side of a face: its values and half slopes (`u ± slope/2` at its two
+/// faces), and its `kf`.
+#[derive(Clone, Copy)]
+struct Side {
+    r: f64,
+    dr: f64,
+    s: f64,
+    ds: f64,
+    e: f64,
+    de: f64,
+    kf: f64,
+}
+
+/// What a face gives its two cells: the fluxes of `sigma` and `eta` (hyperbolic less
+/// parabolic), and the speeds that bound the step.
+#[derive(Clone, Copy)]
+struct Face {
+    flux_s: f64,
+    flux_e: f64,
+    wave: f64,
+    diffusion: f64,
+}
+
+/// The fluxes at the face between cells `l` and `r`: Rusanov's (local Lax–Friedrichs, the
+/// KT flux with the one local speed) on the reconstructed values, and the central
+/// parabolic flux on the cell values.
 #[inline(always)]
+fn face<P: Parameterisation, const UNIT_KF: bool>(
+    p: &P,
+    d: f64,
+    inv_ds: f64,
+    l: Side,
+    r: Side,
+) -> Face {
+    // The parabolic flux first: the raw cell values it reads then need not stay live
+    // (in registers or spilled) across the hyperbolic flux's work.
+    let q = p.parabolic_flux(
+        d,
+        0.5 * (l.r + r.r),
+        0.5 * (l.s + r.s),
+        (r.s - l.s) * inv_ds,
+        0.5 * (l.e + r.e),
+        (r.e - l.e) * inv_ds,
+    );
+    let (rl, rr) = if P::FLUX_USES_R {
+        (l.r + l.dr, r.r - r.dr)
+    } else {
+        (l.r, r.r)
+    };
+    let (sl, sr) = (l.s + l.ds, r.s - r.ds);
+    let (el, er) = (l.e + l.de, r.e - r.de);
+    let (kl, kr) = if UNIT_KF { (1.0, 1.0) } else { (l.kf, r.kf) };
+    let (fsl, fel, al) = p.flux_and_speed(rl, sl, el, kl);
+    let (fsr, fer, ar) = p.flux_and_speed(rr, sr, er, kr);
+    let a = al.max(ar);
+    let h_s = 0.5 * (fsl + fsr) - 0.5 * a * (sr - sl);
+    let h_e = 0.5 * (fel + fer) - 0.5 * a * (er - el);
+    Face {
+        flux_s: h_s,
+        flux_e: h_e - q.flux,
+        wave: a + q.drift.abs(),
+        diffusion: q.diffusion,
+    }
+}
+
+/// Half the limited slopes of `r`, `sigma` (read in place, their ghosts from `edge`) and
+/// the padded `eta` (as [`super::reconstruction::limited_slopes`] writes the slopes,
+/// `slope` the limiter; halved once per cell rather than at each of its two faces) into
+/// `ws.slope_*` (`slope_*[j]` is padded cell j + 1's), and each cell's `r_t` into `dr`,
+/// with `SPEEDS` of a closing pore also `|r_t / r|` into `ws.rate`: one pass over the
+/// cells 1..n − 1, then the two cells and two ghosts at each end.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn cell_pass<P: Parameterisation, const SPEEDS: bool, const UNIT_KF: bool>(
     p: &P,
     r: &[f64],
+    sigma: &[f64],
+    [edge_r, edge_s]: [&Edges; 2],
     ws: &mut Workspace,
     dr: &mut [f64],
     slope: impl Fn(f64, f64) -> f64,
 ) {
     let n = r.len();
     let with_r = P::FLUX_USES_R;
-    // Cell i sits at padded[i + 2]; its slope is slope[i + 1], from padded[i + 1..=i + 3].
-    fn window(v: &[f64], n: usize) -> [&[f64]; 3] {
-        [&v[1..n + 1], &v[2..n + 2], &v[3..n + 3]]
-    }
-    let [r0, r1, r2] = window(&ws.pad_r, n);
-    let [s0, s1, s2] = window(&ws.pad_s, n);
-    let [e0, e1, e2] = window(&ws.pad_e, n);
-    let kf = &ws.sec.kf[2..n + 2];
+    let half = |v0: f64, v1: f64, v2: f64| 0.5 * slope(v1 - v0, v2 - v1);
+    let source = |i: usize, e: f64| p.source(r[i], e, if UNIT_KF { 1.0 } else { ws.sec.kf[i + 2] });
+    // Cells 1..n − 1 (m of them): cell i's neighbours in place, its `eta` at padded i + 2.
+    let m = n - 2;
+    let (r0, r1, r2) = (&r[0..m], &r[1..m + 1], &r[2..m + 2]);
+    let (s0, s1, s2) = (&sigma[0..m], &sigma[1..m + 1], &sigma[2..m + 2]);
+    let pe = &ws.pad_e;
+    let (e0, e1, e2) = (&pe[2..m + 2], &pe[3..m + 3], &pe[4..m + 4]);
+    let kf = &ws.sec.kf[3..m + 3];
     let (slope_r, slope_s, slope_e) = (
-        &mut ws.slope_r[1..n + 1],
-        &mut ws.slope_s[1..n + 1],
-        &mut ws.slope_e[1..n + 1],
+        &mut ws.slope_r[2..m + 2],
+        &mut ws.slope_s[2..m + 2],
+        &mut ws.slope_e[2..m + 2],
     );
-    let (rate, dr) = (&mut ws.rate[..n], &mut dr[..n]);
-    for i in 0..n {
+    let (rate, dr_in) = (&mut ws.rate[1..m + 1], &mut dr[1..m + 1]);
+    let r_in = &r[1..m + 1];
+    for i in 0..m {
         if with_r {
-            slope_r[i] = 0.5 * slope(r1[i] - r0[i], r2[i] - r1[i]);
+            slope_r[i] = half(r0[i], r1[i], r2[i]);
         }
-        slope_s[i] = 0.5 * slope(s1[i] - s0[i], s2[i] - s1[i]);
-        slope_e[i] = 0.5 * slope(e1[i] - e0[i], e2[i] - e1[i]);
-        dr[i] = p.source(r[i], e1[i], if UNIT_KF { 1.0 } else { kf[i] });
+        slope_s[i] = half(s0[i], s1[i], s2[i]);
+        slope_e[i] = half(e0[i], e1[i], e2[i]);
+        dr_in[i] = p.source(r_in[i], e1[i], if UNIT_KF { 1.0 } else { kf[i] });
         if SPEEDS && P::CAN_CLOSE {
-            rate[i] = (dr[i] / r[i]).abs();
+            rate[i] = (dr_in[i] / r_in[i]).abs();
         }
     }
-    // The ghosts' slopes: slope[0] from padded[0..=2], slope[n + 1] from padded[n + 1..=n + 3].
-    let ghosts = |v: &[f64], out: &mut [f64]| {
-        out[0] = 0.5 * slope(v[1] - v[0], v[2] - v[1]);
-        out[n + 1] = 0.5 * slope(v[n + 2] - v[n + 1], v[n + 3] - v[n + 2]);
+    // The ends: slope[0], slope[1] from padded[0..=3], slope[n], slope[n + 1] from
+    // padded[n..=n + 3]; the sources of cells 0 and n − 1.
+    let ends = |v: &[f64; 4], w: &[f64; 4]| {
+        [
+            half(v[0], v[1], v[2]),
+            half(v[1], v[2], v[3]),
+            half(w[0], w[1], w[2]),
+            half(w[1], w[2], w[3]),
+        ]
+    };
+    let put = |out: &mut [f64], [a, b, c, d]: [f64; 4]| {
+        (out[0], out[1], out[n], out[n + 1]) = (a, b, c, d);
     };
     if with_r {
-        ghosts(&ws.pad_r, &mut ws.slope_r);
+        put(&mut ws.slope_r, ends(&edge_r.left, &edge_r.right));
     }
-    ghosts(&ws.pad_s, &mut ws.slope_s);
-    ghosts(&ws.pad_e, &mut ws.slope_e);
+    put(&mut ws.slope_s, ends(&edge_s.left, &edge_s.right));
+    let e_left = [pe[0], pe[1], pe[2], pe[3]];
+    let e_right = [pe[n], pe[n + 1], pe[n + 2], pe[n + 3]];
+    put(&mut ws.slope_e, ends(&e_left, &e_right));
+    for i in [0, n - 1] {
+        dr[i] = source(i, ws.pad_e[i + 2]);
+        if SPEEDS && P::CAN_CLOSE {
+            ws.rate[i] = (dr[i] / r[i]).abs();
+        }
+    }
 }
