@@ -31,8 +31,9 @@ METHODS = ["fd", "kt/euler", "kt/ssp-rk2", "kt/ssp-rk3", "kt/imex-ssp2", "kt/ime
            "kt-hj/ssp-rk3", "kt-hj/imex-ssp2+mc"]
 # What docs/validation.md states of these charts, checked here (the target exits non-zero when
 # one no longer holds): the Hamilton–Jacobi front's observed order 512 → 1024 on the
-# kinked scenes (measured 2.0 and 1.95), and its error at 1024 cells against the best
-# variant on the paper's slope front (measured 8.7× and 130× smaller).
+# kinked scenes (measured 1.91 and 1.97 on revision 2 of the front), and its error at 1024
+# cells against the best variant on the paper's slope front (measured 8.4× and 139×
+# smaller).
 HJ_MIN_ORDER = 1.8
 HJ_MIN_GAIN = 4.0
 MEASURES = [("interface", "interface error, mean |r − r_ref| (mm)"),

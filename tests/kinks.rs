@@ -301,8 +301,10 @@ fn second_order_at_kinks_in_the_mean_and_the_maximum() {
             .map(|c| errors(&make(c), &reference))
             .collect();
         let order = |k: usize, f: fn(&(f64, f64)) -> f64| (f(&errs[k - 1]) / f(&errs[k])).log2();
-        // Measured against this 8192-cell reference: cosine mean orders 2.03, 2.04,
-        // maximum 2.02, 2.01; square mean 1.91, 1.95, maximum 2.25, 1.94.
+        // Measured against this 8192-cell reference (revision 2 of the front): cosine
+        // mean orders 1.87, 1.92, maximum 1.91, 1.93; square mean 1.98, 1.97, maximum
+        // 2.53, 2.25 (revision 1: cosine 2.03, 2.04 and 2.02, 2.01; square 1.91, 1.95
+        // and 2.25, 1.94).
         for k in 1..3 {
             let (mean, max) = (order(k, |e| e.0), order(k, |e| e.1));
             assert!(
@@ -311,9 +313,14 @@ fn second_order_at_kinks_in_the_mean_and_the_maximum() {
             );
         }
         // The best variant on the paper's slope front (IMEX-SSP2 + MC) at 1024 cells:
-        // measured 8.7× (cosine: 7.9e-5 against 9.1e-6 mm) and 130× (square: 5.1e-4
-        // against 3.9e-6 mm) the error of this front; the issue asks for at least 4×.
+        // measured 8.5× (cosine: 8.1e-5 against 9.6e-6 mm) and 139× (square: 5.05e-4
+        // against 3.6e-6 mm) the error of this front on revision 2 (revision 1: 8.7×,
+        // 130×); the issue asks for at least 4×.
         let (old, _) = errors(&make_on(Front::Slope, 1024), &reference);
+        eprintln!(
+            "{name}: (mean, max) errors {errs:?}; slope front at 1024: {old:.2e} ({:.1}x)",
+            old / errs[2].0
+        );
         assert!(
             old >= 4.0 * errs[2].0,
             "{name}: slope front {old:.2e} vs {:.2e}",
