@@ -280,6 +280,8 @@ impl<P: Parameterisation> Driver<KtSystem<P>> {
     /// Cells start with uniform density `rho0` on the discrete interface: `eta = rho0 g`.
     pub fn new(p: P, phys: Physics, grid: Grid, init: &Sampled, integrator: Integrator) -> Self {
         let n = grid.cells;
+        // The kernel reads two cells at each end beside its ghosts (`boundary::edges`).
+        assert!(n >= 2, "kt needs at least 2 cells, got {n}");
         let mut u = Vec::with_capacity(3 * n);
         u.extend_from_slice(&init.r);
         u.extend_from_slice(&init.sigma);
