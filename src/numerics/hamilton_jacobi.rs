@@ -50,11 +50,30 @@ pub fn godunov_slope(p_minus: f64, p_plus: f64) -> f64 {
 /// a kink.
 #[inline(always)]
 pub fn eno2_slopes(d: [f64; 4]) -> (f64, f64) {
-    let (c_left, c_mid, c_right) = (d[1] - d[0], d[2] - d[1], d[3] - d[2]);
     (
-        d[1] + 0.5 * smaller(c_left, c_mid),
-        d[2] - 0.5 * smaller(c_mid, c_right),
+        d[1] + half_correction(d[0], d[1], d[2]),
+        d[2] - half_correction(d[1], d[2], d[3]),
     )
+}
+
+/// Half the smaller second difference of three successive face slopes `d0, d1, d2`: the
+/// correction [`eno2_slopes`] adds to the left one-sided slope of the cell right of face
+/// 1 and takes from the right one-sided slope of the cell left of it, the same number for
+/// both, so that a kernel may compute it once per face ([`half_corrections`]).
+#[inline(always)]
+pub fn half_correction(d0: f64, d1: f64, d2: f64) -> f64 {
+    0.5 * smaller(d1 - d0, d2 - d1)
+}
+
+/// [`half_correction`] of every three successive face slopes: `out[j]` from
+/// `d[j..=j + 2]`; cell `i` of face slopes `d[i..=i + 3]` then has the one-sided slopes
+/// `d[i + 1] + out[i]` and `d[i + 2] − out[i + 1]`, its [`eno2_slopes`] to the bit.
+pub fn half_corrections(d: &[f64], out: &mut [f64]) {
+    let m = out.len();
+    let (d0, d1, d2) = (&d[..m], &d[1..m + 1], &d[2..m + 2]);
+    for (((h, &a), &b), &c) in out.iter_mut().zip(d0).zip(d1).zip(d2) {
+        *h = half_correction(a, b, c);
+    }
 }
 
 #[cfg(test)]
@@ -70,6 +89,21 @@ mod tests {
         // Monotone: information comes from downwind of the characteristic.
         assert_eq!(godunov_slope(1.0, 2.0), 2.0);
         assert_eq!(godunov_slope(-2.0, -1.0), 2.0);
+    }
+
+    /// A kernel's shared corrections give each cell its own slopes, bit for bit.
+    #[test]
+    fn shared_corrections_are_each_cells_eno2_slopes() {
+        let d: Vec<f64> = (0..12)
+            .map(|k| (0.7 * k as f64).sin() + 0.01 * k as f64)
+            .collect();
+        let mut h = vec![0.0; d.len() - 2];
+        half_corrections(&d, &mut h);
+        for i in 0..d.len() - 3 {
+            let (minus, plus) = eno2_slopes([d[i], d[i + 1], d[i + 2], d[i + 3]]);
+            assert_eq!(minus.to_bits(), (d[i + 1] + h[i]).to_bits());
+            assert_eq!(plus.to_bits(), (d[i + 2] - h[i + 1]).to_bits());
+        }
     }
 
     #[test]

@@ -31,7 +31,7 @@
 
 use super::boundary::{fill_ghosts, pad, Ends, Parity, GHOSTS};
 use super::driver::{Discretisation, Driver, Part, PhysicsParts, Speeds};
-use super::hamilton_jacobi::{eno2_slopes, godunov_slope};
+use super::hamilton_jacobi::{eno2_slopes, godunov_slope, half_corrections};
 use super::imex::Matrix;
 use super::integrators::Integrator;
 use super::kt::{max_of, Secretion};
@@ -66,6 +66,9 @@ struct Workspace {
     slope_rho: Vec<f64>,
     /// `(r_k − r_{k−1})/Δs` at faces `k = −1 ..= n + 1` (index `k + 1`).
     face_slope: Vec<f64>,
+    /// Half the ENO2 correction of the one-sided slopes at faces `0 ..= n`
+    /// ([`half_corrections`] of `face_slope`).
+    correction: Vec<f64>,
     /// Metric at faces `0 ..= n`.
     face_g: Vec<f64>,
     /// Metric of each cell, at its upwind (Godunov) slope.
@@ -86,6 +89,7 @@ impl Workspace {
             pad_rho: vec![0.0; n + 2 * GHOSTS],
             slope_rho: vec![0.0; n + 2],
             face_slope: vec![0.0; n + 3],
+            correction: vec![0.0; n + 1],
             face_g: vec![0.0; n + 1],
             cell_g: vec![0.0; n],
             flux: vec![0.0; n + 1],
@@ -110,13 +114,12 @@ impl Workspace {
         for (((g, &a), &b), &s) in self.face_g.iter_mut().zip(r_l).zip(r_r).zip(sigma) {
             *g = p.metric(0.5 * (a + b), s);
         }
-        for ((g, &r), d) in self
-            .cell_g
-            .iter_mut()
-            .zip(r)
-            .zip(self.face_slope.windows(4))
-        {
-            *g = upwind_metric(p, r, [d[0], d[1], d[2], d[3]]);
+        // Each ENO2 correction serves the cells on both sides of its face: computed once.
+        half_corrections(&self.face_slope, &mut self.correction);
+        let (d1, d2) = (&self.face_slope[1..n + 1], &self.face_slope[2..n + 2]);
+        let (h_l, h_r) = (&self.correction[..n], &self.correction[1..n + 1]);
+        for (i, (g, &r)) in self.cell_g.iter_mut().zip(r).enumerate() {
+            *g = upwind_metric_from(p, r, d1[i] + h_l[i], d2[i] - h_r[i]);
         }
     }
 }
@@ -125,9 +128,15 @@ impl Workspace {
 /// slopes `d` of faces `i − 1 ..= i + 2` around it ([`eno2_slopes`]).
 #[inline(always)]
 fn upwind_metric<P: Parameterisation>(p: &P, r: f64, d: [f64; 4]) -> f64 {
+    let (minus, plus) = eno2_slopes(d);
+    upwind_metric_from(p, r, minus, plus)
+}
+
+/// The same from the cell's one-sided slopes of `r`.
+#[inline(always)]
+fn upwind_metric_from<P: Parameterisation>(p: &P, r: f64, minus: f64, plus: f64) -> f64 {
     // `u = sign r` grows; its one-sided slopes are the sign times r's.
     let sign = p.growth_sign();
-    let (minus, plus) = eno2_slopes(d);
     p.metric(r, godunov_slope(sign * minus, sign * plus))
 }
 
