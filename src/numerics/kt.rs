@@ -561,12 +561,8 @@ fn rhs<P: Parameterisation, const SPEEDS: bool, const UNIT_KF: bool>(
     );
     // Faces 1..n − 1 over equal-length views, so the compiler drops every bounds check.
     let m = n - 1;
-    let (r_l, r_r) = if P::FLUX_USES_R {
-        (&r[0..m], &r[1..m + 1])
-    } else {
-        // Not read: any slices of the right length.
-        (&sigma[0..m], &sigma[1..m + 1])
-    };
+    // (Read only where the fluxes use `r`.)
+    let (r_l, r_r) = (&r[0..m], &r[1..m + 1]);
     let (s_l, s_r) = (&sigma[0..m], &sigma[1..m + 1]);
     let (e_l, e_r) = (&pe[2..m + 2], &pe[3..m + 3]);
     let (k_l, k_r) = (&kf[2..m + 2], &kf[3..m + 3]);
