@@ -64,7 +64,8 @@ impl Edges {
     };
 }
 
-/// [`Edges`] of `u` (at least 2 cells): the values [`pad`] would put there, to the bit.
+/// [`Edges`] of `u` (at least 2 cells): the ghosts' rule, which [`fill_ghosts`] (and so
+/// [`pad`]) applies to a padded array.
 pub fn edges(u: &[f64], ends: Ends, parity: Parity) -> Edges {
     let n = u.len();
     let (first, second, penultimate, last) = (u[0], u[1], u[n - 2], u[n - 1]);
@@ -87,21 +88,9 @@ pub fn edges(u: &[f64], ends: Ends, parity: Parity) -> Edges {
 /// Fill the ghosts of a padded array whose interior (`padded[2..n + 2]`) is set.
 pub fn fill_ghosts(padded: &mut [f64], ends: Ends, parity: Parity) {
     let n = padded.len() - 2 * GHOSTS;
-    match ends {
-        Ends::Periodic => {
-            padded[0] = padded[n];
-            padded[1] = padded[n + 1];
-            padded[n + 2] = padded[2];
-            padded[n + 3] = padded[3];
-        }
-        Ends::Mirror => {
-            let sign = parity.sign();
-            padded[0] = sign * padded[3];
-            padded[1] = sign * padded[2];
-            padded[n + 2] = sign * padded[n + 1];
-            padded[n + 3] = sign * padded[n];
-        }
-    }
+    let e = edges(&padded[GHOSTS..n + GHOSTS], ends, parity);
+    padded[..GHOSTS].copy_from_slice(&e.left[..GHOSTS]);
+    padded[n + GHOSTS..].copy_from_slice(&e.right[GHOSTS..]);
 }
 
 #[cfg(test)]
