@@ -13,7 +13,7 @@ FIT_DATA := --data experiments/data/bidan-synthetic-areas.csv --interface experi
 MANIFESTS := $(filter-out $(FIT_MANIFEST),$(sort $(wildcard experiments/*.yaml))) experiments/outlines/non-star.yaml
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all build deps sweep synthetic-data figures movies fit-real fit-real-coverage report charts stability auto-cost plan-check bdf-compare nightly slurm-test test lint pytest bench time-big-sweep kill-test-big clean
+.PHONY: all build deps sweep synthetic-data figures movies fit-real fit-real-coverage report charts stability auto-cost length-grids plan-check bdf-compare nightly slurm-test test lint pytest bench time-big-sweep kill-test-big clean
 
 all: build
 
@@ -134,6 +134,20 @@ auto-cost: build $(VENV)/.installed
 	echo "$$out" | grep 'sweep time'
 	$(VENV)/bin/python scripts/auto_cost.py
 	$(VENV)/bin/python scripts/splice_results.py results/auto-cost.md
+
+# What the length sweep needs of `auto` at four of its D: the largest interface error on
+# each grid of its ladder, of what it returns and of the fixed choice, against 16896
+# cells (experiments/auto/length-sweep-*.yaml): results/length-grids.md.
+length-grids: build $(VENV)/.installed
+	@mkdir -p results/length-grids
+	@set -e; for m in truth:auto/length-sweep-truth grids:auto/length-sweep-grids \
+	  fixed:cosine-length-sweep auto:auto/cosine-length-sweep; do \
+	  echo "== $${m#*:}"; \
+	  out=$$($(BIN) run experiments/$${m#*:}.yaml -o results/length-grids/$${m%%:*}.h5 -j 1 --quiet); \
+	  echo "$$out" | grep 'sweep time'; \
+	done
+	$(VENV)/bin/python scripts/length_grids.py
+	$(VENV)/bin/python scripts/splice_results.py results/length-grids.md
 
 # How close `plan`'s cost estimate comes to the measured cost: the paper's manifests and
 # experiments/auto/, one run at a time, against it: results/plan-check.md.

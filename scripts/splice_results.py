@@ -32,6 +32,7 @@ MADE_BY = {
     "bench.md": ("make bench", "scripts/bench_table.py"),
     "fit-real.md": ("make fit-real", "scripts/fit_real.py"),
     "fit-real-coverage.md": ("make fit-real-coverage", "tests/fit_real_coverage.rs"),
+    "length-grids.md": ("make length-grids", "scripts/length_grids.py"),
     "plan-check.md": ("make plan-check", "scripts/plan_check.py"),
 }
 
