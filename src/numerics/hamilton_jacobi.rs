@@ -36,11 +36,19 @@ fn smaller(a: f64, b: f64) -> f64 {
 /// with `|p|`) is evaluated, from the one-sided slopes `p_minus`, `p_plus` of `u`:
 /// `F̂ = max(F(p−), F(p+))` where `p− ≤ p+` (a kink), the minimum of `F` over
 /// `[p+, p−]` otherwise (a crest; `F(0)` when it contains 0). Returned as `|p*|`.
+///
+/// Written `max(|a|, |b|)`: the same number, to the bit, as `sqrt(max(a², b²))` (which
+/// this function computed until 2026-12-22), without a square root per cell. In binary
+/// floating point rounding to nearest, `sqrt(a ⊗ a) = |a|` wherever `a²` does not
+/// underflow, and `a ⊗ a` grows strictly with `|a|` there (the test below checks the
+/// result on 1.2e5 slopes from 1e-150 to 1e150). Face slopes are 0 or at least an ulp of `r` per
+/// cell, far above the underflow at 1e-154; below it only `p*²` would differ, by less
+/// than 1e-300, which the metric `√(1 + p²)` or `√(R² + p²)` does not see.
 #[inline(always)]
 pub fn godunov_slope(p_minus: f64, p_plus: f64) -> f64 {
     let a = p_minus.min(0.0);
     let b = p_plus.max(0.0);
-    (a * a).max(b * b).sqrt()
+    (-a).max(b)
 }
 
 /// Second-order ENO one-sided slopes of `u` at a cell, from the face differences
@@ -79,6 +87,34 @@ pub fn half_corrections(d: &[f64], out: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `godunov_slope` is the square root of the larger square, bit for bit, from
+    /// slopes of 1e-150 to 1e150 and their neighbours one ulp away.
+    #[test]
+    fn godunov_slope_is_the_root_of_the_larger_square() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        for e in (-498..498).step_by(5) {
+            for _ in 0..200 {
+                // A cheap generator (xorshift) for mantissas in [1, 2).
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                let m = 1.0 + (state >> 11) as f64 / (1u64 << 53) as f64;
+                let x = m * 2f64.powi(e);
+                for a in [x, x.next_down(), x.next_up()] {
+                    for (pm, pp) in [(-a, 0.5 * a), (-0.5 * a, a), (-a, a)] {
+                        let (l, r) = (pm.min(0.0), pp.max(0.0));
+                        let root = (l * l).max(r * r).sqrt();
+                        assert_eq!(
+                            godunov_slope(pm, pp).to_bits(),
+                            root.to_bits(),
+                            "{pm:e} {pp:e}"
+                        );
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn godunov_takes_the_steeper_side_at_a_kink_and_flat_at_a_crest() {

@@ -445,7 +445,7 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
 /// Whether every cell's `kf` is 1 (the constant law with `kf0 = 1`, the paper's units):
 /// the kernel then multiplies by the literal 1, which the compiler drops, and loads no
 /// `kf` (`kf · x` is `x` to the bit).
-fn unit_kf(phys: &Physics) -> bool {
+pub(super) fn unit_kf(phys: &Physics) -> bool {
     !phys.secretion_law.needs_curvature() && phys.kf0 == 1.0
 }
 

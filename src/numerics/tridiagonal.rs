@@ -123,17 +123,26 @@ impl CyclicFactor {
 }
 
 /// Non-periodic Thomas algorithm; `a[0]` and `c[n−1]` are ignored.
+///
+/// Each row waits for the one before (a division on the path), so the sweeps carry the
+/// previous row's `c'` and `d` in locals rather than reading back what they just stored:
+/// a load of a value still in the store queue would add its forwarding latency to every
+/// row. The arithmetic is the textbook sweep's, in the same order.
 fn thomas(a: &[f64], b: &[f64], c: &[f64], d: &mut [f64], c_prime: &mut [f64]) {
     let n = d.len();
-    c_prime[0] = c[0] / b[0];
-    d[0] /= b[0];
+    let (a, b, c, c_prime) = (&a[..n], &b[..n], &c[..n], &mut c_prime[..n]);
+    let (mut cp, mut dp) = (c[0] / b[0], d[0] / b[0]);
+    (c_prime[0], d[0]) = (cp, dp);
     for i in 1..n {
-        let m = 1.0 / (b[i] - a[i] * c_prime[i - 1]);
-        c_prime[i] = c[i] * m;
-        d[i] = (d[i] - a[i] * d[i - 1]) * m;
+        let m = 1.0 / (b[i] - a[i] * cp);
+        cp = c[i] * m;
+        dp = (d[i] - a[i] * dp) * m;
+        (c_prime[i], d[i]) = (cp, dp);
     }
+    let mut next = d[n - 1];
     for i in (0..n - 1).rev() {
-        d[i] -= c_prime[i] * d[i + 1];
+        next = d[i] - c_prime[i] * next;
+        d[i] = next;
     }
 }
 
