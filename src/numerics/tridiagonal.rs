@@ -29,9 +29,8 @@ pub fn solve_periodic(a: &[f64], b: &[f64], c: &[f64], d: &mut [f64], ws: &mut C
     ws.u.iter_mut().for_each(|x| *x = 0.0);
     ws.u[0] = gamma;
     ws.u[n - 1] = c[n - 1];
-    thomas(a, &ws.b_mod, c, d, &mut ws.c_prime);
     ws.z.copy_from_slice(&ws.u);
-    thomas(a, &ws.b_mod, c, &mut ws.z, &mut ws.c_prime);
+    thomas_two(a, &ws.b_mod, c, d, &mut ws.z, &mut ws.c_prime);
     let vx = d[0] + a[0] / gamma * d[n - 1];
     let vz = ws.z[0] + a[0] / gamma * ws.z[n - 1];
     let factor = vx / (1.0 + vz);
@@ -122,27 +121,38 @@ impl CyclicFactor {
     }
 }
 
+/// [`thomas`] for two right-hand sides `d` and `z` of one matrix at once, each the same
+/// numbers as its own sweep: the pivots, a division each on the sweep's critical path,
+/// are computed once for both.
+fn thomas_two(a: &[f64], b: &[f64], c: &[f64], d: &mut [f64], z: &mut [f64], c_prime: &mut [f64]) {
+    let n = d.len();
+    c_prime[0] = c[0] / b[0];
+    d[0] /= b[0];
+    z[0] /= b[0];
+    for i in 1..n {
+        let m = 1.0 / (b[i] - a[i] * c_prime[i - 1]);
+        c_prime[i] = c[i] * m;
+        d[i] = (d[i] - a[i] * d[i - 1]) * m;
+        z[i] = (z[i] - a[i] * z[i - 1]) * m;
+    }
+    for i in (0..n - 1).rev() {
+        d[i] -= c_prime[i] * d[i + 1];
+        z[i] -= c_prime[i] * z[i + 1];
+    }
+}
+
 /// Non-periodic Thomas algorithm; `a[0]` and `c[n−1]` are ignored.
-///
-/// Each row waits for the one before (a division on the path), so the sweeps carry the
-/// previous row's `c'` and `d` in locals rather than reading back what they just stored:
-/// a load of a value still in the store queue would add its forwarding latency to every
-/// row. The arithmetic is the textbook sweep's, in the same order.
 fn thomas(a: &[f64], b: &[f64], c: &[f64], d: &mut [f64], c_prime: &mut [f64]) {
     let n = d.len();
-    let (a, b, c, c_prime) = (&a[..n], &b[..n], &c[..n], &mut c_prime[..n]);
-    let (mut cp, mut dp) = (c[0] / b[0], d[0] / b[0]);
-    (c_prime[0], d[0]) = (cp, dp);
+    c_prime[0] = c[0] / b[0];
+    d[0] /= b[0];
     for i in 1..n {
-        let m = 1.0 / (b[i] - a[i] * cp);
-        cp = c[i] * m;
-        dp = (d[i] - a[i] * dp) * m;
-        (c_prime[i], d[i]) = (cp, dp);
+        let m = 1.0 / (b[i] - a[i] * c_prime[i - 1]);
+        c_prime[i] = c[i] * m;
+        d[i] = (d[i] - a[i] * d[i - 1]) * m;
     }
-    let mut next = d[n - 1];
     for i in (0..n - 1).rev() {
-        next = d[i] - c_prime[i] * next;
-        d[i] = next;
+        d[i] -= c_prime[i] * d[i + 1];
     }
 }
 
@@ -191,6 +201,25 @@ mod tests {
                 assert!((g - want).abs() < 2e-15 && (g - p).abs() < 2e-15);
             }
         }
+    }
+
+    /// Two right-hand sides swept at once are each the numbers of its own sweep.
+    #[test]
+    fn two_sweeps_at_once_are_each_sweep_to_the_bit() {
+        let n = 13;
+        let a: Vec<f64> = (0..n).map(|i| -0.3 - 0.01 * i as f64).collect();
+        let c: Vec<f64> = (0..n).map(|i| -0.2 + 0.02 * (i % 3) as f64).collect();
+        let b: Vec<f64> = (0..n).map(|i| 1.5 + 0.1 * (i % 4) as f64).collect();
+        let d0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+        let z0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.3).cos() * 1e-3).collect();
+        let (mut d, mut z, mut cp) = (d0.clone(), z0.clone(), vec![0.0; n]);
+        thomas_two(&a, &b, &c, &mut d, &mut z, &mut cp);
+        let (mut d1, mut z1) = (d0, z0);
+        thomas(&a, &b, &c, &mut d1, &mut cp);
+        thomas(&a, &b, &c, &mut z1, &mut cp);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&d), bits(&d1));
+        assert_eq!(bits(&z), bits(&z1));
     }
 
     #[test]
