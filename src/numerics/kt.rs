@@ -53,6 +53,9 @@ struct Workspace {
     rate: Vec<f64>,
     /// Each cell's metric, for a law that senses curvature over a length.
     metric: Vec<f64>,
+    /// The parabolic matrix's diffusion and drift coefficients at faces `0 ..= n`.
+    face_d: Vec<f64>,
+    face_c: Vec<f64>,
 }
 
 /// The secretory rate per cell and what it is computed from: the interface points and
@@ -307,6 +310,8 @@ impl<P: Parameterisation> Driver<KtSystem<P>> {
             diffusion: vec![0.0; n + 1],
             rate: vec![0.0; n],
             metric: Vec::new(),
+            face_d: Vec::new(),
+            face_c: Vec::new(),
         };
         let system = KtSystem {
             p,
@@ -361,31 +366,40 @@ impl<P: Parameterisation> Discretisation for KtSystem<P> {
         m.lower.resize(n, 0.0);
         m.diag.resize(n, 0.0);
         m.upper.resize(n, 0.0);
-        let mirror = self.ws.ends == Ends::Mirror;
         // Face k between cells k − 1 and k: flux = d (zeta_k − zeta_{k−1})/Δs − c (zeta_{k−1} + zeta_k)/2.
-        // No cells cross a mirror end: its face has no parabolic flux.
-        let face = |k: usize| {
-            if mirror && (k == 0 || k == n) {
-                return (0.0, 0.0);
-            }
-            let km = (k + n - 1) % n;
-            let q = self.p.parabolic_flux(
-                self.physics.whole.diffusivity,
-                0.5 * (r[km] + r[k]),
-                0.5 * (sigma[km] + sigma[k]),
-                (sigma[k] - sigma[km]) * inv_ds,
+        let (p, diffusivity) = (&self.p, self.physics.whole.diffusivity);
+        let face = |r_l: f64, r_r: f64, s_l: f64, s_r: f64| {
+            let q = p.parabolic_flux(
+                diffusivity,
+                0.5 * (r_l + r_r),
+                0.5 * (s_l + s_r),
+                (s_r - s_l) * inv_ds,
                 0.0,
                 0.0,
             );
             (q.diffusion * inv_ds, q.drift)
         };
-        let (mut dl, mut cl) = face(0);
+        let (fd, fc) = (&mut self.ws.face_d, &mut self.ws.face_c);
+        fd.resize(n + 1, 0.0);
+        fc.resize(n + 1, 0.0);
+        // Faces 1..n − 1 over equal-length views (no bounds checks: the division of each
+        // vectorises); face 0 across the wrap, and face n the same numbers.
+        let (r_l, r_r, s_l, s_r) = (&r[..n - 1], &r[1..], &sigma[..n - 1], &sigma[1..]);
+        for k in 0..n - 1 {
+            (fd[k + 1], fc[k + 1]) = face(r_l[k], r_r[k], s_l[k], s_r[k]);
+        }
+        (fd[0], fc[0]) = face(r[n - 1], r[0], sigma[n - 1], sigma[0]);
+        (fd[n], fc[n]) = (fd[0], fc[0]);
+        if self.ws.ends == Ends::Mirror {
+            // No cells cross a mirror end: its face has no parabolic flux.
+            (fd[0], fc[0], fd[n], fc[n]) = (0.0, 0.0, 0.0, 0.0);
+        }
+        let (dl, dr, cl, cr) = (&fd[..n], &fd[1..], &fc[..n], &fc[1..]);
+        let (lower, diag, upper) = (&mut m.lower[..n], &mut m.diag[..n], &mut m.upper[..n]);
         for i in 0..n {
-            let (dr, cr) = face(if mirror { i + 1 } else { (i + 1) % n });
-            m.lower[i] = (dl + 0.5 * cl) * inv_ds;
-            m.diag[i] = (-dr - 0.5 * cr - dl + 0.5 * cl) * inv_ds;
-            m.upper[i] = (dr - 0.5 * cr) * inv_ds;
-            (dl, cl) = (dr, cr);
+            lower[i] = (dl[i] + 0.5 * cl[i]) * inv_ds;
+            diag[i] = (-dr[i] - 0.5 * cr[i] - dl[i] + 0.5 * cl[i]) * inv_ds;
+            upper[i] = (dr[i] - 0.5 * cr[i]) * inv_ds;
         }
     }
 
