@@ -160,6 +160,14 @@ fn thomas(a: &[f64], b: &[f64], c: &[f64], d: &mut [f64], c_prime: &mut [f64]) {
 mod tests {
     use super::*;
 
+    /// A diagonally dominant tridiagonal matrix of `n` rows, as `(a, b, c)`.
+    fn dominant(n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let a = (0..n).map(|i| -0.3 - 0.01 * i as f64).collect();
+        let b = (0..n).map(|i| 1.5 + 0.1 * (i % 4) as f64).collect();
+        let c = (0..n).map(|i| -0.2 + 0.02 * (i % 3) as f64).collect();
+        (a, b, c)
+    }
+
     #[test]
     fn solves_a_plain_tridiagonal_system_ignoring_the_corners() {
         let n = 9;
@@ -183,9 +191,7 @@ mod tests {
     #[test]
     fn a_factored_cyclic_matrix_solves_like_solve_periodic() {
         let n = 11;
-        let a: Vec<f64> = (0..n).map(|i| -0.3 - 0.01 * i as f64).collect();
-        let c: Vec<f64> = (0..n).map(|i| -0.2 + 0.02 * (i % 3) as f64).collect();
-        let b: Vec<f64> = (0..n).map(|i| 1.5 + 0.1 * (i % 4) as f64).collect();
+        let (a, b, c) = dominant(n);
         let mut f = CyclicFactor::default();
         f.factor(&a, &b, &c);
         for k in 0..3 {
@@ -207,9 +213,7 @@ mod tests {
     #[test]
     fn two_sweeps_at_once_are_each_sweep_to_the_bit() {
         let n = 13;
-        let a: Vec<f64> = (0..n).map(|i| -0.3 - 0.01 * i as f64).collect();
-        let c: Vec<f64> = (0..n).map(|i| -0.2 + 0.02 * (i % 3) as f64).collect();
-        let b: Vec<f64> = (0..n).map(|i| 1.5 + 0.1 * (i % 4) as f64).collect();
+        let (a, b, c) = dominant(n);
         let d0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
         let z0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.3).cos() * 1e-3).collect();
         let (mut d, mut z, mut cp) = (d0.clone(), z0.clone(), vec![0.0; n]);
@@ -225,9 +229,7 @@ mod tests {
     #[test]
     fn solves_a_random_diagonally_dominant_cyclic_system() {
         let n = 11;
-        let a: Vec<f64> = (0..n).map(|i| -0.3 - 0.01 * i as f64).collect();
-        let c: Vec<f64> = (0..n).map(|i| -0.2 + 0.02 * (i % 3) as f64).collect();
-        let b: Vec<f64> = (0..n).map(|i| 1.5 + 0.1 * (i % 4) as f64).collect();
+        let (a, b, c) = dominant(n);
         let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
         let mut d: Vec<f64> = (0..n)
             .map(|i| a[i] * x[(i + n - 1) % n] + b[i] * x[i] + c[i] * x[(i + 1) % n])
