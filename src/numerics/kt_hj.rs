@@ -121,7 +121,9 @@ impl Workspace {
 }
 
 /// The geometry of the thickness `r` ([`Geometry`]): the one kept if it is of the same
-/// `r`, bit for bit, else computed into it.
+/// `r`, bit for bit, else computed into it. (`r` is the whole key: the grid, the ends and
+/// the parameterisation are the workspace's, fixed for its life; `with_ends` builds a
+/// new one.)
 fn geometry<'a, P: Parameterisation>(
     geo: &'a RefCell<Geometry>,
     p: &P,
