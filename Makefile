@@ -93,12 +93,13 @@ report: $(VENV)/.installed
 	$(VENV)/bin/python scripts/report.py
 
 # Work-precision charts and observed orders (experiments/accuracy/): every method on a
-# grid ladder for three scenes, one run at a time so wall times are not shared cores'.
+# grid ladder for three scenes, one run at a time and computed afresh, so that wall times
+# are this binary's and not shared cores'.
 ACCURACY := $(sort $(wildcard experiments/accuracy/*.yaml))
 charts: build $(VENV)/.installed
 	@mkdir -p results
 	@set -e; for m in $(ACCURACY); do \
-	  echo "== $$m"; $(BIN) run $$m -j 1 --quiet; \
+	  echo "== $$m"; $(BIN) run $$m -j 1 --quiet --force; \
 	done
 	$(VENV)/bin/python scripts/charts.py
 	$(VENV)/bin/python scripts/splice_results.py results/accuracy.md
@@ -118,16 +119,17 @@ stability: build $(VENV)/.installed
 	$(VENV)/bin/python scripts/stability_maps.py
 
 # `scheme: auto` (experiments/auto/, tolerance 1e-3 mm) against the fixed choices of
-# the paper manifests, both one run at a time: results/auto-cost.md. A run that fails,
+# the paper manifests, both one run at a time and computed afresh (a resumed run would
+# keep the wall time of the binary that made it): results/auto-cost.md. A run that fails,
 # or a result of the table that no longer holds (scripts/auto_cost.py), fails the target.
 AUTO_NAMES := circle-validation cosine-trench polygon-pores cosine-length-sweep bioscaffold-pores
 auto-cost: build $(VENV)/.installed
 	@mkdir -p results/auto-cost
 	@set -e; for n in $(AUTO_NAMES); do \
 	  echo "== $$n: fixed, then auto"; \
-	  out=$$($(BIN) run experiments/$$n.yaml -o results/auto-cost/fixed-$$n.h5 -j 1 --quiet); \
+	  out=$$($(BIN) run experiments/$$n.yaml -o results/auto-cost/fixed-$$n.h5 -j 1 --quiet --force); \
 	  echo "$$out" | grep 'sweep time'; \
-	  out=$$($(BIN) run experiments/auto/$$n.yaml -o results/auto-cost/auto-$$n.h5 -j 1 --quiet); \
+	  out=$$($(BIN) run experiments/auto/$$n.yaml -o results/auto-cost/auto-$$n.h5 -j 1 --quiet --force); \
 	  echo "$$out" | grep 'sweep time'; \
 	done
 	@set -e; out=$$($(BIN) run experiments/auto/reference-length-sweep.yaml -o results/auto-cost/reference-length-sweep.h5 --quiet); \
