@@ -1,5 +1,6 @@
 """Compare two result files bitwise: every dataset and every attribute, floats by their
 bits, except what differs on every run (wall times, creation time, commit and version).
+Run files and fit files alike.
 
     python scripts/compare_results.py A.h5 B.h5      # exit 1 and list what differs
 
@@ -10,7 +11,9 @@ import sys
 import h5py
 import numpy as np
 
-VOLATILE = {"wall_seconds", "created", "git_commit", "tool_version"}
+# A fit's `estimate_seconds` and `uncertainty_seconds` are wall times too.
+VOLATILE = {"wall_seconds", "created", "git_commit", "tool_version", "estimate_seconds",
+            "uncertainty_seconds"}
 # Dimension scales hold object references, equal whenever the layout is.
 REFERENCES = {"DIMENSION_LIST", "REFERENCE_LIST"}
 # `scheme: auto`'s ladder, "cells:integrator:outcome:seconds:error" per solve, carries
