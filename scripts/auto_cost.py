@@ -53,9 +53,7 @@ def distance(fixed, auto):
 def block_difference(coarse, fine):
     """Largest over the coarse cells and the given outputs of |r_coarse - r_fine averaged
     over each coarse cell| (the measure of `auto`'s estimate)."""
-    k = fine.shape[1] // coarse.shape[1]
-    blocks = fine.reshape(fine.shape[0], coarse.shape[1], k).mean(axis=2)
-    return float(np.abs(coarse - blocks).max())
+    return float(tgplot.block_errors(coarse, fine).max())
 
 
 def check_estimates(auto_file, reference_file):

@@ -29,16 +29,21 @@ def by_d_and_cells(name):
             for _, ds in tgplot.runs(DIR / f"{name}.h5")}
 
 
-def largest(coarse, fine):
-    """Largest |r_coarse - r_fine averaged over each coarse cell| over the cells and the
-    outputs, and where: (error, day, s)."""
+def errors(coarse, fine):
+    """[`tgplot.block_errors`] of two runs' `r` at the same outputs."""
     assert np.array_equal(coarse.time.values, fine.time.values)
-    rc, rf = coarse.r.values, fine.r.values
-    k = rf.shape[1] // rc.shape[1]
-    assert k * rc.shape[1] == rf.shape[1], (rc.shape, rf.shape)
-    diff = np.abs(rc - rf.reshape(rf.shape[0], rc.shape[1], k).mean(axis=2))
+    return tgplot.block_errors(coarse.r.values, fine.r.values)
+
+
+def largest(coarse, diff):
+    """The largest of `diff` (per output and cell of `coarse`) and where: (error, day, s)."""
     t, i = np.unravel_index(np.argmax(diff), diff.shape)
     return float(diff[t, i]), float(coarse.time[t]), float(coarse.s[i])
+
+
+def worst(run, ref):
+    """The largest error of `run` against `ref`."""
+    return largest(run, errors(run, ref))[0]
 
 
 def kinks(ref, day):
@@ -57,11 +62,8 @@ def from_kink(ref, day, s):
     return np.min(np.minimum(d, period - d), axis=1, initial=np.inf)
 
 
-def away_from_kinks(coarse, fine, ref, margin):
-    """[`largest`] over the cells farther than `margin` from every kink of `ref`."""
-    rc, rf = coarse.r.values, fine.r.values
-    k = rf.shape[1] // rc.shape[1]
-    diff = np.abs(rc - rf.reshape(rf.shape[0], rc.shape[1], k).mean(axis=2))
+def away_from_kinks(coarse, diff, ref, margin):
+    """The largest of `diff` over the cells farther than `margin` from every kink of `ref`."""
     s = coarse.s.values
     return max(float(diff[t][from_kink(ref, day, s) > margin].max(initial=0.0))
                for t, day in enumerate(coarse.time.values))
@@ -75,13 +77,14 @@ def main():
     rows, where = [], []
     for d in ds_values:
         ref = truth[(d, REFERENCE)]
-        own = largest(truth[(d, CHECK)], ref)[0]
+        own = worst(truth[(d, CHECK)], ref)
         if own > TOLERANCE / 5:
             failures.append(f"D = {d:g}: the reference's own error {own:.1e} mm is above a fifth of the tolerance")
-        errs = [largest(grids[(d, n)], ref) for n in GRIDS]
+        diffs = {n: errors(grids[(d, n)], ref) for n in GRIDS}
+        errs = [largest(grids[(d, n)], diffs[n]) for n in GRIDS]
         orders = [np.log2(a[0] / b[0]) for a, b in zip(errs, errs[1:])]
         (_, a), = [(n, ds) for (dd, n), ds in auto.items() if dd == d]
-        true = largest(a, ref)[0]
+        true = worst(a, ref)
         estimate = float(a.attrs["auto_error_estimate"])
         if true > estimate:
             failures.append(f"D = {d:g}: auto's estimate {estimate:.2e} is below its true error {true:.2e}")
@@ -89,11 +92,12 @@ def main():
         rows.append(f"| {d:.2g} | " + " | ".join(f"{e[0]:.1e}" for e in errs)
                     + f" | {' '.join(f'{o:.2f}' for o in orders)}"
                     + f" | {int(a.attrs['cells'])} (estimate {estimate:.1e}, true {true:.1e})"
-                    + f" | {largest(f, ref)[0]:.1e} | {own:.1e} |")
+                    + f" | {worst(f, ref):.1e} | {own:.1e} |")
         steps = " | ".join(str(int(grids[(d, n)].attrs["steps"])) for n in GRIDS)
         at = "; ".join(f"{n}: day {e[1]:.0f}, {from_kink(ref, e[1], e[2])[0]:.3f} mm"
                        for n, e in zip(GRIDS, errs))
-        away = " | ".join(f"{away_from_kinks(grids[(d, n)], ref, ref, MARGIN):.1e}" for n in (528, 1056))
+        away = " | ".join(f"{away_from_kinks(grids[(d, n)], diffs[n], ref, MARGIN):.1e}"
+                           for n in (528, 1056))
         where.append(f"| {d:.2g} | {steps} | {at} | {away} |")
     path = []
     for d in ds_values:

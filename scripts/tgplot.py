@@ -146,6 +146,14 @@ def runs(name):
         yield rid, run(name, rid)
 
 
+def block_errors(coarse, fine):
+    """|coarse − fine averaged over each coarse cell| per output and coarse cell, for
+    arrays (outputs, cells) whose fine cells nest in the coarse ones."""
+    k = fine.shape[1] // coarse.shape[1]
+    assert k * coarse.shape[1] == fine.shape[1], (coarse.shape, fine.shape)
+    return np.abs(coarse - fine.reshape(fine.shape[0], coarse.shape[1], k).mean(axis=2))
+
+
 def periodic_interp(s_ref, r_ref, period, s):
     """r_ref (given at s_ref, periodic with `period`) interpolated linearly to s."""
     return np.interp(s, np.concatenate([s_ref - period, s_ref, s_ref + period]), np.tile(r_ref, 3))
