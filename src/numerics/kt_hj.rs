@@ -274,6 +274,21 @@ impl<P: Parameterisation> Driver<KtHjSystem<P>> {
     }
 }
 
+impl<P: Parameterisation> KtHjSystem<P> {
+    /// [`geometry`] of the state `u`'s thickness (for the view and the health checks,
+    /// which take `&self`).
+    fn geometry_of(&self, u: &[f64]) -> Ref<'_, Geometry> {
+        let n = self.grid.cells;
+        geometry(
+            &self.ws.geo,
+            &self.p,
+            &u[..n],
+            1.0 / self.grid.ds,
+            self.ws.ends,
+        )
+    }
+}
+
 /// Right-hand side of the semi-discrete system at time `t`, and with `SPEEDS` the speeds
 /// that bound the step (zero without: the same `du`, without the stores and reductions);
 /// with `UNIT_KF` ([`unit_kf`]) `kf = 1` as a literal.
@@ -474,10 +489,7 @@ impl<P: Parameterisation> Discretisation for KtHjSystem<P> {
     fn view(&self, u: &[f64], t: f64) -> InterfaceView {
         let n = self.grid.cells;
         let decay = (-self.physics.whole.depletion_rate * t).exp();
-        let inv_ds = 1.0 / self.grid.ds;
-        let g = geometry(&self.ws.geo, &self.p, &u[..n], inv_ds, self.ws.ends)
-            .cell_g
-            .clone();
+        let g = self.geometry_of(u).cell_g.clone();
         let r = u[..n].to_vec();
         let eta: Vec<f64> = u[n..].iter().map(|z| decay * z).collect();
         let rho = eta.iter().zip(&g).map(|(e, g)| e / g).collect();
@@ -487,8 +499,7 @@ impl<P: Parameterisation> Discretisation for KtHjSystem<P> {
     fn health(&self, u: &[f64], t: f64) -> Health {
         let n = self.grid.cells;
         let decay = (-self.physics.whole.depletion_rate * t).exp();
-        let inv_ds = 1.0 / self.grid.ds;
-        let geo = geometry(&self.ws.geo, &self.p, &u[..n], inv_ds, self.ws.ends);
+        let geo = self.geometry_of(u);
         let cell = |i: usize| {
             let g = geo.cell_g[i];
             let eta = decay * u[n + i];
@@ -508,8 +519,7 @@ impl<P: Parameterisation> Discretisation for KtHjSystem<P> {
     fn health_bounds(&self, u: &[f64], t: f64) -> Option<HealthBounds> {
         let n = self.grid.cells;
         let decay = (-self.physics.whole.depletion_rate * t).exp();
-        let inv_ds = 1.0 / self.grid.ds;
-        let geo = geometry(&self.ws.geo, &self.p, &u[..n], inv_ds, self.ws.ends);
+        let geo = self.geometry_of(u);
         let zeta = &u[n..];
         let fill = |start: usize, len: usize, b: &mut CellBlock| {
             let cells = start..start + len;
