@@ -139,13 +139,17 @@ auto-cost: build $(VENV)/.installed
 
 # What the length sweep needs of `auto` at four of its D: the largest interface error on
 # each grid of its ladder, of what it returns and of the fixed choice, against 16896
-# cells (experiments/auto/length-sweep-*.yaml): results/length-grids.md.
+# cells; and at all 31 D what one solve of the cheapest grid within the tolerance costs
+# (experiments/auto/length-sweep-*.yaml): results/length-grids.md. The runs whose wall
+# times the budget compares are computed afresh (--force), the references resumed.
 length-grids: build $(VENV)/.installed
 	@mkdir -p results/length-grids
-	@set -e; for m in truth:auto/length-sweep-truth grids:auto/length-sweep-grids \
-	  fixed:cosine-length-sweep auto:auto/cosine-length-sweep; do \
+	@set -e; for m in truth:auto/length-sweep-truth every-truth:auto/length-sweep-every-truth \
+	  grids:auto/length-sweep-grids -every:auto/length-sweep-every-grid \
+	  -fixed:cosine-length-sweep -auto:auto/cosine-length-sweep; do \
+	  name=$${m%%:*}; force=; case $$name in -*) name=$${name#-}; force=--force;; esac; \
 	  echo "== $${m#*:}"; \
-	  out=$$($(BIN) run experiments/$${m#*:}.yaml -o results/length-grids/$${m%%:*}.h5 -j 1 --quiet); \
+	  out=$$($(BIN) run experiments/$${m#*:}.yaml -o results/length-grids/$$name.h5 -j 1 --quiet $$force); \
 	  echo "$$out" | grep 'sweep time'; \
 	done
 	$(VENV)/bin/python scripts/length_grids.py

@@ -4,9 +4,12 @@ solves on each grid of its ladder (experiments/auto/length-sweep-grids.yaml), of
 `auto` returns (experiments/auto/cosine-length-sweep.yaml) and of the sweep's fixed
 choice (experiments/cosine-length-sweep.yaml), against 16896 cells at an eighth of the
 step limit (length-sweep-truth.yaml), whose own error is its distance from 8448 cells.
-Writes results/length-grids.md; exits non-zero when the reference's own error is above
-a fifth of the tolerance (the table would then say little) or `auto`'s estimate is
-below its true error."""
+At all 31 D of the sweep (length-sweep-every-grid.yaml against 8448 cells at half the
+step, length-sweep-every-truth.yaml) it tables what a perfect `auto` would cost: one
+solve of the cheapest grid whose largest error is within the tolerance (or half of it),
+against the fixed choice's and `auto`'s wall times. Writes results/length-grids.md;
+exits non-zero when a reference's own error is above a fifth of the tolerance (the
+tables would then say little) or `auto`'s estimate is below its true error."""
 import sys
 
 import numpy as np
@@ -18,6 +21,11 @@ DIR = RESULTS / "length-grids"
 TOLERANCE = 1e-3
 GRIDS = [264, 528, 1056, 2112, 4224]
 REFERENCE, CHECK = 16896, 8448
+# The budget's grids and reference (every D of the sweep).
+EVERY_GRIDS = [132, 264, 528, 1056, 2112, 4224]
+EVERY_REFERENCE = 8448
+# The issue's target: the length sweep's `auto` within 3× its fixed choice.
+TARGET = 3.0
 # How far from a kink a cell must be to count as away from it (mm): four cells of 528.
 MARGIN = 0.05
 # Days at which the kinks' path is tabled.
@@ -69,6 +77,106 @@ def away_from_kinks(coarse, diff, ref, margin):
                for t, day in enumerate(coarse.time.values))
 
 
+def accepted_solve(run):
+    """The wall time of the solve an `auto` run returned: its ladder's (`auto_ladder`,
+    `cells:integrator:outcome:seconds:estimate` per solve) last solve on its grid."""
+    cells = int(run.attrs["cells"])
+    return [float(f[3]) for f in (step.split(":") for step in run.attrs["auto_ladder"].split())
+            if int(f[0]) == cells][-1]
+
+
+def accuracy_needed(every, refs, overhead, budget):
+    """The least factor (in steps of 0.1, up to 20) by which every grid's largest error
+    would have to shrink, at the same cost per solve, for `overhead` × one solve of the
+    cheapest grid within half the tolerance to fit `budget` over the sweep; "more than 20"
+    if none does."""
+    cost = {}
+    for (d, n), ds in every.items():
+        cost.setdefault(d, []).append((n, worst(ds, refs[(d, EVERY_REFERENCE)]),
+                                       float(ds.attrs["wall_seconds"])))
+    for factor in np.arange(1.0, 20.05, 0.1):
+        total = 0.0
+        for runs in cost.values():
+            ok = [w for n, e, w in sorted(runs) if e / factor <= TOLERANCE / 2]
+            total += ok[0] if ok else np.inf
+        if overhead * total <= budget:
+            return f"{factor:.1f}×"
+    return "more than 20×"
+
+
+def budget_tables(truth, failures):
+    """What a perfect `auto` would cost on the whole sweep: per D, the cheapest grid whose
+    largest error is within the tolerance and within half of it, and one solve's wall
+    time of each, beside the fixed choice's and `auto`'s; the sums, and their ratio to
+    the fixed choice's. The 8448-cell references' own error is checked against the
+    16896-cell ones at the D they share (appended to `failures` if above a fifth of the
+    tolerance)."""
+    every, refs = by_d_and_cells("every"), by_d_and_cells("every-truth")
+    fixed, auto = by_d_and_cells("fixed"), by_d_and_cells("auto")
+    own = [worst(refs[(d, EVERY_REFERENCE)], truth[(d, REFERENCE)])
+           for d, n in truth if n == REFERENCE]
+    if max(own) > TOLERANCE / 5:
+        failures.append(f"the budget's references are {max(own):.1e} mm from 16896 cells, "
+                        "above a fifth of the tolerance")
+    wall = lambda ds: float(ds.attrs["wall_seconds"])
+    one = lambda runs, d: next(ds for (dd, _), ds in runs.items() if dd == d)
+    totals = {"fixed": 0.0, "auto": 0.0, TOLERANCE: 0.0, TOLERANCE / 2: 0.0}
+    finer = 0
+    rows = []
+    for d in sorted({d for d, _ in every}):
+        ref = refs[(d, EVERY_REFERENCE)]
+        errs = {n: worst(every[(d, n)], ref) for n in EVERY_GRIDS}
+        picks = []
+        for tol in (TOLERANCE, TOLERANCE / 2):
+            n = next((n for n in EVERY_GRIDS if errs[n] <= tol), None)
+            if n is None:
+                failures.append(f"D = {d:g}: no grid up to {EVERY_GRIDS[-1]} within {tol:g} mm")
+                picks.append("none")
+                continue
+            totals[tol] += wall(every[(d, n)])
+            if tol < TOLERANCE and int(one(auto, d).attrs["cells"]) > n:
+                finer += 1
+            picks.append(f"{n} ({errs[n]:.1e}, {1e3 * wall(every[(d, n)]):.1f} ms)")
+        a, f = one(auto, d), one(fixed, d)
+        totals["auto"] += wall(a)
+        totals["fixed"] += wall(f)
+        rows.append(f"| {d:.3g} | " + " | ".join(f"{errs[n]:.1e}" for n in EVERY_GRIDS)
+                    + f" | {' | '.join(picks)} | {int(a.attrs['cells'])} ({1e3 * wall(a):.0f} ms)"
+                    + f" | {1e3 * wall(f):.1f} ms |")
+    per_d = [
+        "| D (mm²/d) | " + " | ".join(f"{n} cells" for n in EVERY_GRIDS)
+        + f" | cheapest within {TOLERANCE:g} mm (largest error, one solve) "
+        + f"| within {TOLERANCE / 2:g} mm | auto returns (whole ladder) | fixed choice |",
+        "|---|" + "---|" * len(EVERY_GRIDS) + "---|---|---|---|",
+        *rows]
+    fx = totals["fixed"]
+    overhead = float(np.median([wall(a) / accepted_solve(a) for a in auto.values()]))
+    need = accuracy_needed(every, refs, overhead, TARGET * fx)
+    budget = [
+        "| the length sweep's 31 runs | wall time (s) | / fixed choice |",
+        "|---|---|---|",
+        f"| fixed choice (slope front, IMEX-SSP2, 256 cells) | {fx:.3f} | 1 |",
+        f"| `auto` (ladder, time check and accepted solve) | {totals['auto']:.3f} "
+        f"| {totals['auto'] / fx:.1f} |",
+        f"| one solve of the cheapest grid within {TOLERANCE:g} mm | {totals[TOLERANCE]:.3f} "
+        f"| {totals[TOLERANCE] / fx:.2f} |",
+        f"| one solve of the cheapest grid within {TOLERANCE / 2:g} mm | "
+        f"{totals[TOLERANCE / 2]:.3f} | {totals[TOLERANCE / 2] / fx:.2f} |",
+        f"| the same with `auto`'s overhead ({overhead:.2f}× its accepted solve, the median "
+        f"over the sweep's runs) | {overhead * totals[TOLERANCE / 2]:.3f} "
+        f"| {overhead * totals[TOLERANCE / 2] / fx:.2f} |",
+        f"| (runs where `auto` returns a finer grid than the cheapest within half the "
+        f"tolerance: {finer} of {len(rows)}) | | |",
+        f"| the target ({TARGET:g}× the fixed choice) | {TARGET * fx:.3f} | {TARGET:g} |",
+        "| how many times smaller every grid's error must be (at the same cost per solve) for "
+        "`auto` with that overhead, accepting the cheapest grid within half the tolerance, to "
+        f"meet the target | {need} | |",
+        f"| (the budget's references' own error, at the {len(own)} D shared with 16896 cells) "
+        f"| {max(own):.1e} mm | |",
+    ]
+    return budget, per_d
+
+
 def main():
     truth, grids = by_d_and_cells("truth"), by_d_and_cells("grids")
     fixed, auto = by_d_and_cells("fixed"), by_d_and_cells("auto")
@@ -89,8 +197,11 @@ def main():
         if true > estimate:
             failures.append(f"D = {d:g}: auto's estimate {estimate:.2e} is below its true error {true:.2e}")
         (_, f), = [(n, ds) for (dd, n), ds in fixed.items() if dd == d]
+        ladder = {int(f[0]): float(f[4]) for f in (step.split(":") for step in a.attrs["auto_ladder"].split())}
+        ratios = " ".join(f"{ladder[n] / e[0]:.1f}" for n, e in zip(GRIDS, errs)
+                          if np.isfinite(ladder.get(n, np.nan)))
         rows.append(f"| {d:.2g} | " + " | ".join(f"{e[0]:.1e}" for e in errs)
-                    + f" | {' '.join(f'{o:.2f}' for o in orders)}"
+                    + f" | {' '.join(f'{o:.2f}' for o in orders)} | {ratios}"
                     + f" | {int(a.attrs['cells'])} (estimate {estimate:.1e}, true {true:.1e})"
                     + f" | {worst(f, ref):.1e} | {own:.1e} |")
         steps = " | ".join(str(int(grids[(d, n)].attrs["steps"])) for n in GRIDS)
@@ -111,12 +222,14 @@ def main():
             cells.append(f"{off.max(initial=0):.2f} mm, κ {float(snap.kappa.min()):.0f} /mm, "
                          f"ρ {float(snap.rho.max()):.3f} to {float(snap.rho.min()):.3f}")
         path.append(f"| {d:.2g} | " + " | ".join(cells) + " |")
+    budget, per_d = budget_tables(truth, failures)
     lines = [
         "# What the length sweep needs (make length-grids)", "",
         *block("errors", [
             f"| D (mm²/d) | {' | '.join(f'{n} cells' for n in GRIDS)} | observed orders "
+            "| `auto`'s ladder: its estimate / the true error, each grid it solved "
             f"| auto returns | fixed choice (slope front, 256) | reference's own error |",
-            "|---|" + "---|" * len(GRIDS) + "---|---|---|---|",
+            "|---|" + "---|" * len(GRIDS) + "---|---|---|---|---|",
             *rows]),
         "",
         *block("where", [
@@ -131,6 +244,10 @@ def main():
             + " | ".join(f"day {t}" for t in PATH_DAYS) + " |",
             "|---|" + "---|" * len(PATH_DAYS),
             *path]),
+        "",
+        *block("budget", budget),
+        "",
+        *block("budget-by-d", per_d),
     ]
     out = RESULTS / "length-grids.md"
     out.write_text("\n".join(lines) + "\n")
