@@ -107,10 +107,11 @@ def accuracy_needed(every, refs, overhead, budget):
 def budget_tables(truth, failures):
     """What a perfect `auto` would cost on the whole sweep: per D, the cheapest grid whose
     largest error is within the tolerance and within half of it, and one solve's wall
-    time of each, beside the fixed choice's and `auto`'s; the sums, and their ratio to
-    the fixed choice's. The 8448-cell references' own error is checked against the
-    16896-cell ones at the D they share (appended to `failures` if above a fifth of the
-    tolerance)."""
+    time of each, beside the fixed choice's and `auto`'s (with its estimate and true
+    error); the sums, and their ratio to the fixed choice's. Appended to `failures`: the
+    8448-cell references' own error (checked against the 16896-cell ones at the D they
+    share) above a fifth of the tolerance, and an `auto` estimate below its true error by
+    more than that own error."""
     every, refs = by_d_and_cells("every"), by_d_and_cells("every-truth")
     fixed, auto = by_d_and_cells("fixed"), by_d_and_cells("auto")
     own = [worst(refs[(d, EVERY_REFERENCE)], truth[(d, REFERENCE)])
@@ -121,7 +122,7 @@ def budget_tables(truth, failures):
     wall = lambda ds: float(ds.attrs["wall_seconds"])
     one = lambda runs, d: next(ds for (dd, _), ds in runs.items() if dd == d)
     totals = {"fixed": 0.0, "auto": 0.0, TOLERANCE: 0.0, TOLERANCE / 2: 0.0}
-    finer = 0
+    finer = below = beyond = 0
     rows = []
     for d in sorted({d for d, _ in every}):
         ref = refs[(d, EVERY_REFERENCE)]
@@ -138,10 +139,17 @@ def budget_tables(truth, failures):
                 finer += 1
             picks.append(f"{n} ({errs[n]:.1e}, {1e3 * wall(every[(d, n)]):.1f} ms)")
         a, f = one(auto, d), one(fixed, d)
+        true, estimate = worst(a, ref), float(a.attrs["auto_error_estimate"])
+        below += true > estimate
+        beyond += true - max(own) > estimate
+        if true - max(own) > estimate:
+            failures.append(f"D = {d:g}: auto's estimate {estimate:.2e} is below its true error "
+                            f"{true:.2e} by more than the reference's own error")
         totals["auto"] += wall(a)
         totals["fixed"] += wall(f)
         rows.append(f"| {d:.3g} | " + " | ".join(f"{errs[n]:.1e}" for n in EVERY_GRIDS)
-                    + f" | {' | '.join(picks)} | {int(a.attrs['cells'])} ({1e3 * wall(a):.0f} ms)"
+                    + f" | {' | '.join(picks)} | {int(a.attrs['cells'])} ({1e3 * wall(a):.0f} ms; "
+                    + f"estimate {estimate:.1e}, true {true:.1e})"
                     + f" | {1e3 * wall(f):.1f} ms |")
     per_d = [
         "| D (mm²/d) | " + " | ".join(f"{n} cells" for n in EVERY_GRIDS)
@@ -167,6 +175,8 @@ def budget_tables(truth, failures):
         f"| {overhead * totals[TOLERANCE / 2] / fx:.2f} |",
         f"| (runs where `auto` returns a finer grid than the cheapest within half the "
         f"tolerance: {finer} of {len(rows)}) | | |",
+        f"| (runs whose `auto` estimate is below their true error against these references: "
+        f"{below} of {len(rows)}, by more than the references' own error {beyond}) | | |",
         f"| the target ({TARGET:g}× the fixed choice) | {TARGET * fx:.3f} | {TARGET:g} |",
         "| how many times smaller every grid's error must be (at the same cost per solve) for "
         "`auto` with that overhead, accepting the cheapest grid within half the tolerance, to "
