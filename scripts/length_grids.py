@@ -85,21 +85,30 @@ def accepted_solve(run):
             if int(f[0]) == cells][-1]
 
 
-def accuracy_needed(every, refs, overhead, budget):
+def wall(run):
+    return float(run.attrs["wall_seconds"])
+
+
+def one(runs, d):
+    """The run of `runs` (by D and cells) at `d`: one per D."""
+    return next(ds for (dd, _), ds in runs.items() if dd == d)
+
+
+def cheapest(solves, within):
+    """The first of `solves` ((cells, largest error, wall) by cells) whose error is within
+    `within`, or None."""
+    return next((s for s in sorted(solves) if s[1] <= within), None)
+
+
+def accuracy_needed(solves, overhead, budget):
     """The least factor (in steps of 0.1, up to 20) by which every grid's largest error
     would have to shrink, at the same cost per solve, for `overhead` × one solve of the
-    cheapest grid within half the tolerance to fit `budget` over the sweep; "more than 20"
-    if none does."""
-    cost = {}
-    for (d, n), ds in every.items():
-        cost.setdefault(d, []).append((n, worst(ds, refs[(d, EVERY_REFERENCE)]),
-                                       float(ds.attrs["wall_seconds"])))
+    cheapest grid within half the tolerance to fit `budget` over the sweep (`solves`: per
+    D, (cells, largest error, wall) of each grid); "more than 20×" if none does."""
     for factor in np.arange(1.0, 20.05, 0.1):
-        total = 0.0
-        for runs in cost.values():
-            ok = [w for n, e, w in sorted(runs) if e / factor <= TOLERANCE / 2]
-            total += ok[0] if ok else np.inf
-        if overhead * total <= budget:
+        picks = [cheapest([(n, e / factor, w) for n, e, w in runs], TOLERANCE / 2)
+                 for runs in solves.values()]
+        if all(picks) and overhead * sum(p[2] for p in picks) <= budget:
             return f"{factor:.1f}×"
     return "more than 20×"
 
@@ -114,43 +123,41 @@ def budget_tables(truth, failures):
     more than that own error."""
     every, refs = by_d_and_cells("every"), by_d_and_cells("every-truth")
     fixed, auto = by_d_and_cells("fixed"), by_d_and_cells("auto")
-    own = [worst(refs[(d, EVERY_REFERENCE)], truth[(d, REFERENCE)])
-           for d, n in truth if n == REFERENCE]
-    if max(own) > TOLERANCE / 5:
-        failures.append(f"the budget's references are {max(own):.1e} mm from 16896 cells, "
+    own = max(worst(refs[(d, EVERY_REFERENCE)], truth[(d, REFERENCE)])
+              for d, n in truth if n == REFERENCE)
+    if own > TOLERANCE / 5:
+        failures.append(f"the budget's references are {own:.1e} mm from 16896 cells, "
                         "above a fifth of the tolerance")
-    wall = lambda ds: float(ds.attrs["wall_seconds"])
-    one = lambda runs, d: next(ds for (dd, _), ds in runs.items() if dd == d)
+    ds_values = sorted({d for d, _ in every})
+    solves = {d: [(n, worst(every[(d, n)], refs[(d, EVERY_REFERENCE)]), wall(every[(d, n)]))
+                  for n in EVERY_GRIDS] for d in ds_values}
     totals = {"fixed": 0.0, "auto": 0.0, TOLERANCE: 0.0, TOLERANCE / 2: 0.0}
     finer = below = beyond = 0
     rows = []
-    for d in sorted({d for d, _ in every}):
-        ref = refs[(d, EVERY_REFERENCE)]
-        errs = {n: worst(every[(d, n)], ref) for n in EVERY_GRIDS}
+    for d in ds_values:
+        a, f = one(auto, d), one(fixed, d)
         picks = []
-        for tol in (TOLERANCE, TOLERANCE / 2):
-            n = next((n for n in EVERY_GRIDS if errs[n] <= tol), None)
-            if n is None:
-                failures.append(f"D = {d:g}: no grid up to {EVERY_GRIDS[-1]} within {tol:g} mm")
+        for within in (TOLERANCE, TOLERANCE / 2):
+            pick = cheapest(solves[d], within)
+            if pick is None:
+                failures.append(f"D = {d:g}: no grid up to {EVERY_GRIDS[-1]} within {within:g} mm")
                 picks.append("none")
                 continue
-            totals[tol] += wall(every[(d, n)])
-            if tol < TOLERANCE and int(one(auto, d).attrs["cells"]) > n:
-                finer += 1
-            picks.append(f"{n} ({errs[n]:.1e}, {1e3 * wall(every[(d, n)]):.1f} ms)")
-        a, f = one(auto, d), one(fixed, d)
-        true, estimate = worst(a, ref), float(a.attrs["auto_error_estimate"])
+            totals[within] += pick[2]
+            picks.append(f"{pick[0]} ({pick[1]:.1e}, {1e3 * pick[2]:.1f} ms)")
+        half = cheapest(solves[d], TOLERANCE / 2)
+        finer += half is not None and int(a.attrs["cells"]) > half[0]
+        true, estimate = worst(a, refs[(d, EVERY_REFERENCE)]), float(a.attrs["auto_error_estimate"])
         below += true > estimate
-        beyond += true - max(own) > estimate
-        if true - max(own) > estimate:
+        if true - own > estimate:
+            beyond += 1
             failures.append(f"D = {d:g}: auto's estimate {estimate:.2e} is below its true error "
                             f"{true:.2e} by more than the reference's own error")
         totals["auto"] += wall(a)
         totals["fixed"] += wall(f)
-        rows.append(f"| {d:.3g} | " + " | ".join(f"{errs[n]:.1e}" for n in EVERY_GRIDS)
+        rows.append(f"| {d:.3g} | " + " | ".join(f"{e:.1e}" for _, e, _ in solves[d])
                     + f" | {' | '.join(picks)} | {int(a.attrs['cells'])} ({1e3 * wall(a):.0f} ms; "
-                    + f"estimate {estimate:.1e}, true {true:.1e})"
-                    + f" | {1e3 * wall(f):.1f} ms |")
+                    + f"estimate {estimate:.1e}, true {true:.1e}) | {1e3 * wall(f):.1f} ms |")
     per_d = [
         "| D (mm²/d) | " + " | ".join(f"{n} cells" for n in EVERY_GRIDS)
         + f" | cheapest within {TOLERANCE:g} mm (largest error, one solve) "
@@ -159,7 +166,7 @@ def budget_tables(truth, failures):
         *rows]
     fx = totals["fixed"]
     overhead = float(np.median([wall(a) / accepted_solve(a) for a in auto.values()]))
-    need = accuracy_needed(every, refs, overhead, TARGET * fx)
+    need = accuracy_needed(solves, overhead, TARGET * fx)
     budget = [
         "| the length sweep's 31 runs | wall time (s) | / fixed choice |",
         "|---|---|---|",
@@ -181,8 +188,8 @@ def budget_tables(truth, failures):
         "| how many times smaller every grid's error must be (at the same cost per solve) for "
         "`auto` with that overhead, accepting the cheapest grid within half the tolerance, to "
         f"meet the target | {need} | |",
-        f"| (the budget's references' own error, at the {len(own)} D shared with 16896 cells) "
-        f"| {max(own):.1e} mm | |",
+        f"| (the budget's references' own error, at the D shared with 16896 cells) "
+        f"| {own:.1e} mm | |",
     ]
     return budget, per_d
 
