@@ -137,7 +137,7 @@ auto-cost: build $(VENV)/.installed
 	$(VENV)/bin/python scripts/auto_cost.py
 	$(VENV)/bin/python scripts/splice_results.py results/auto-cost.md
 
-# What the length sweep needs of `auto` at four of its D: the largest interface error on
+# What the length sweep needs of `auto` at six of its D: the largest interface error on
 # each grid of its ladder, of what it returns and of the fixed choice, against 16896
 # cells; and at all 31 D what one solve of the cheapest grid within the tolerance costs
 # (experiments/auto/length-sweep-*.yaml): results/length-grids.md. The runs whose wall

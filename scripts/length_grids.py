@@ -1,4 +1,4 @@
-"""What the length sweep needs of `scheme: auto` (make length-grids): at four of its D,
+"""What the length sweep needs of `scheme: auto` (make length-grids): at six of its D,
 the largest interface error (over the cells and the daily outputs) of what `auto`
 solves on each grid of its ladder (experiments/auto/length-sweep-grids.yaml), of what
 `auto` returns (experiments/auto/cosine-length-sweep.yaml) and of the sweep's fixed

@@ -1,6 +1,6 @@
 # References for length-sweep-every-grid.yaml: the same front on 8448 cells at half the
 # step limit, at each of the sweep's 31 D (its own error is checked against
-# length-sweep-truth.yaml's 16896 cells at the four D they share). Daily outputs.
+# length-sweep-truth.yaml's 16896 cells at the six D they share). Daily outputs.
 name: length-sweep-every-truth
 geometry: {shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}
 physics:

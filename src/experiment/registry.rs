@@ -840,7 +840,7 @@ pub const PARAMS: &[Param] = &[
 
 /// What `scheme: auto` does, as it enters the id of its runs.
 pub const AUTO_REVISION: &str =
-    "4: hamilton-jacobi front unless concave-only, maximum-norm estimate, time check from the grid below";
+    "5: hamilton-jacobi front unless concave-only, maximum-norm estimate, time check from the grid below, first order unless second is observed";
 
 /// What `scheme: curve` does, as it enters the id of the runs it computes (those of
 /// `scheme: curve`, and of `auto` on an outline that only `curve` runs). Absent from the

@@ -31,7 +31,10 @@
 //! tolerance: the estimate is Richardson's, `|r_N − r_2N|` (largest over the coarse cells
 //! and the outputs, so that a notch at a kink counts) divided by `2^p − 1`, `p` the order observed over the last
 //! three solves (clamped to [1/2, 3]; 1, the lowest the charts show for `kt` on a
-//! resolved scene, until three solves exist). A grid is accepted when
+//! resolved scene, until three solves exist), and on `kt` at most 1 until every order
+//! observed is at least [`SECOND_ORDER_SHOWN`] (revision 5: at a moving kink the largest
+//! error converges at first order, and the orders observed wander above it). A grid is
+//! accepted when
 //! * the estimate is within half the tolerance ([`ACCEPT`]), or
 //! * the estimate is within the tolerance and the ladder is in its asymptotic range: the
 //!   last two observed orders agree within [`ORDER_AGREEMENT`], so the estimate's own
@@ -90,6 +93,14 @@ pub const ACCEPT: f64 = 0.5;
 pub const ORDER_AGREEMENT: f64 = 0.1;
 const MIN_ORDER: f64 = 0.5;
 const MAX_ORDER: f64 = 3.0;
+/// On `kt` the estimate assumes an order above 1 only where every order the ladder has
+/// observed (the last two) is at least this: the largest error sits at a moving kink,
+/// where it converges at first order, and the orders observed between kinked solves
+/// wander above it (the length sweep at D = 6.3e-5: 0.98, 0.92, 0.82, 1.62 over 264 to
+/// 4224 cells, and the true error of 4224 cells 0.93 of its difference from 2112; with
+/// p = 1.62 revision 4's estimate was 1.41e-4 mm against a true 2.09e-4). At second
+/// order, as on the length sweep at D ≥ 1e-3 (1.72, 1.92 ...), the observed order holds.
+pub const SECOND_ORDER_SHOWN: f64 = 1.5;
 const CONCAVE_ONLY_SAFETY: f64 = 0.4;
 /// The time check from the grid below counts its step as halved when it takes at least
 /// this many times the steps.
@@ -423,7 +434,7 @@ impl Ladder {
             .prev_diff
             .filter(|d| *d > 0.0 && diff > 0.0)
             .map(|d| (d / diff).log2());
-        let order = observed.map_or(1.0, |p| p.clamp(MIN_ORDER, MAX_ORDER));
+        let order = assumed_order(self.compare, self.prev_order, observed);
         let estimate = diff / (2f64.powf(order) - 1.0);
         let asymptotic = matches!(
             (self.prev_order, observed),
@@ -442,6 +453,23 @@ impl Ladder {
             estimate,
             accepted,
         }
+    }
+}
+
+/// The order Richardson's estimate assumes, from the orders observed over the last three
+/// solves (`observed`) and the three before (`prev`): the observed one clamped to
+/// [`MIN_ORDER`, `MAX_ORDER`] (1 until one is observed), and on `kt` at most 1 unless
+/// every order observed is at least [`SECOND_ORDER_SHOWN`].
+fn assumed_order(compare: Compare, prev: Option<f64>, observed: Option<f64>) -> f64 {
+    let order = observed.map_or(1.0, |p| p.clamp(MIN_ORDER, MAX_ORDER));
+    let shown = [prev, observed]
+        .iter()
+        .flatten()
+        .all(|p| *p >= SECOND_ORDER_SHOWN);
+    if compare == Compare::Cells && !shown {
+        order.min(1.0)
+    } else {
+        order
     }
 }
 
@@ -987,4 +1015,26 @@ fn finish(
         ladder: ladder.join(" "),
     });
     rec
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A `kt` ladder assumes first order until it has shown second: the length sweep's
+    /// orders at D = 6.3e-5 (0.82 then 1.62, a kink) give 1, at D = 1e-3 (1.72, 1.92) 1.92;
+    /// one observed order of 1.87 (three solves) counts as shown; below
+    /// [`MIN_ORDER`] it is clamped; `curve`'s ladder keeps what it observes.
+    #[test]
+    fn kt_assumes_first_order_until_second_is_observed() {
+        let cells = Compare::Cells;
+        assert_eq!(assumed_order(cells, None, None), 1.0);
+        assert_eq!(assumed_order(cells, Some(0.82), Some(1.62)), 1.0);
+        assert_eq!(assumed_order(cells, Some(1.62), Some(1.38)), 1.0);
+        assert_eq!(assumed_order(cells, Some(1.72), Some(1.92)), 1.92);
+        assert_eq!(assumed_order(cells, None, Some(1.87)), 1.87);
+        assert_eq!(assumed_order(cells, None, Some(0.2)), MIN_ORDER);
+        assert_eq!(assumed_order(cells, Some(2.0), Some(4.0)), MAX_ORDER);
+        assert_eq!(assumed_order(Compare::Fronts, Some(0.9), Some(1.4)), 1.4);
+    }
 }
