@@ -59,9 +59,11 @@ fn auto_meets_its_tolerance_in_three_scenes() {
     }
     // The cosine trench and the square pore against references at least 4 times finer
     // than what auto picks at this tolerance (on the Hamilton–Jacobi front, as auto).
-    // Measured (largest over cells and outputs): cosine 528 cells, estimate 2.8e-4, true
-    // 1.6e-4 mm; square 512 cells, 2.6e-4 and 8.6e-5; cosine D = 1, 528 cells, 3.6e-4 and
-    // 3.1e-4 mm (auto revision 4; revision 3's estimates were 2.3e-4, 1.3e-4, 3.1e-4).
+    // Measured (largest over cells and outputs; auto revision 5, revision 2 of the
+    // Hamilton–Jacobi front, 2026-12-25): cosine 528 cells, estimate 1.38e-4, true 8.05e-5
+    // mm; square 512 cells, 2.19e-4 and 5.98e-5; cosine D = 1, 528 cells, 2.06e-4 and
+    // 1.52e-4 mm (revision 1 of the front, auto revision 4: 2.8e-4 and 1.6e-4, 2.6e-4 and
+    // 8.6e-5, 3.6e-4 and 3.1e-4).
     let tolerance = 1e-3;
     for (name, substrate, d, end, reference_cells) in [
         ("cosine", cosine(), 0.0075, 25.0, 4224),
@@ -114,8 +116,10 @@ fn auto_meets_its_tolerance_in_three_scenes() {
 /// the time check from the grid below (revision 4): the 2112-cell solve at safety 0.8 is
 /// returned, its time error taken as 1056 cells' from safety 0.8 to 0.4 (whose step is
 /// 2112's): estimate 5.70e-4 (space 2.14e-4, time 3.56e-4) against a true error of
-/// 2.27e-4. The reference is 4 × finer at an eighth of the step (its own time error,
-/// against half that step again, 2e-5 mm).
+/// 2.27e-4 (revision 1 of the front; on revision 2, auto revision 5, 2026-12-25: 2112
+/// cells, estimate 4.11e-4 with time 1.60e-4, true error 1.53e-4). The reference is 4 ×
+/// finer at an eighth of the step (its own time error, against half that step again,
+/// 2e-5 mm).
 #[test]
 fn auto_estimate_covers_the_time_error_of_its_step() {
     let (d, end, reference_cells) = (1e-5, 10.0, 8448);
@@ -163,9 +167,11 @@ fn auto_estimate_covers_the_time_error_of_its_step() {
 /// solved at half the step once, and where that leaves time within half the tolerance the
 /// ladder goes on, the half-step solve then being the next grid's check from below (no
 /// solve of its own): the length sweep's cosine at D = 1e-5 over 100 days accepts 2112
-/// cells with space 9.1e-4 mm, takes time 4.0e-4 from 2112 cells at safety 0.4, and
+/// cells with space 8.57e-4 mm, takes time 2.93e-4 from 2112 cells at safety 0.4, and
 /// meets the tolerance on 4224 cells at the ladder's step (against the 16896-cell
-/// reference at safety 0.1, daily outputs: true error 4.8e-4 mm, estimate 9.3e-4).
+/// reference at safety 0.1, daily outputs: true error 2.1e-4 mm, estimate 6.8e-4; auto
+/// revision 5 and revision 2 of the front, `make length-grids`, 2026-12-25; revision 1's
+/// were space 9.1e-4, time 4.0e-4, true 4.8e-4, estimate 9.3e-4).
 #[test]
 fn auto_goes_on_from_a_same_grid_check_and_reuses_it() {
     let rec = run(&auto(
