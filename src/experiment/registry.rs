@@ -840,7 +840,12 @@ pub const PARAMS: &[Param] = &[
 
 /// What `scheme: auto` does, as it enters the id of its runs.
 pub const AUTO_REVISION: &str =
-    "5: hamilton-jacobi front unless concave-only, maximum-norm estimate, time check from the grid below, first order unless second is observed";
+    "4: hamilton-jacobi front unless concave-only, maximum-norm estimate, time check from the grid below";
+
+/// What `auto`'s ladder on `kt` assumes of the order (revision 5 of `auto`), as it enters
+/// the id of the runs whose numbers it can change ([`auto_on_kt`]). Absent from the ids of
+/// earlier revisions and of the runs it does not change, so those keep theirs.
+pub const AUTO_ORDER_REVISION: &str = "5: first order on kt unless second is observed";
 
 /// What `scheme: curve` does, as it enters the id of the runs it computes (those of
 /// `scheme: curve`, and of `auto` on an outline that only `curve` runs). Absent from the
@@ -883,7 +888,20 @@ pub const DERIVED: &[(u8, &str, IdText)] = &[
         let explicit = s.numerics.front == crate::numerics::Front::HamiltonJacobi;
         (explicit || auto_on_hamilton_jacobi(s)).then(|| HAMILTON_JACOBI_REVISION.into())
     }),
+    (26, "numerics.auto_order", |s| {
+        auto_on_kt(s).then(|| AUTO_ORDER_REVISION.into())
+    }),
 ];
+
+/// Whether revision 5's assumed order can change the run's numbers: `auto` on `kt` (not on
+/// an outline that is not star-shaped, which `curve` solves, whose ladder it does not
+/// change), and not on a scene that stays uniform along the interface (a circle's ladder
+/// accepts on its second solve, before any order is observed, where revisions 4 and 5
+/// both assume 1: compared bit for bit on experiments/auto/circle-validation).
+fn auto_on_kt(s: &RunSpec) -> bool {
+    use crate::simulation::auto;
+    s.numerics.scheme.is_auto() && auto::runs_kt(s) && !auto::uniform(s)
+}
 
 /// Whether `auto` solves the run on the Hamilton–Jacobi front with numbers that its
 /// revision 2 changed: not under the concave-only law (the slope front), not on an
@@ -1185,7 +1203,7 @@ time: {end: 0.01, output_interval: 0.005}
             .chain(DERIVED.iter().map(|d| d.0))
             .collect();
         slots.sort();
-        assert_eq!(slots, (1..=25).collect::<Vec<u8>>());
+        assert_eq!(slots, (1..=26).collect::<Vec<u8>>());
         for p in params().filter(|p| matches!(p.id, Id::UnlessDefault)) {
             assert!(matches!(p.default, Fallback::Value(_)), "{}", p.key);
             assert!(matches!(p.stored, Stored::UnlessDefault(_)), "{}", p.key);

@@ -155,8 +155,9 @@ def test_values_are_what_the_solver_reported(tool, tmp_path):
 
 
 # The fixture's run whose id revision 2 of the Hamilton-Jacobi front changed (the cosine
-# under auto): (its id in the fixture, its id now).
-REVISED = ("r873cd85b3a56", "rc6955edffec1")
+# under auto), and then revision 5 of auto (its assumed order on kt): (its id in the
+# fixture, its id now).
+REVISED = ("r873cd85b3a56", "r89922119d280")
 
 
 @pytest.mark.parametrize("version", [1, 2, 3])
