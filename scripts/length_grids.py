@@ -77,12 +77,18 @@ def away_from_kinks(coarse, diff, ref, margin):
                for t, day in enumerate(coarse.time.values))
 
 
+def ladder(run):
+    """An `auto` run's ladder (`auto_ladder`, `cells:integrator:outcome:seconds:difference`
+    per solve, the difference from the solve on half its cells, NaN for the first) as
+    (cells, seconds, difference) per solve."""
+    return [(int(f[0]), float(f[3]), float(f[4]))
+            for f in (step.split(":") for step in run.attrs["auto_ladder"].split())]
+
+
 def accepted_solve(run):
-    """The wall time of the solve an `auto` run returned: its ladder's (`auto_ladder`,
-    `cells:integrator:outcome:seconds:estimate` per solve) last solve on its grid."""
+    """The wall time of the solve an `auto` run returned: its ladder's last on its grid."""
     cells = int(run.attrs["cells"])
-    return [float(f[3]) for f in (step.split(":") for step in run.attrs["auto_ladder"].split())
-            if int(f[0]) == cells][-1]
+    return [seconds for n, seconds, _ in ladder(run) if n == cells][-1]
 
 
 def wall(run):
@@ -136,16 +142,13 @@ def budget_tables(truth, failures):
     rows = []
     for d in ds_values:
         a, f = one(auto, d), one(fixed, d)
-        picks = []
-        for within in (TOLERANCE, TOLERANCE / 2):
-            pick = cheapest(solves[d], within)
+        picks = {within: cheapest(solves[d], within) for within in (TOLERANCE, TOLERANCE / 2)}
+        for within, pick in picks.items():
             if pick is None:
                 failures.append(f"D = {d:g}: no grid up to {EVERY_GRIDS[-1]} within {within:g} mm")
-                picks.append("none")
-                continue
-            totals[within] += pick[2]
-            picks.append(f"{pick[0]} ({pick[1]:.1e}, {1e3 * pick[2]:.1f} ms)")
-        half = cheapest(solves[d], TOLERANCE / 2)
+            else:
+                totals[within] += pick[2]
+        half = picks[TOLERANCE / 2]
         finer += half is not None and int(a.attrs["cells"]) > half[0]
         true, estimate = worst(a, refs[(d, EVERY_REFERENCE)]), float(a.attrs["auto_error_estimate"])
         below += true > estimate
@@ -156,7 +159,9 @@ def budget_tables(truth, failures):
         totals["auto"] += wall(a)
         totals["fixed"] += wall(f)
         rows.append(f"| {d:.3g} | " + " | ".join(f"{e:.1e}" for _, e, _ in solves[d])
-                    + f" | {' | '.join(picks)} | {int(a.attrs['cells'])} ({1e3 * wall(a):.0f} ms; "
+                    + " | " + " | ".join("none" if p is None else f"{p[0]} ({p[1]:.1e}, {1e3 * p[2]:.1f} ms)"
+                                         for p in picks.values())
+                    + f" | {int(a.attrs['cells'])} ({1e3 * wall(a):.0f} ms; "
                     + f"estimate {estimate:.1e}, true {true:.1e}) | {1e3 * wall(f):.1f} ms |")
     per_d = [
         "| D (mm²/d) | " + " | ".join(f"{n} cells" for n in EVERY_GRIDS)
@@ -208,15 +213,15 @@ def main():
         diffs = {n: errors(grids[(d, n)], ref) for n in GRIDS}
         errs = [largest(grids[(d, n)], diffs[n]) for n in GRIDS]
         orders = [np.log2(a[0] / b[0]) for a, b in zip(errs, errs[1:])]
-        (_, a), = [(n, ds) for (dd, n), ds in auto.items() if dd == d]
+        a = one(auto, d)
         true = worst(a, ref)
         estimate = float(a.attrs["auto_error_estimate"])
         if true > estimate:
             failures.append(f"D = {d:g}: auto's estimate {estimate:.2e} is below its true error {true:.2e}")
-        (_, f), = [(n, ds) for (dd, n), ds in fixed.items() if dd == d]
-        ladder = {int(f[0]): float(f[4]) for f in (step.split(":") for step in a.attrs["auto_ladder"].split())}
-        ratios = " ".join(f"{ladder[n] / e[0]:.1f}" for n, e in zip(GRIDS, errs)
-                          if np.isfinite(ladder.get(n, np.nan)))
+        f = one(fixed, d)
+        differences = {n: diff for n, _, diff in ladder(a)}
+        ratios = " ".join(f"{differences[n] / e[0]:.1f}" for n, e in zip(GRIDS, errs)
+                          if np.isfinite(differences.get(n, np.nan)))
         rows.append(f"| {d:.2g} | " + " | ".join(f"{e[0]:.1e}" for e in errs)
                     + f" | {' '.join(f'{o:.2f}' for o in orders)} | {ratios}"
                     + f" | {int(a.attrs['cells'])} (estimate {estimate:.1e}, true {true:.1e})"
@@ -244,7 +249,7 @@ def main():
         "# What the length sweep needs (make length-grids)", "",
         *block("errors", [
             f"| D (mm²/d) | {' | '.join(f'{n} cells' for n in GRIDS)} | observed orders "
-            "| `auto`'s ladder: its estimate / the true error, each grid it solved "
+            "| `auto`'s ladder: each grid's difference from the grid below / its true error "
             f"| auto returns | fixed choice (slope front, 256) | reference's own error |",
             "|---|" + "---|" * len(GRIDS) + "---|---|---|---|---|",
             *rows]),
