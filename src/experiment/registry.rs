@@ -910,11 +910,7 @@ fn auto_on_kt(s: &RunSpec) -> bool {
 /// numbers are revision 1's to the bit, compared on circles of radius 0.2 and 1 at two
 /// D and two tolerances).
 fn auto_on_hamilton_jacobi(s: &RunSpec) -> bool {
-    use crate::simulation::auto;
-    s.numerics.scheme.is_auto()
-        && auto::runs_kt(s)
-        && auto::kt_front(s) == crate::numerics::Front::HamiltonJacobi
-        && !auto::uniform(s)
+    auto_on_kt(s) && crate::simulation::auto::kt_front(s) == crate::numerics::Front::HamiltonJacobi
 }
 
 /// The outline file a run's pore was traced from, if any.

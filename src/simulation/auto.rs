@@ -96,7 +96,7 @@ const MAX_ORDER: f64 = 3.0;
 /// On `kt` the estimate assumes an order above 1 only where every order the ladder has
 /// observed (the last two) is at least this: the largest error sits at a moving kink,
 /// where it converges at first order, and the orders observed between kinked solves
-/// wander above it (the length sweep at D = 6.3e-5: 0.98, 0.92, 0.82, 1.62 over 264 to
+/// wander above it (the length sweep at D = 6.3e-5: 1.02, 0.92, 0.82, 1.62 over 264 to
 /// 4224 cells, and the true error of 4224 cells 0.93 of its difference from 2112; with
 /// p = 1.62 revision 4's estimate was 1.41e-4 mm against a true 2.09e-4). At second
 /// order, as on the length sweep at D ≥ 1e-3 (1.72, 1.92 ...), the observed order holds.
