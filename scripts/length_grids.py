@@ -21,9 +21,6 @@ DIR = RESULTS / "length-grids"
 TOLERANCE = 1e-3
 GRIDS = [264, 528, 1056, 2112, 4224]
 REFERENCE, CHECK = 16896, 8448
-# The budget's grids and reference (every D of the sweep).
-EVERY_GRIDS = [132, 264, 528, 1056, 2112, 4224]
-EVERY_REFERENCE = 8448
 # The issue's target: the length sweep's `auto` within 3× its fixed choice.
 TARGET = 3.0
 # How far from a kink a cell must be to count as away from it (mm): four cells of 528.
@@ -129,14 +126,17 @@ def budget_tables(truth, failures):
     more than that own error."""
     every, refs = by_d_and_cells("every"), by_d_and_cells("every-truth")
     fixed, auto = by_d_and_cells("fixed"), by_d_and_cells("auto")
-    own = max(worst(refs[(d, EVERY_REFERENCE)], truth[(d, REFERENCE)])
+    # The grids and the reference's, as their manifests give them.
+    grids = sorted({n for _, n in every})
+    (reference,) = {n for _, n in refs}
+    own = max(worst(refs[(d, reference)], truth[(d, REFERENCE)])
               for d, n in truth if n == REFERENCE)
     if own > TOLERANCE / 5:
         failures.append(f"the budget's references are {own:.1e} mm from 16896 cells, "
                         "above a fifth of the tolerance")
     ds_values = sorted({d for d, _ in every})
-    solves = {d: [(n, worst(every[(d, n)], refs[(d, EVERY_REFERENCE)]), wall(every[(d, n)]))
-                  for n in EVERY_GRIDS] for d in ds_values}
+    solves = {d: [(n, worst(every[(d, n)], refs[(d, reference)]), wall(every[(d, n)]))
+                  for n in grids] for d in ds_values}
     totals = {"fixed": 0.0, "auto": 0.0, TOLERANCE: 0.0, TOLERANCE / 2: 0.0}
     finer = below = beyond = 0
     rows = []
@@ -145,12 +145,12 @@ def budget_tables(truth, failures):
         picks = {within: cheapest(solves[d], within) for within in (TOLERANCE, TOLERANCE / 2)}
         for within, pick in picks.items():
             if pick is None:
-                failures.append(f"D = {d:g}: no grid up to {EVERY_GRIDS[-1]} within {within:g} mm")
+                failures.append(f"D = {d:g}: no grid up to {grids[-1]} within {within:g} mm")
             else:
                 totals[within] += pick[2]
         half = picks[TOLERANCE / 2]
         finer += half is not None and int(a.attrs["cells"]) > half[0]
-        true, estimate = worst(a, refs[(d, EVERY_REFERENCE)]), float(a.attrs["auto_error_estimate"])
+        true, estimate = worst(a, refs[(d, reference)]), float(a.attrs["auto_error_estimate"])
         below += true > estimate
         if true - own > estimate:
             beyond += 1
@@ -164,10 +164,10 @@ def budget_tables(truth, failures):
                     + f" | {int(a.attrs['cells'])} ({1e3 * wall(a):.0f} ms; "
                     + f"estimate {estimate:.1e}, true {true:.1e}) | {1e3 * wall(f):.1f} ms |")
     per_d = [
-        "| D (mm²/d) | " + " | ".join(f"{n} cells" for n in EVERY_GRIDS)
+        "| D (mm²/d) | " + " | ".join(f"{n} cells" for n in grids)
         + f" | cheapest within {TOLERANCE:g} mm (largest error, one solve) "
         + f"| within {TOLERANCE / 2:g} mm | auto returns (whole ladder) | fixed choice |",
-        "|---|" + "---|" * len(EVERY_GRIDS) + "---|---|---|---|",
+        "|---|" + "---|" * len(grids) + "---|---|---|---|",
         *rows]
     fx = totals["fixed"]
     overhead = float(np.median([wall(a) / accepted_solve(a) for a in auto.values()]))
