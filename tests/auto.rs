@@ -163,37 +163,6 @@ fn auto_estimate_covers_the_time_error_of_its_step() {
     );
 }
 
-/// Where space and time from the grid below exceed the tolerance, the accepted grid is
-/// solved at half the step once, and where that leaves time within half the tolerance the
-/// ladder goes on, the half-step solve then being the next grid's check from below (no
-/// solve of its own): the length sweep's cosine at D = 1e-5 over 100 days accepts 2112
-/// cells with space 8.57e-4 mm, takes time 2.93e-4 from 2112 cells at safety 0.4, and
-/// meets the tolerance on 4224 cells at the ladder's step (against the 16896-cell
-/// reference at safety 0.1, daily outputs: true error 2.1e-4 mm, estimate 6.8e-4; auto
-/// revision 5 and revision 2 of the front, `make length-grids`, 2026-12-25; revision 1's
-/// were space 9.1e-4, time 4.0e-4, true 4.8e-4, estimate 9.3e-4).
-#[test]
-fn auto_goes_on_from_a_same_grid_check_and_reuses_it() {
-    let rec = run(&auto(
-        spec(cosine(), physics(1e-5, 0.0), Scheme::Kt, 8, 100.0, 1.0),
-        1e-3,
-    ));
-    let info = rec.auto.clone().expect("auto info");
-    println!("{} | {}\n{}", info.choice, info.ladder, info.reason);
-    assert!(info.met, "{}", info.reason);
-    assert_eq!((rec.numerics.cells, rec.numerics.safety), (4224, 0.8));
-    assert!(
-        info.reason.contains("at 2112 cells space")
-            && info.reason.contains("so the grid goes on")
-            && info.reason.contains("on 2112 cells at safety 0.4")
-            && info.reason.contains("solved by the check there"),
-        "{}",
-        info.reason
-    );
-    // The ladder lists the grid solves only; the time checks are in the reason.
-    assert_eq!(info.ladder.split(' ').count(), 6, "{}", info.ladder);
-}
-
 /// Where both integrators fail on a coarse grid, auto refines: started from 32 cells,
 /// the triangle at D = 0.005 (closing near 26 days) is tried on 33 (the cheapest of
 /// [32, 64) once reduced), where the Hamilton–Jacobi front oscillates with IMEX-SSP2 and

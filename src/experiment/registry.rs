@@ -847,6 +847,14 @@ pub const AUTO_REVISION: &str =
 /// earlier revisions and of the runs it does not change, so those keep theirs.
 pub const AUTO_ORDER_REVISION: &str = "5: first order on kt unless second is observed";
 
+/// What revision 6 of `auto` changed on `kt`'s ladders over scenes that are not uniform
+/// (the time check from below read by its ratio of steps, SSP-RK3 where `plan`'s cost
+/// model puts it below IMEX-SSP2), as it enters the id of those runs ([`auto_on_kt`]).
+/// Absent from the ids of earlier revisions and of the runs it does not change (`curve`'s
+/// ladders and uniform scenes keep revision 4's check), so those keep theirs.
+pub const AUTO_KT_REVISION: &str =
+    "6: time check from below divided by its step ratio less one; ssp-rk3 where plan's cost model puts it below imex-ssp2";
+
 /// What `scheme: curve` does, as it enters the id of the runs it computes (those of
 /// `scheme: curve`, and of `auto` on an outline that only `curve` runs). Absent from the
 /// ids of its first version, so those keep theirs.
@@ -891,13 +899,17 @@ pub const DERIVED: &[(u8, &str, IdText)] = &[
     (26, "numerics.auto_order", |s| {
         auto_on_kt(s).then(|| AUTO_ORDER_REVISION.into())
     }),
+    (27, "numerics.auto_kt", |s| {
+        auto_on_kt(s).then(|| AUTO_KT_REVISION.into())
+    }),
 ];
 
-/// Whether revision 5's assumed order can change the run's numbers: `auto` on `kt` (not on
-/// an outline that is not star-shaped, which `curve` solves, whose ladder it does not
+/// Whether revisions 5 and 6 can change the run's numbers: `auto` on `kt` (not on an
+/// outline that is not star-shaped, which `curve` solves, whose ladder they do not
 /// change), and not on a scene that stays uniform along the interface (a circle's ladder
 /// accepts on its second solve, before any order is observed, where revisions 4 and 5
-/// both assume 1: compared bit for bit on experiments/auto/circle-validation).
+/// both assume 1: compared bit for bit on experiments/auto/circle-validation; revision 6
+/// changes neither its integrator nor its time check).
 fn auto_on_kt(s: &RunSpec) -> bool {
     use crate::simulation::auto;
     s.numerics.scheme.is_auto() && auto::runs_kt(s) && !auto::uniform(s)
@@ -1199,7 +1211,7 @@ time: {end: 0.01, output_interval: 0.005}
             .chain(DERIVED.iter().map(|d| d.0))
             .collect();
         slots.sort();
-        assert_eq!(slots, (1..=26).collect::<Vec<u8>>());
+        assert_eq!(slots, (1..=27).collect::<Vec<u8>>());
         for p in params().filter(|p| matches!(p.id, Id::UnlessDefault)) {
             assert!(matches!(p.default, Fallback::Value(_)), "{}", p.key);
             assert!(matches!(p.stored, Stored::UnlessDefault(_)), "{}", p.key);

@@ -4,7 +4,10 @@
 //! `experiments/stability/` show, and this module therefore does:
 //! * on the paper's scenes the spatial error dominates, every `kt` integrator reaches the
 //!   same error per grid, and IMEX-SSP2 gets there in the least time (its step is bound
-//!   by the hyperbolic limit alone) — so IMEX-SSP2 first;
+//!   by the hyperbolic limit alone) — so IMEX-SSP2 first, except where `plan`'s cost
+//!   model puts SSP-RK3 below it on the grid the ladder usually reaches (revision 6: at
+//!   small D the explicit diffusion limit barely binds, and an SSP-RK3 step costs well
+//!   under half an IMEX-SSP2 one for the same largest errors; [`cheaper_explicit`]);
 //! * IMEX-SSP2 oscillates on coarse grids at high D (32 cells), never from 128 cells at
 //!   the default step — so the ladder starts at 128 cells; under the concave-only law
 //!   the step is halved (safety 0.4), where the flicker on straight sides otherwise grows
@@ -46,7 +49,10 @@
 //! ([`time_check`]): the ladder's solve on `N/2` cells again at half the step, which is
 //! `N`'s step; their largest difference, `e_t(2 dt) − e_t(dt)`, bounds `N`'s time error
 //! for any time order of 1 or more, for half a solve of `N` (the same grid at half the
-//! step, which revision 3 of `auto` solved, costs two, more than the whole ladder). The
+//! step, which revision 3 of `auto` solved, costs two, more than the whole ladder). Where
+//! output times cut the steps, so that the check takes `k < 2` times the coarse solve's
+//! steps, the difference is divided by `k − 1` ([`StepRatio`], revision 6, on `kt`'s
+//! ladders over scenes that are not uniform). The
 //! accepted solve is returned with the space and time estimates added. Where they exceed
 //! the tolerance together, the accepted grid itself is solved at half the step
 //! ([`same_grid_check`]): if that meets the tolerance it is returned, else the step is
@@ -103,8 +109,15 @@ const MAX_ORDER: f64 = 3.0;
 pub const SECOND_ORDER_SHOWN: f64 = 1.5;
 const CONCAVE_ONLY_SAFETY: f64 = 0.4;
 /// The time check from the grid below counts its step as halved when it takes at least
-/// this many times the steps.
+/// this many times the steps (on `curve`'s ladders and on uniform scenes: revision 4's
+/// check).
 pub const STEP_HALVED: f64 = 1.8;
+/// On `kt`'s ladders over scenes that are not uniform (revision 6 of `auto`), the check
+/// from below holds from this ratio of the steps up, its difference divided by the ratio
+/// less one: output times cut the steps (the length sweep at D ≥ 0.06: 345 steps on 264
+/// cells at safety 0.8, 615 at 0.4), and below 1.8 revision 4 solved the accepted grid
+/// twice more instead (at half and a quarter of the step, four times the check's cost).
+pub const STEP_RATIO_MIN: f64 = 1.5;
 /// ... and as the accepted grid's when the accepted solve takes at least this fraction
 /// of its steps.
 pub const STEP_MATCH: f64 = 0.9;
@@ -203,7 +216,22 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     let Scheme::Auto { tolerance } = spec.numerics.scheme else {
         return solve(spec, cancel);
     };
-    let mut ladder = Ladder::new(Start::of(spec), tolerance);
+    // The start's own work (its choice of integrator estimates two solves' cost) counts
+    // in the run's wall time with the solves'.
+    let clock = std::time::Instant::now();
+    let start = Start::of(spec);
+    climb_from(start, tolerance, clock.elapsed().as_secs_f64(), cancel)
+}
+
+/// The ladder from `start`, `seconds` already spent on choosing it.
+fn climb_from(
+    start: Start,
+    tolerance: f64,
+    seconds: f64,
+    cancel: &AtomicBool,
+) -> Option<RunRecord> {
+    let mut ladder = Ladder::new(start, tolerance);
+    ladder.total += seconds;
     loop {
         ladder.s.numerics.cells = ladder.cells;
         let rec = solve(&ladder.s, cancel)?;
@@ -615,6 +643,13 @@ fn start(spec: &RunSpec) -> Start {
             (cells, cheapest) = (c, k);
         }
     }
+    if !uniform && !concave {
+        if let Some(why) = cheaper_explicit(spec, &mut s, cells) {
+            reason = format!(
+                "{front}/ssp-rk3: {why}; Hamilton-Jacobi front: second order at kinks; MC limiter"
+            );
+        }
+    }
     Start {
         spec: s,
         first_choice,
@@ -623,6 +658,53 @@ fn start(spec: &RunSpec) -> Start {
         compare: Compare::Cells,
         max_cells: MAX_CELLS,
     }
+}
+
+/// SSP-RK3 in place of IMEX-SSP2 for the whole ladder of `s` (first grid `cells`) where
+/// `plan`'s cost model ([`super::cost::estimate`]: the steps of the initial step limit,
+/// at each method's cost per cell update) puts it below IMEX-SSP2's on the grid the
+/// ladder usually reaches ([`usual_grid`]): at small D, where the explicit diffusion
+/// limit barely binds and an explicit step costs less than half an IMEX one (no
+/// parabolic matrices, no tridiagonal solves). The length sweep at D ≤ 1e-4: the same
+/// largest errors on 528–4224 cells (within 25 %, either way) for 30–65 % of IMEX-SSP2's
+/// wall time (docs/validation.md). One integrator for the whole ladder, so that its
+/// solves differ by the grid alone and the time check from below is the accepted
+/// solve's integrator's. Returns why, if it switched `s` to SSP-RK3.
+fn cheaper_explicit(spec: &RunSpec, s: &mut RunSpec, cells: usize) -> Option<String> {
+    let grid = usual_grid(spec, cells);
+    let on = |integrator: Integrator| {
+        let mut t = s.clone();
+        t.numerics.cells = grid;
+        t.numerics.integrator = integrator;
+        super::cost::estimate(&t).seconds
+    };
+    let (explicit, imex) = (on(Integrator::SspRk3), on(Integrator::ImexSsp2));
+    if explicit < imex {
+        s.numerics.integrator = Integrator::SspRk3;
+        Some(format!(
+            "cheaper than imex-ssp2 on {grid} cells, the grid the ladder usually reaches (plan's estimate {explicit:.3} s against {imex:.3} s: the explicit diffusion limit barely binds)"
+        ))
+    } else {
+        None
+    }
+}
+
+/// The grid the ladder from `cells` usually accepts ([`usual_doublings`]'s count for a
+/// scene neither uniform nor under the concave-only law), at most [`MAX_CELLS`].
+fn usual_grid(spec: &RunSpec, cells: usize) -> usize {
+    let tolerance = match spec.numerics.scheme {
+        Scheme::Auto { tolerance } => tolerance,
+        _ => USUAL_TOLERANCE,
+    };
+    let doublings = kinked_doublings(tolerance).min((MAX_CELLS / cells).ilog2() as usize);
+    cells << doublings
+}
+
+/// [`USUAL_DOUBLINGS`], and one more per halving of the tolerance below
+/// [`USUAL_TOLERANCE`], at least one.
+fn kinked_doublings(tolerance: f64) -> usize {
+    let more = (USUAL_TOLERANCE / tolerance).log2();
+    (USUAL_DOUBLINGS as f64 + more).round().max(1.0) as usize
 }
 
 /// Where the ladder starts on an outline that is not star-shaped about its centroid:
@@ -702,9 +784,7 @@ fn usual_doublings(spec: &RunSpec, tolerance: f64, start: &Start) -> usize {
     if uniform {
         return 1;
     }
-    let more = (USUAL_TOLERANCE / tolerance).log2();
-    let doublings = (USUAL_DOUBLINGS as f64 + more).round().max(1.0) as usize;
-    doublings.min(start.doublings())
+    kinked_doublings(tolerance).min(start.doublings())
 }
 
 /// The solves the ladder of `spec` runs if it climbs as `climb` says, each as the spec
@@ -794,6 +874,7 @@ fn time_check(
     let Budget {
         space, tolerance, ..
     } = budget;
+    let rule = StepRatio::of(compare, spec);
     let mut c = spec.clone();
     c.numerics.cells = coarse.numerics.cells;
     c.numerics.safety *= 0.5;
@@ -819,7 +900,7 @@ fn time_check(
             c.numerics.safety,
             half.outcome.name()
         )
-    } else if !steps_follow_the_grid(coarse, &half, accepted) {
+    } else if !steps_follow_the_grid(coarse, &half, accepted, rule.min_ratio()) {
         format!(
             "time: the steps do not follow the grid ({} steps on {} {}, {} at half the \
              step, {} on this grid)",
@@ -833,7 +914,8 @@ fn time_check(
         // A check step up to 1/STEP_MATCH longer than the accepted one's: its error
         // scaled by the ratio, which covers every time order of 1 or more.
         let longer = (half.status.steps as f64 / accepted.status.steps as f64).max(1.0);
-        let diff = compare.same_grid(coarse, &half) * longer;
+        let ratio = half.status.steps as f64 / coarse.status.steps as f64;
+        let diff = compare.same_grid(coarse, &half) * longer / rule.halving(ratio);
         let found = format!(
             "time: {} = {diff:.2e} on {} {} at safety {} (whose dt/2 \
              is this grid's dt{})",
@@ -865,19 +947,62 @@ fn time_check(
     Some(checked)
 }
 
-/// The check from below holds where halving the safety halves the step (a step bound by
-/// the stability limit, not by an output time or a closing pore's accuracy limit) and
-/// the check's step is about the accepted grid's: at least [`STEP_HALVED`] times the
-/// coarse solve's steps, and the accepted solve at least [`STEP_MATCH`] times the
-/// check's (on the length sweep 6590 steps for 2112 cells at safety 0.4 against 6547 for
-/// 4224 at 0.8).
-fn steps_follow_the_grid(coarse: &RunRecord, half: &RunRecord, accepted: &RunRecord) -> bool {
+/// The check from below holds where halving the safety about halves the step (a step
+/// bound by the stability limit, not by a closing pore's accuracy limit) and the check's
+/// step is about the accepted grid's: at least `min_ratio` times the coarse solve's
+/// steps, and the accepted solve at least [`STEP_MATCH`] times the check's (on the length
+/// sweep 6590 steps for 2112 cells at safety 0.4 against 6547 for 4224 at 0.8).
+fn steps_follow_the_grid(
+    coarse: &RunRecord,
+    half: &RunRecord,
+    accepted: &RunRecord,
+    min_ratio: f64,
+) -> bool {
     let (c, h, a) = (
         coarse.status.steps as f64,
         half.status.steps as f64,
         accepted.status.steps as f64,
     );
-    h >= STEP_HALVED * c && a >= STEP_MATCH * h
+    h >= min_ratio * c && a >= STEP_MATCH * h
+}
+
+/// How the check from below reads the ratio `k` of its steps to the coarse solve's.
+#[derive(Clone, Copy)]
+enum StepRatio {
+    /// Revision 4, on `curve`'s ladders and on uniform scenes: `k` ≥ [`STEP_HALVED`], the
+    /// difference taken as it is.
+    Halved,
+    /// Revision 6, on `kt`'s ladders over scenes that are not uniform: `k` ≥
+    /// [`STEP_RATIO_MIN`], the difference divided by `min(k − 1, 1)`, since
+    /// `e_t(k dt) − e_t(dt) ≥ (k − 1) e_t(dt)` for every time order of 1 or more (at
+    /// `k = 2` the same as revision 4's; below, revision 4's was short by up to 1.25× at
+    /// first order in time).
+    Scaled,
+}
+
+impl StepRatio {
+    fn of(compare: Compare, spec: &RunSpec) -> Self {
+        if compare == Compare::Cells && !uniform(spec) {
+            StepRatio::Scaled
+        } else {
+            StepRatio::Halved
+        }
+    }
+
+    fn min_ratio(self) -> f64 {
+        match self {
+            StepRatio::Halved => STEP_HALVED,
+            StepRatio::Scaled => STEP_RATIO_MIN,
+        }
+    }
+
+    /// What the difference is divided by at a ratio `k` of the steps.
+    fn halving(self, k: f64) -> f64 {
+        match self {
+            StepRatio::Halved => 1.0,
+            StepRatio::Scaled => (k - 1.0).min(1.0),
+        }
+    }
 }
 
 /// The time error of the accepted grid measured on itself: the same grid again at half
@@ -1020,6 +1145,46 @@ fn finish(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Where space and time from the grid below exceed the tolerance, the accepted grid
+    /// is solved at half the step once, and where that leaves time within half the
+    /// tolerance the ladder goes on, the half-step solve then being the next grid's check
+    /// from below (no solve of its own): the length sweep's cosine at D = 1e-5 over 100
+    /// days on an IMEX-SSP2 ladder accepts 2112 cells with space 8.57e-4 mm, takes time
+    /// 2.93e-4 from 2112 cells at safety 0.4, and meets the tolerance on 4224 cells at
+    /// the ladder's step (against the 16896-cell reference at safety 0.1, daily outputs:
+    /// true error 2.1e-4 mm, estimate 6.8e-4; `make length-grids`, 2026-12-25). Since
+    /// revision 6 `auto` solves that scene with SSP-RK3, whose time check there is
+    /// within the tolerance with the space estimate (no ladder of the paper's manifests
+    /// goes on any more), so the IMEX-SSP2 ladder is started here by hand.
+    #[test]
+    fn an_imex_ladder_goes_on_from_a_same_grid_check_and_reuses_it() {
+        let text = "geometry: {shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}\n\
+                    physics: {diffusivity: 1e-5, depletion_rate: 0}\n\
+                    numerics: {scheme: auto, tolerance: 1e-3}\n\
+                    time: {end: 100, output_interval: 1}\n";
+        let manifest = crate::experiment::parse_manifest(text, "scene.yaml").expect("scene");
+        let spec = &manifest.runs[0].spec;
+        let mut start = Start::of(spec);
+        assert_eq!(start.spec.numerics.integrator, Integrator::SspRk3);
+        start.spec.numerics.integrator = Integrator::ImexSsp2;
+        start.first_choice = Integrator::ImexSsp2;
+        let rec = climb_from(start, 1e-3, 0.0, &AtomicBool::new(false)).expect("not cancelled");
+        let info = rec.auto.clone().expect("auto info");
+        println!("{} | {}\n{}", info.choice, info.ladder, info.reason);
+        assert!(info.met, "{}", info.reason);
+        assert_eq!((rec.numerics.cells, rec.numerics.safety), (4224, 0.8));
+        assert!(
+            info.reason.contains("at 2112 cells space")
+                && info.reason.contains("so the grid goes on")
+                && info.reason.contains("on 2112 cells at safety 0.4")
+                && info.reason.contains("solved by the check there"),
+            "{}",
+            info.reason
+        );
+        // The ladder lists the grid solves only; the time checks are in the reason.
+        assert_eq!(info.ladder.split(' ').count(), 6, "{}", info.ladder);
+    }
 
     /// A `kt` ladder assumes first order until it has shown second: the length sweep's
     /// orders at D = 6.3e-5 (0.82 then 1.62, a kink) give 1, at D = 1e-3 (1.72, 1.92) 1.92;
