@@ -849,11 +849,12 @@ pub const AUTO_ORDER_REVISION: &str = "5: first order on kt unless second is obs
 
 /// What revision 6 of `auto` changed on `kt`'s ladders over scenes that are not uniform
 /// (the time check from below read by its ratio of steps, SSP-RK3 where `plan`'s cost
-/// model puts it below IMEX-SSP2), as it enters the id of those runs ([`auto_on_kt`]).
+/// model puts it below IMEX-SSP2, an estimate at first order accepted within the whole
+/// tolerance), as it enters the id of those runs ([`auto_on_kt`]).
 /// Absent from the ids of earlier revisions and of the runs it does not change (`curve`'s
 /// ladders and uniform scenes keep revision 4's check), so those keep theirs.
 pub const AUTO_KT_REVISION: &str =
-    "6: time check from below divided by its step ratio less one; ssp-rk3 where plan's cost model puts it below imex-ssp2";
+    "6: time check from below divided by its step ratio less one; ssp-rk3 where plan's cost model puts it below imex-ssp2; a first-order bound accepted within the tolerance";
 
 /// What `scheme: curve` does, as it enters the id of the runs it computes (those of
 /// `scheme: curve`, and of `auto` on an outline that only `curve` runs). Absent from the

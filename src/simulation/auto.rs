@@ -267,10 +267,14 @@ struct Ladder {
     compare: Compare,
     /// The ladder's last grid.
     max_cells: usize,
+    /// Whether [`Rule::FirstOrder`] may accept (revision 6: `kt` over a scene that is not
+    /// uniform).
+    first_order_bound: bool,
 }
 
 impl Ladder {
     fn new(start: Start, tolerance: f64) -> Self {
+        let first_order_bound = start.compare == Compare::Cells && !uniform(&start.spec);
         Ladder {
             s: start.spec,
             first_choice: start.first_choice,
@@ -284,6 +288,7 @@ impl Ladder {
             coarse_half: None,
             prev_diff: None,
             prev_order: None,
+            first_order_bound,
             compare: start.compare,
             max_cells: start.max_cells,
         }
@@ -468,10 +473,17 @@ impl Ladder {
             (self.prev_order, observed),
             (Some(a), Some(b)) if (a - b).abs() <= ORDER_AGREEMENT
         );
+        // An order of at most 1, observed to be at least MIN_ORDER: the estimate is at
+        // least the difference itself, which bounds the finer solve's error wherever that
+        // error converges at first order or faster ([`Rule::FirstOrder`]).
+        let bound =
+            self.first_order_bound && order <= 1.0 && observed.is_some_and(|p| p >= MIN_ORDER);
         let accepted = if estimate <= ACCEPT * self.tolerance {
             Some(Rule::HalfTolerance)
         } else if estimate <= self.tolerance && asymptotic {
             Some(Rule::SteadyOrder)
+        } else if estimate <= self.tolerance && bound {
+            Some(Rule::FirstOrder)
         } else {
             None
         };
@@ -518,6 +530,15 @@ enum Rule {
     HalfTolerance,
     /// Within the tolerance, the observed order steady ([`ORDER_AGREEMENT`]).
     SteadyOrder,
+    /// Within the tolerance, the order assumed at most 1 and one observed at least
+    /// [`MIN_ORDER`] (revision 6, on `kt` over a scene that is not uniform). Then the
+    /// estimate is at least `d = |r_N − r_2N|`, and in the largest norm
+    /// `d ≥ e(N) − e(2N) ≥ e(2N)` wherever `e(N) ≥ 2 e(2N)`: a bound on the finer solve's
+    /// error, not an estimate of it, wherever the error converges at first order or
+    /// faster, so the margin of [`ACCEPT`], which covers an order observed above 1 that
+    /// wanders, is not needed. On the length sweep's ladders (`make length-grids`, six D,
+    /// 264 to 4224 cells) `d` is 1.0–4.9× the finer grid's true error.
+    FirstOrder,
 }
 
 impl Rule {
@@ -528,6 +549,9 @@ impl Rule {
             Rule::SteadyOrder => {
                 format!("{d} / (2^p - 1) <= tolerance with p steady over the last four grids")
             }
+            Rule::FirstOrder => format!(
+                "{d} / (2^p - 1) <= tolerance with p <= 1, a bound where the error converges at first order or faster"
+            ),
         }
     }
 }
@@ -1184,6 +1208,60 @@ mod tests {
         );
         // The ladder lists the grid solves only; the time checks are in the reason.
         assert_eq!(info.ladder.split(' ').count(), 6, "{}", info.ladder);
+    }
+
+    fn scene(geometry: &str) -> RunSpec {
+        let text = format!(
+            "geometry: {geometry}\nphysics: {{diffusivity: 1e-5, depletion_rate: 0}}\n\
+             numerics: {{scheme: auto, tolerance: 1e-3}}\ntime: {{end: 1, output_interval: 1}}\n"
+        );
+        let manifest = crate::experiment::parse_manifest(&text, "scene.yaml").expect("scene");
+        manifest.runs[0].spec.clone()
+    }
+
+    /// Which rule accepts a difference `diff` after `prev_diff`, the order observed before
+    /// that being `prev_order`.
+    fn rule(
+        spec: &RunSpec,
+        prev_diff: f64,
+        prev_order: Option<f64>,
+        diff: f64,
+    ) -> Option<&'static str> {
+        let mut ladder = Ladder::new(Start::of(spec), 1e-3);
+        (ladder.prev_diff, ladder.prev_order) = (Some(prev_diff), prev_order);
+        ladder.richardson(diff).accepted.map(|r| match r {
+            Rule::HalfTolerance => "half",
+            Rule::SteadyOrder => "steady",
+            Rule::FirstOrder => "first order",
+        })
+    }
+
+    /// Revision 6 on `kt` over a scene that is not uniform: an estimate at an order of at
+    /// most 1 (a bound where the error converges at first order or faster) is accepted
+    /// within the whole tolerance; at an order above 1 (second shown) the margin stays;
+    /// not on a uniform scene, nor before an order of at least 1/2 is observed. The
+    /// length sweep's ladder at D = 1e-5 (SSP-RK3): 1.400e-3 then 6.739e-4 mm on 1056 and
+    /// 2112 cells, the orders 0.75 then 1.05.
+    #[test]
+    fn a_first_order_bound_is_accepted_within_the_tolerance() {
+        let cosine = scene("{shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}");
+        assert_eq!(
+            rule(&cosine, 1.400e-3, Some(0.75), 6.739e-4),
+            Some("first order")
+        );
+        // Above the tolerance: not accepted.
+        assert_eq!(rule(&cosine, 2.4e-3, Some(0.75), 1.2e-3), None);
+        // Orders of 1.72 then 1.92 (second shown): the estimate 6e-4 / (2^1.92 - 1) =
+        // 2.2e-4 is within half the tolerance; 1.5e-3 / 2.78 = 5.4e-4 is not, nor within
+        // the first-order rule, whose bound the estimate then is not.
+        assert_eq!(rule(&cosine, 2.27e-3, Some(1.72), 6e-4), Some("half"));
+        assert_eq!(rule(&cosine, 5.67e-3, Some(1.72), 1.5e-3), None);
+        // An order observed below 1/2 (0.32, clamped to 1/2: 4e-4 / 0.414 = 9.7e-4 within
+        // the tolerance): no bound.
+        assert_eq!(rule(&cosine, 5.0e-4, Some(0.75), 4.0e-4), None);
+        // A uniform scene keeps revision 4's rules.
+        let circle = scene("{shape: circle, radius: 1.0}");
+        assert_eq!(rule(&circle, 1.400e-3, Some(0.75), 6.739e-4), None);
     }
 
     /// A `kt` ladder assumes first order until it has shown second: the length sweep's
