@@ -117,7 +117,9 @@ fn auto_meets_its_tolerance_in_three_scenes() {
 /// returned, its time error taken as 1056 cells' from safety 0.8 to 0.4 (whose step is
 /// 2112's): estimate 5.70e-4 (space 2.14e-4, time 3.56e-4) against a true error of
 /// 2.27e-4 (revision 1 of the front; on revision 2, auto revision 5, 2026-12-25: 2112
-/// cells, estimate 4.11e-4 with time 1.60e-4, true error 1.53e-4). The reference is 4 ×
+/// cells, estimate 4.11e-4 with time 1.60e-4, true error 1.53e-4; auto revision 6, whose
+/// ladder there is SSP-RK3's and accepts the first-order bound within the tolerance: 528
+/// cells, estimate 7.49e-4 with time 1.0e-5, true error 5.96e-4). The reference is 4 ×
 /// finer at an eighth of the step (its own time error, against half that step again,
 /// 2e-5 mm).
 #[test]
