@@ -103,14 +103,16 @@ def cheapest(solves, within):
     return next((s for s in sorted(solves) if s[1] <= within), None)
 
 
-def accuracy_needed(solves, overhead, budget):
-    """The least factor (in steps of 0.1, up to 20) by which every grid's largest error
-    would have to shrink, at the same cost per solve, for `overhead` × one solve of the
-    cheapest grid within half the tolerance to fit `budget` over the sweep (`solves`: per
-    D, (cells, largest error, wall) of each grid); "more than 20×" if none does."""
+def accuracy_needed(steps, overhead, budget):
+    """The least factor (in steps of 0.1, up to 20) by which every grid's largest error,
+    and so its difference from the grid below, would have to shrink, at the same cost per
+    solve, for `overhead` × one solve of the cheapest grid whose difference is within the
+    tolerance (what revision 6's first-order bound accepts) to fit `budget` over the
+    sweep (`steps`: per D, (cells, difference from the grid below, wall) of each grid
+    but the first); "more than 20×" if none does."""
     for factor in np.arange(1.0, 20.05, 0.1):
-        picks = [cheapest([(n, e / factor, w) for n, e, w in runs], TOLERANCE / 2)
-                 for runs in solves.values()]
+        picks = [cheapest([(n, e / factor, w) for n, e, w in runs], TOLERANCE)
+                 for runs in steps.values()]
         if all(picks) and overhead * sum(p[2] for p in picks) <= budget:
             return f"{factor:.1f}×"
     return "more than 20×"
@@ -137,7 +139,10 @@ def budget_tables(truth, failures):
     ds_values = sorted({d for d, _ in every})
     solves = {d: [(n, worst(every[(d, n)], refs[(d, reference)]), wall(every[(d, n)]))
                   for n in grids] for d in ds_values}
-    totals = {"fixed": 0.0, "auto": 0.0, TOLERANCE: 0.0, TOLERANCE / 2: 0.0}
+    # Each grid's difference from the grid below, as the ladder measures it.
+    steps = {d: [(n, worst(every[(d, m)], every[(d, n)]), wall(every[(d, n)]))
+                 for m, n in zip(grids, grids[1:])] for d in ds_values}
+    totals = {"fixed": 0.0, "auto": 0.0, TOLERANCE: 0.0, TOLERANCE / 2: 0.0, "bound": 0.0}
     finer = below = beyond = 0
     rows = []
     for d in ds_values:
@@ -148,6 +153,12 @@ def budget_tables(truth, failures):
                 failures.append(f"D = {d:g}: no grid up to {grids[-1]} within {within:g} mm")
             else:
                 totals[within] += pick[2]
+        bound = cheapest(steps[d], TOLERANCE)
+        if bound is None:
+            failures.append(f"D = {d:g}: no grid up to {grids[-1]} within {TOLERANCE:g} mm "
+                            "of the grid below")
+        else:
+            totals["bound"] += bound[2]
         half = picks[TOLERANCE / 2]
         finer += half is not None and int(a.attrs["cells"]) > half[0]
         true, estimate = worst(a, refs[(d, reference)]), float(a.attrs["auto_error_estimate"])
@@ -171,7 +182,7 @@ def budget_tables(truth, failures):
         *rows]
     fx = totals["fixed"]
     overhead = float(np.median([wall(a) / accepted_solve(a) for a in auto.values()]))
-    need = accuracy_needed(solves, overhead, TARGET * fx)
+    need = accuracy_needed(steps, overhead, TARGET * fx)
     budget = [
         "| the length sweep's 31 runs | wall time (s) | / fixed choice |",
         "|---|---|---|",
@@ -185,14 +196,19 @@ def budget_tables(truth, failures):
         f"| the same with `auto`'s overhead ({overhead:.2f}× its accepted solve, the median "
         f"over the sweep's runs) | {overhead * totals[TOLERANCE / 2]:.3f} "
         f"| {overhead * totals[TOLERANCE / 2] / fx:.2f} |",
+        f"| one solve of the cheapest grid whose difference from the grid below is within "
+        f"{TOLERANCE:g} mm (what revision 6's first-order bound accepts) | {totals['bound']:.3f} "
+        f"| {totals['bound'] / fx:.2f} |",
+        f"| the same with `auto`'s overhead | {overhead * totals['bound']:.3f} "
+        f"| {overhead * totals['bound'] / fx:.2f} |",
         f"| (runs where `auto` returns a finer grid than the cheapest within half the "
         f"tolerance: {finer} of {len(rows)}) | | |",
         f"| (runs whose `auto` estimate is below their true error against these references: "
         f"{below} of {len(rows)}, by more than the references' own error {beyond}) | | |",
         f"| the target ({TARGET:g}× the fixed choice) | {TARGET * fx:.3f} | {TARGET:g} |",
         "| how many times smaller every grid's error must be (at the same cost per solve) for "
-        "`auto` with that overhead, accepting the cheapest grid within half the tolerance, to "
-        f"meet the target | {need} | |",
+        "`auto` with that overhead, accepting the cheapest grid whose difference from the grid "
+        f"below is within the tolerance, to meet the target | {need} | |",
         f"| (the budget's references' own error, at the D shared with 16896 cells) "
         f"| {own:.1e} mm | |",
     ]
