@@ -76,7 +76,9 @@ def check_estimates(auto_file, reference_file):
         distance_ = block_difference(r_auto[rows_auto], r_ref)
         half = refs[(d, cells // 2)][1]
         own = block_difference(half, r_ref) / 3
-        rule = "steady order" if "p steady" in a["auto_reason"] else "half the tolerance"
+        reason = a["auto_reason"]
+        rule = ("steady order" if "p steady" in reason
+                else "first-order bound" if "a bound where" in reason else "half the tolerance")
         rows.append((d, int(a["cells"]), rule, float(a["auto_error_estimate"]), distance_, own))
     return rows
 
@@ -117,7 +119,8 @@ def main():
               "The length sweep at D = 0.1 and 1 against a solve on 4x the cells "
               "(experiments/auto/reference-length-sweep.yaml), at t = 25, 50, 75, 100 d. "
               "'steady order': accepted with the estimate within the tolerance because the observed "
-              "order held over four grids; 'half the tolerance': the stricter rule.", "",
+              "order held over four grids; 'first-order bound': within the tolerance where first "
+              "order is assumed and observed (revision 6); 'half the tolerance': the stricter rule.", "",
               "| D (mm²/d) | auto cells | accepted on | auto estimate (mm) | \\|auto - reference\\| (mm) | reference's own estimate (mm) | true error at most (mm) |",
               "|---|---|---|---|---|---|---|"]
     estimates = check_estimates(DIR / "auto-cosine-length-sweep.h5", DIR / "reference-length-sweep.h5")

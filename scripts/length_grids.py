@@ -197,7 +197,8 @@ def budget_tables(truth, failures):
         f"over the sweep's runs) | {overhead * totals[TOLERANCE / 2]:.3f} "
         f"| {overhead * totals[TOLERANCE / 2] / fx:.2f} |",
         f"| one solve of the cheapest grid whose difference from the grid below is within "
-        f"{TOLERANCE:g} mm (what revision 6's first-order bound accepts) | {totals['bound']:.3f} "
+        f"{TOLERANCE:g} mm (the most revision 6's first-order bound could accept: p = 1, no "
+        f"time error) | {totals['bound']:.3f} "
         f"| {totals['bound'] / fx:.2f} |",
         f"| the same with `auto`'s overhead | {overhead * totals['bound']:.3f} "
         f"| {overhead * totals['bound'] / fx:.2f} |",

@@ -854,7 +854,7 @@ pub const AUTO_ORDER_REVISION: &str = "5: first order on kt unless second is obs
 /// Absent from the ids of earlier revisions and of the runs it does not change (`curve`'s
 /// ladders and uniform scenes keep revision 4's check), so those keep theirs.
 pub const AUTO_KT_REVISION: &str =
-    "6: time check from below divided by its step ratio less one; ssp-rk3 where plan's cost model puts it below imex-ssp2; a first-order bound accepted within the tolerance";
+    "6: time check from below divided by its step ratio less one, ssp-rk3 where cheaper by revision 6's cost constants, a first-order bound accepted within the tolerance";
 
 /// What `scheme: curve` does, as it enters the id of the runs it computes (those of
 /// `scheme: curve`, and of `auto` on an outline that only `curve` runs). Absent from the
@@ -913,7 +913,7 @@ pub const DERIVED: &[(u8, &str, IdText)] = &[
 /// changes neither its integrator nor its time check).
 fn auto_on_kt(s: &RunSpec) -> bool {
     use crate::simulation::auto;
-    s.numerics.scheme.is_auto() && auto::runs_kt(s) && !auto::uniform(s)
+    s.numerics.scheme.is_auto() && auto::kinked_kt(s)
 }
 
 /// Whether `auto` solves the run on the Hamilton–Jacobi front with numbers that its

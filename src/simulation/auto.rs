@@ -26,9 +26,11 @@
 //! * under the concave-only law a scene with straight sides flickers (the stability
 //!   maps: 75–98 % of the cells): its result follows the time step, not the grid, so the
 //!   first solve is returned with `auto_met = false` and the reason;
-//! * should a solve fail anyway, the same grid is solved with SSP-RK3, and should that
-//!   fail too, the ladder goes on from the next grid (a triangle at 132 cells oscillates
-//!   as it closes with either integrator, at 264 it does not).
+//! * should a solve fail anyway, the same grid is solved with the other integrator
+//!   (SSP-RK3 on an IMEX-SSP2 ladder, IMEX-SSP2 on an SSP-RK3 one), and should that fail
+//!   too, the ladder goes on from the next grid (a triangle at 132 cells oscillates as it
+//!   closes with either integrator, at 264 it does not); a uniform scene's SSP-RK3 ladder
+//!   goes on from the next grid at once.
 //!
 //! The grid doubles until the error estimated from the last two solves is within the
 //! tolerance: the estimate is Richardson's, `|r_N − r_2N|` (largest over the coarse cells
@@ -42,8 +44,12 @@
 //! * the estimate is within the tolerance and the ladder is in its asymptotic range: the
 //!   last two observed orders agree within [`ORDER_AGREEMENT`], so the estimate's own
 //!   model holds (`make auto-cost` checks the estimate against 4× finer solves of the
-//!   length sweep: 1.6e-4 and 1.6e-4 mm against true errors of at most 7.9e-5 and
-//!   7.7e-5 mm at D = 0.1 and 1).
+//!   length sweep: 4.3e-4 and 3.8e-4 mm against true errors of at most 1.4e-4 and
+//!   1.5e-4 mm at D = 0.1 and 1, revision 6), or
+//! * (revision 6, on `kt` over a scene that is not uniform, not under the concave-only
+//!   law) the estimate is within the tolerance where first order is assumed and observed
+//!   ([`Rule::FirstOrder`]): the estimate is then the difference itself, a bound on the
+//!   finer solve's error where that converges at first order or faster.
 //!
 //! The time error of an accepted grid `N` is then measured on the grid below
 //! ([`time_check`]): the ladder's solve on `N/2` cells again at half the step, which is
@@ -58,7 +64,8 @@
 //! ([`same_grid_check`]): if that meets the tolerance it is returned, else the step is
 //! halved once more where time takes more than half the tolerance, or the grid ladder
 //! goes on, whose next check from below that half-step solve then is (the cosine at
-//! D = 1e-5, 100 days: 2112 cells, space 9.1e-4 and time 4.0e-4 mm; then 4224).
+//! D = 1e-5, 100 days, on revision 5's IMEX-SSP2 ladder: 2112 cells, space 8.6e-4 and
+//! time 2.9e-4 mm; then 4224).
 //!
 //! An outline that is not star-shaped about its centroid has no `R(θ)`, so `kt` cannot
 //! run it: there, and only there, the ladder runs `curve` ([`start_curve`]), from
@@ -99,6 +106,9 @@ pub const ACCEPT: f64 = 0.5;
 pub const ORDER_AGREEMENT: f64 = 0.1;
 const MIN_ORDER: f64 = 0.5;
 const MAX_ORDER: f64 = 3.0;
+/// [`Rule::FirstOrder`] accepts only where the ladder's last observed order is at least
+/// this: first order shown, the premise of its bound.
+pub const FIRST_ORDER_SHOWN: f64 = 1.0;
 /// On `kt` the estimate assumes an order above 1 only where every order the ladder has
 /// observed (the last two) is at least this: the largest error sits at a moving kink,
 /// where it converges at first order, and the orders observed between kinked solves
@@ -219,7 +229,7 @@ pub fn run_auto(spec: &RunSpec, cancel: &AtomicBool) -> Option<RunRecord> {
     // The start's own work (its choice of integrator estimates two solves' cost) counts
     // in the run's wall time with the solves'.
     let clock = std::time::Instant::now();
-    let start = Start::of(spec);
+    let start = Start::of(spec, tolerance);
     climb_from(start, tolerance, clock.elapsed().as_secs_f64(), cancel)
 }
 
@@ -247,6 +257,8 @@ struct Ladder {
     /// The spec solved next (its cells set from `cells` before each solve).
     s: RunSpec,
     first_choice: Integrator,
+    /// The integrator a failing solve is tried again with on its grid ([`Start`]).
+    fallback: Option<Integrator>,
     reason: String,
     /// The ladder's first grid.
     first: usize,
@@ -274,10 +286,14 @@ struct Ladder {
 
 impl Ladder {
     fn new(start: Start, tolerance: f64) -> Self {
-        let first_order_bound = start.compare == Compare::Cells && !uniform(&start.spec);
+        // Not under the concave-only law: its slope front leaves a notch that does not
+        // shrink, so first order is not its premise.
+        let first_order_bound =
+            kinked_kt(&start.spec) && start.spec.physics.secretion_law != SecretionLaw::ConcaveOnly;
         Ladder {
             s: start.spec,
             first_choice: start.first_choice,
+            fallback: start.fallback,
             reason: start.reason,
             first: start.cells,
             cells: start.cells,
@@ -316,14 +332,17 @@ impl Ladder {
             return Some(ControlFlow::Break(self.flickering(rec)));
         }
         let kt = self.s.numerics.scheme == Scheme::Kt;
-        if rec.outcome.is_failure() && kt && self.s.numerics.integrator != Integrator::SspRk3 {
+        let untried = self.fallback.filter(|f| *f != self.s.numerics.integrator);
+        if let Some(other) = untried.filter(|_| rec.outcome.is_failure() && kt) {
             self.entries.push(self.entry(&rec, f64::NAN));
             self.reason += &format!(
-                "; imex-ssp2 ended `{}` at {} cells, so ssp-rk3 from there",
+                "; {} ended `{}` at {} cells, so {} from there",
+                self.s.numerics.integrator.name(),
                 rec.outcome.name(),
-                self.cells
+                self.cells,
+                other.name()
             );
-            self.s.numerics.integrator = Integrator::SspRk3;
+            self.s.numerics.integrator = other;
             self.prev = None;
             self.coarse_half = None;
             self.prev_diff = None;
@@ -365,7 +384,8 @@ impl Ladder {
             // they close at 128 points, not at 256).
             self.reason += &match self.compare {
                 Compare::Cells => format!(
-                    "; ssp-rk3 ended `{}` at {cells} cells, so {} from {} cells",
+                    "; {} ended `{}` at {cells} cells, so {} from {} cells",
+                    self.s.numerics.integrator.name(),
                     rec.outcome.name(),
                     self.first_choice.name(),
                     2 * cells
@@ -473,11 +493,12 @@ impl Ladder {
             (self.prev_order, observed),
             (Some(a), Some(b)) if (a - b).abs() <= ORDER_AGREEMENT
         );
-        // An order of at most 1, observed to be at least MIN_ORDER: the estimate is at
-        // least the difference itself, which bounds the finer solve's error wherever that
-        // error converges at first order or faster ([`Rule::FirstOrder`]).
-        let bound =
-            self.first_order_bound && order <= 1.0 && observed.is_some_and(|p| p >= MIN_ORDER);
+        // First order assumed and observed: the estimate is the difference itself, which
+        // bounds the finer solve's error where the error converges at first order or
+        // faster ([`Rule::FirstOrder`]).
+        let bound = self.first_order_bound
+            && order <= 1.0
+            && observed.is_some_and(|p| p >= FIRST_ORDER_SHOWN);
         let accepted = if estimate <= ACCEPT * self.tolerance {
             Some(Rule::HalfTolerance)
         } else if estimate <= self.tolerance && asymptotic {
@@ -530,14 +551,16 @@ enum Rule {
     HalfTolerance,
     /// Within the tolerance, the observed order steady ([`ORDER_AGREEMENT`]).
     SteadyOrder,
-    /// Within the tolerance, the order assumed at most 1 and one observed at least
-    /// [`MIN_ORDER`] (revision 6, on `kt` over a scene that is not uniform). Then the
-    /// estimate is at least `d = |r_N − r_2N|`, and in the largest norm
-    /// `d ≥ e(N) − e(2N) ≥ e(2N)` wherever `e(N) ≥ 2 e(2N)`: a bound on the finer solve's
-    /// error, not an estimate of it, wherever the error converges at first order or
-    /// faster, so the margin of [`ACCEPT`], which covers an order observed above 1 that
-    /// wanders, is not needed. On the length sweep's ladders (`make length-grids`, six D,
-    /// 264 to 4224 cells) `d` is 1.0–4.9× the finer grid's true error.
+    /// Within the tolerance, the order assumed at most 1 and the one observed at least
+    /// [`FIRST_ORDER_SHOWN`] (revision 6, on `kt` over a scene that is not uniform, not
+    /// under the concave-only law). The estimate is then `d = |r_N − r_2N|`, and in the
+    /// largest norm `d ≥ e(N) − e(2N) ≥ e(2N)` wherever `e(N) ≥ 2 e(2N)`: a bound on the
+    /// finer solve's error where the error converges at first order or faster, which the
+    /// observed order indicates but does not prove (the errors' own orders on the length
+    /// sweep's ladders go as low as 0.5 between two grids), so `make length-grids` checks
+    /// it against references at 31 D (`d` is 1.0–3.2× the finer grid's true error on the
+    /// six D of its errors table: no margin to spare where it is 1.0, at D = 1e-4 and
+    /// 4e-5). The margin of [`ACCEPT`] stays for orders above 1, which wander.
     FirstOrder,
 }
 
@@ -550,7 +573,7 @@ impl Rule {
                 format!("{d} / (2^p - 1) <= tolerance with p steady over the last four grids")
             }
             Rule::FirstOrder => format!(
-                "{d} / (2^p - 1) <= tolerance with p <= 1, a bound where the error converges at first order or faster"
+                "{d} / (2^p - 1) <= tolerance with p = 1 observed, a bound where the error converges at first order or faster"
             ),
         }
     }
@@ -561,6 +584,10 @@ impl Rule {
 struct Start {
     spec: RunSpec,
     first_choice: Integrator,
+    /// The integrator a failing solve is tried again with on its grid: SSP-RK3 on an
+    /// IMEX-SSP2 ladder, IMEX-SSP2 on an SSP-RK3 one that [`cheaper_explicit`] chose;
+    /// none on a uniform scene's or on `curve`'s.
+    fallback: Option<Integrator>,
     reason: String,
     cells: usize,
     compare: Compare,
@@ -569,18 +596,18 @@ struct Start {
 
 impl Start {
     /// The ladder's start for `spec`: `curve`'s on an outline that is not star-shaped,
-    /// else `kt`'s.
-    fn of(spec: &RunSpec) -> Start {
+    /// else `kt`'s, at `tolerance`.
+    fn of(spec: &RunSpec, tolerance: f64) -> Start {
         match &spec.substrate {
             Substrate::Outline(o) => start_curve(spec, o),
-            Substrate::Trench(_) | Substrate::Pore(_) => start(spec),
+            Substrate::Trench(_) | Substrate::Pore(_) => start(spec, tolerance),
         }
     }
 
     /// The doublings from the first grid to the ladder's last (the ladder goes on while
     /// twice the grid is at most `max_cells`).
     fn doublings(&self) -> usize {
-        (self.max_cells / self.cells).ilog2() as usize
+        doublings_to(self.cells, self.max_cells)
     }
 }
 
@@ -608,7 +635,16 @@ pub(crate) fn runs_kt(spec: &RunSpec) -> bool {
     !matches!(spec.substrate, Substrate::Outline(_))
 }
 
-fn start(spec: &RunSpec) -> Start {
+/// `kt` over a scene that is not uniform: where revisions 5 and 6 of `auto` act (and so
+/// whose ids they enter, `registry::DERIVED`).
+pub(crate) fn kinked_kt(spec: &RunSpec) -> bool {
+    runs_kt(spec) && !uniform(spec)
+}
+
+/// Why the Hamilton–Jacobi front and MC, as the reasons say.
+const HJ_MC: &str = "; Hamilton-Jacobi front: second order at kinks; MC limiter";
+
+fn start(spec: &RunSpec, tolerance: f64) -> Start {
     let mut s = spec.clone();
     s.numerics.scheme = Scheme::Kt;
     s.numerics.symmetry = true;
@@ -616,12 +652,11 @@ fn start(spec: &RunSpec) -> Start {
     // the integrator's order decides (the charts' circle: SSP-RK3 at 1e-7 mm where
     // IMEX-SSP2 is at 1e-4).
     let uniform = uniform(spec);
-    let first_choice = if uniform {
+    s.numerics.integrator = if uniform {
         Integrator::SspRk3
     } else {
         Integrator::ImexSsp2
     };
-    s.numerics.integrator = first_choice;
     let concave = spec.physics.secretion_law == SecretionLaw::ConcaveOnly;
     s.numerics.safety = if concave { CONCAVE_ONLY_SAFETY } else { SAFETY };
     s.numerics.limiter = if concave {
@@ -641,7 +676,7 @@ fn start(spec: &RunSpec) -> Start {
     if concave {
         reason += "; minmod, safety 0.4 and the slope front under the concave-only law (flicker grows into an oscillation at 0.8, and on the Hamilton-Jacobi front at any step)";
     } else {
-        reason += "; Hamilton-Jacobi front: second order at kinks; MC limiter";
+        reason += HJ_MC;
     }
     // Start on the grid of [start, 2 start) that is cheapest once reduced (cost ∝
     // solved cells × steps ∝ cells² / sectors); the ladder doubles it and so keeps the
@@ -667,16 +702,21 @@ fn start(spec: &RunSpec) -> Start {
             (cells, cheapest) = (c, k);
         }
     }
+    // Under the concave-only law the flicker was mapped with IMEX-SSP2 at safety 0.4 only.
     if !uniform && !concave {
-        if let Some(why) = cheaper_explicit(spec, &mut s, cells) {
-            reason = format!(
-                "{front}/ssp-rk3: {why}; Hamilton-Jacobi front: second order at kinks; MC limiter"
-            );
+        if let Some(why) = cheaper_explicit(&mut s, cells, tolerance) {
+            reason = format!("{front}/ssp-rk3: {why}{HJ_MC}");
         }
     }
+    let first_choice = s.numerics.integrator;
+    let fallback = (!uniform).then_some(match first_choice {
+        Integrator::SspRk3 => Integrator::ImexSsp2,
+        _ => Integrator::SspRk3,
+    });
     Start {
         spec: s,
         first_choice,
+        fallback,
         reason,
         cells,
         compare: Compare::Cells,
@@ -684,51 +724,65 @@ fn start(spec: &RunSpec) -> Start {
     }
 }
 
+/// Revision 6's choice of integrator, frozen here: it enters its runs' ids, so it must
+/// not move when `plan`'s calibration (`cost.rs`, `make plan-check`) or `plan`'s usual
+/// ladder ([`USUAL_DOUBLINGS`]) is retuned. The values are `plan`'s of 2026-12-25.
+mod choice {
+    /// Nanoseconds per cell update of `kt` with SSP-RK3 and with IMEX-SSP2.
+    pub const NS_EXPLICIT: f64 = 20.0;
+    pub const NS_IMEX: f64 = 50.0;
+    /// Doublings of the first grid to the grid the two are compared on, at
+    /// [`AT_TOLERANCE`], and one more per halving of the tolerance below it.
+    pub const DOUBLINGS: f64 = 4.0;
+    pub const AT_TOLERANCE: f64 = 1e-3;
+}
+
 /// SSP-RK3 in place of IMEX-SSP2 for the whole ladder of `s` (first grid `cells`) where
-/// `plan`'s cost model ([`super::cost::estimate`]: the steps of the initial step limit,
-/// at each method's cost per cell update) puts it below IMEX-SSP2's on the grid the
-/// ladder usually reaches ([`usual_grid`]): at small D, where the explicit diffusion
+/// the cost of `plan`'s estimate ([`super::cost::estimate`]: the steps of the initial
+/// step limit, at [`choice`]'s cost per cell update) puts it below IMEX-SSP2's on the
+/// grid the ladder usually reaches ([`choice_grid`]): at small D, where the explicit diffusion
 /// limit barely binds and an explicit step costs less than half an IMEX one (no
 /// parabolic matrices, no tridiagonal solves). The length sweep at D ≤ 1e-4: the same
 /// largest errors on 528–4224 cells (within 25 %, either way) for 30–65 % of IMEX-SSP2's
 /// wall time (docs/validation.md). One integrator for the whole ladder, so that its
 /// solves differ by the grid alone and the time check from below is the accepted
 /// solve's integrator's. Returns why, if it switched `s` to SSP-RK3.
-fn cheaper_explicit(spec: &RunSpec, s: &mut RunSpec, cells: usize) -> Option<String> {
-    let grid = usual_grid(spec, cells);
-    let on = |integrator: Integrator| {
+fn cheaper_explicit(s: &mut RunSpec, cells: usize, tolerance: f64) -> Option<String> {
+    let grid = choice_grid(cells, tolerance);
+    let on = |integrator: Integrator, ns: f64| {
         let mut t = s.clone();
         t.numerics.cells = grid;
         t.numerics.integrator = integrator;
-        super::cost::estimate(&t).seconds
+        super::cost::estimate(&t).cell_updates * ns * 1e-9
     };
-    let (explicit, imex) = (on(Integrator::SspRk3), on(Integrator::ImexSsp2));
+    let explicit = on(Integrator::SspRk3, choice::NS_EXPLICIT);
+    let imex = on(Integrator::ImexSsp2, choice::NS_IMEX);
     if explicit < imex {
         s.numerics.integrator = Integrator::SspRk3;
         Some(format!(
-            "cheaper than imex-ssp2 on {grid} cells, the grid the ladder usually reaches (plan's estimate {explicit:.3} s against {imex:.3} s: the explicit diffusion limit barely binds)"
+            "cheaper than imex-ssp2 on {grid} cells, the grid the ladder usually reaches (estimated {explicit:.3} s against {imex:.3} s: the explicit diffusion limit barely binds)"
         ))
     } else {
         None
     }
 }
 
-/// The grid the ladder from `cells` usually accepts ([`usual_doublings`]'s count for a
-/// scene neither uniform nor under the concave-only law), at most [`MAX_CELLS`].
-fn usual_grid(spec: &RunSpec, cells: usize) -> usize {
-    let tolerance = match spec.numerics.scheme {
-        Scheme::Auto { tolerance } => tolerance,
-        _ => USUAL_TOLERANCE,
-    };
-    let doublings = kinked_doublings(tolerance).min((MAX_CELLS / cells).ilog2() as usize);
-    cells << doublings
+/// The grid [`cheaper_explicit`] compares on: the ladder's from `cells` after
+/// [`choice::DOUBLINGS`] at `tolerance`, at most [`MAX_CELLS`].
+fn choice_grid(cells: usize, tolerance: f64) -> usize {
+    let d = doublings_at(choice::DOUBLINGS, choice::AT_TOLERANCE, tolerance);
+    cells << d.min(doublings_to(cells, MAX_CELLS))
 }
 
-/// [`USUAL_DOUBLINGS`], and one more per halving of the tolerance below
-/// [`USUAL_TOLERANCE`], at least one.
-fn kinked_doublings(tolerance: f64) -> usize {
-    let more = (USUAL_TOLERANCE / tolerance).log2();
-    (USUAL_DOUBLINGS as f64 + more).round().max(1.0) as usize
+/// `base` doublings at the tolerance `at`, and one more per halving of `tolerance` below
+/// it, at least one.
+fn doublings_at(base: f64, at: f64, tolerance: f64) -> usize {
+    (base + (at / tolerance).log2()).round().max(1.0) as usize
+}
+
+/// The doublings from `cells` to the most cells up to `max` (none past it).
+fn doublings_to(cells: usize, max: usize) -> usize {
+    (max / cells.max(1)).checked_ilog2().unwrap_or(0) as usize
 }
 
 /// Where the ladder starts on an outline that is not star-shaped about its centroid:
@@ -761,6 +815,7 @@ fn start_curve(spec: &RunSpec, outline: &OutlinePore) -> Start {
     Start {
         spec: s,
         first_choice,
+        fallback: None,
         reason,
         cells,
         compare: Compare::Fronts,
@@ -808,7 +863,7 @@ fn usual_doublings(spec: &RunSpec, tolerance: f64, start: &Start) -> usize {
     if uniform {
         return 1;
     }
-    kinked_doublings(tolerance).min(start.doublings())
+    doublings_at(USUAL_DOUBLINGS as f64, USUAL_TOLERANCE, tolerance).min(start.doublings())
 }
 
 /// The solves the ladder of `spec` runs if it climbs as `climb` says, each as the spec
@@ -820,7 +875,7 @@ pub fn ladder_solves(spec: &RunSpec, climb: Climb) -> Vec<RunSpec> {
     let Scheme::Auto { tolerance } = spec.numerics.scheme else {
         return Vec::new();
     };
-    let start = Start::of(spec);
+    let start = Start::of(spec, tolerance);
     let doublings = match climb {
         Climb::First => 0,
         Climb::Usual => usual_doublings(spec, tolerance, &start),
@@ -898,7 +953,7 @@ fn time_check(
     let Budget {
         space, tolerance, ..
     } = budget;
-    let rule = StepRatio::of(compare, spec);
+    let rule = StepRatio::of(spec);
     let mut c = spec.clone();
     c.numerics.cells = coarse.numerics.cells;
     c.numerics.safety *= 0.5;
@@ -1005,8 +1060,8 @@ enum StepRatio {
 }
 
 impl StepRatio {
-    fn of(compare: Compare, spec: &RunSpec) -> Self {
-        if compare == Compare::Cells && !uniform(spec) {
+    fn of(spec: &RunSpec) -> Self {
+        if kinked_kt(spec) {
             StepRatio::Scaled
         } else {
             StepRatio::Halved
@@ -1177,10 +1232,11 @@ mod tests {
     /// days on an IMEX-SSP2 ladder accepts 2112 cells with space 8.57e-4 mm, takes time
     /// 2.93e-4 from 2112 cells at safety 0.4, and meets the tolerance on 4224 cells at
     /// the ladder's step (against the 16896-cell reference at safety 0.1, daily outputs:
-    /// true error 2.1e-4 mm, estimate 6.8e-4; `make length-grids`, 2026-12-25). Since
-    /// revision 6 `auto` solves that scene with SSP-RK3, whose time check there is
-    /// within the tolerance with the space estimate (no ladder of the paper's manifests
-    /// goes on any more), so the IMEX-SSP2 ladder is started here by hand.
+    /// true error 2.1e-4 mm, estimate 6.8e-4; revision 5's ladder, `make length-grids`,
+    /// 2026-12-25). Since revision 6 `auto` solves that scene with SSP-RK3, whose time
+    /// check there is within the tolerance with the space estimate (no ladder of the
+    /// paper's manifests goes on any more), so the IMEX-SSP2 ladder is started here by
+    /// hand.
     #[test]
     fn an_imex_ladder_goes_on_from_a_same_grid_check_and_reuses_it() {
         let text = "geometry: {shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}\n\
@@ -1189,10 +1245,10 @@ mod tests {
                     time: {end: 100, output_interval: 1}\n";
         let manifest = crate::experiment::parse_manifest(text, "scene.yaml").expect("scene");
         let spec = &manifest.runs[0].spec;
-        let mut start = Start::of(spec);
+        let mut start = Start::of(spec, 1e-3);
         assert_eq!(start.spec.numerics.integrator, Integrator::SspRk3);
         start.spec.numerics.integrator = Integrator::ImexSsp2;
-        start.first_choice = Integrator::ImexSsp2;
+        (start.first_choice, start.fallback) = (Integrator::ImexSsp2, Some(Integrator::SspRk3));
         let rec = climb_from(start, 1e-3, 0.0, &AtomicBool::new(false)).expect("not cancelled");
         let info = rec.auto.clone().expect("auto info");
         println!("{} | {}\n{}", info.choice, info.ladder, info.reason);
@@ -1219,16 +1275,16 @@ mod tests {
         manifest.runs[0].spec.clone()
     }
 
-    /// Which rule accepts a difference `diff` after `prev_diff`, the order observed before
-    /// that being `prev_order`.
+    /// Which rule accepts a difference `diff` after `prev_diff` (none: the ladder's first
+    /// comparison), the order observed before that being `prev_order`.
     fn rule(
         spec: &RunSpec,
-        prev_diff: f64,
+        prev_diff: Option<f64>,
         prev_order: Option<f64>,
         diff: f64,
     ) -> Option<&'static str> {
-        let mut ladder = Ladder::new(Start::of(spec), 1e-3);
-        (ladder.prev_diff, ladder.prev_order) = (Some(prev_diff), prev_order);
+        let mut ladder = Ladder::new(Start::of(spec, 1e-3), 1e-3);
+        (ladder.prev_diff, ladder.prev_order) = (prev_diff, prev_order);
         ladder.richardson(diff).accepted.map(|r| match r {
             Rule::HalfTolerance => "half",
             Rule::SteadyOrder => "steady",
@@ -1236,32 +1292,82 @@ mod tests {
         })
     }
 
-    /// Revision 6 on `kt` over a scene that is not uniform: an estimate at an order of at
-    /// most 1 (a bound where the error converges at first order or faster) is accepted
-    /// within the whole tolerance; at an order above 1 (second shown) the margin stays;
-    /// not on a uniform scene, nor before an order of at least 1/2 is observed. The
+    /// Revision 6 on `kt` over a scene that is not uniform: where first order is assumed
+    /// and observed (a bound where the error converges at first order or faster) the
+    /// estimate is accepted within the whole tolerance; at an order above 1 (second
+    /// shown) the margin stays; not on a uniform scene, not under the concave-only law,
+    /// not before an order is observed, nor where the one observed is below 1. The
     /// length sweep's ladder at D = 1e-5 (SSP-RK3): 1.400e-3 then 6.739e-4 mm on 1056 and
     /// 2112 cells, the orders 0.75 then 1.05.
     #[test]
     fn a_first_order_bound_is_accepted_within_the_tolerance() {
         let cosine = scene("{shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}");
-        assert_eq!(
-            rule(&cosine, 1.400e-3, Some(0.75), 6.739e-4),
-            Some("first order")
-        );
+        let first = Some("first order");
+        assert_eq!(rule(&cosine, Some(1.400e-3), Some(0.75), 6.739e-4), first);
         // Above the tolerance: not accepted.
-        assert_eq!(rule(&cosine, 2.4e-3, Some(0.75), 1.2e-3), None);
+        assert_eq!(rule(&cosine, Some(2.4e-3), Some(0.75), 1.2e-3), None);
         // Orders of 1.72 then 1.92 (second shown): the estimate 6e-4 / (2^1.92 - 1) =
         // 2.2e-4 is within half the tolerance; 1.5e-3 / 2.78 = 5.4e-4 is not, nor within
         // the first-order rule, whose bound the estimate then is not.
-        assert_eq!(rule(&cosine, 2.27e-3, Some(1.72), 6e-4), Some("half"));
-        assert_eq!(rule(&cosine, 5.67e-3, Some(1.72), 1.5e-3), None);
-        // An order observed below 1/2 (0.32, clamped to 1/2: 4e-4 / 0.414 = 9.7e-4 within
-        // the tolerance): no bound.
-        assert_eq!(rule(&cosine, 5.0e-4, Some(0.75), 4.0e-4), None);
-        // A uniform scene keeps revision 4's rules.
+        assert_eq!(rule(&cosine, Some(2.27e-3), Some(1.72), 6e-4), Some("half"));
+        assert_eq!(rule(&cosine, Some(5.67e-3), Some(1.72), 1.5e-3), None);
+        // An order observed below 1 (0.87: 9e-4 / (2^0.87 - 1) = 1.1e-3, and 7e-4 / 0.83
+        // = 8.5e-4 within the tolerance): no bound.
+        assert_eq!(rule(&cosine, Some(1.37e-3), Some(0.75), 7.5e-4), None);
+        // The first comparison, no order observed: 8e-4 at p = 1, no bound.
+        assert_eq!(rule(&cosine, None, None, 8e-4), None);
+        // A uniform scene keeps revision 4's rules, and so does the concave-only law.
         let circle = scene("{shape: circle, radius: 1.0}");
-        assert_eq!(rule(&circle, 1.400e-3, Some(0.75), 6.739e-4), None);
+        assert_eq!(rule(&circle, Some(1.400e-3), Some(0.75), 6.739e-4), None);
+        let mut concave = cosine.clone();
+        concave.physics.secretion_law = SecretionLaw::ConcaveOnly;
+        assert_eq!(rule(&concave, Some(1.400e-3), Some(0.75), 6.739e-4), None);
+    }
+
+    /// The time check from below by its ratio of steps `k`: on `kt` over a scene that is
+    /// not uniform from 1.5 on, the difference divided by `k − 1` below 2; elsewhere from
+    /// 1.8 on, taken as it is.
+    #[test]
+    fn the_time_check_reads_its_step_ratio() {
+        let cosine = scene("{shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}");
+        let circle = scene("{shape: circle, radius: 1.0}");
+        let (scaled, halved) = (StepRatio::of(&cosine), StepRatio::of(&circle));
+        assert_eq!((scaled.min_ratio(), halved.min_ratio()), (1.5, 1.8));
+        for (k, divisor) in [(1.5, 0.5), (1.8, 0.8), (2.0, 1.0), (2.5, 1.0)] {
+            assert!((scaled.halving(k) - divisor).abs() < 1e-12, "{k}");
+            assert_eq!(halved.halving(k), 1.0);
+        }
+    }
+
+    /// An SSP-RK3 ladder that fails on a grid tries IMEX-SSP2 there, and where both fail
+    /// goes on from the next grid with SSP-RK3: the triangle at D = 0.005 from 32 cells
+    /// oscillates on 33 with either (`tests/auto.rs`, from IMEX-SSP2), started here with
+    /// SSP-RK3 by hand.
+    #[test]
+    fn an_explicit_ladder_falls_back_to_imex_on_a_failing_grid() {
+        let text = "geometry: {shape: triangle, perimeter: 9}\n\
+                    physics: {diffusivity: 0.005, depletion_rate: 0}\n\
+                    numerics: {scheme: auto, tolerance: 1e-3}\n\
+                    time: {end: 26, output_interval: 13}\n";
+        let manifest = crate::experiment::parse_manifest(text, "scene.yaml").expect("scene");
+        let mut spec = manifest.runs[0].spec.clone();
+        spec.numerics.cells = 32;
+        let mut start = Start::of(&spec, 1e-3);
+        start.spec.numerics.integrator = Integrator::SspRk3;
+        (start.first_choice, start.fallback) = (Integrator::SspRk3, Some(Integrator::ImexSsp2));
+        let rec = climb_from(start, 1e-3, 0.0, &AtomicBool::new(false)).expect("not cancelled");
+        let info = rec.auto.clone().expect("auto info");
+        println!("{}\n{}", info.ladder, info.reason);
+        assert!(
+            info.ladder.starts_with("33:ssp-rk3:oscillating")
+                && info.ladder.contains("33:imex-ssp2:oscillating"),
+            "{}",
+            info.ladder
+        );
+        assert!(info
+            .reason
+            .contains("imex-ssp2 ended `oscillating` at 33 cells, so ssp-rk3 from 66 cells"));
+        assert_eq!(rec.numerics.integrator, Integrator::SspRk3);
     }
 
     /// A `kt` ladder assumes first order until it has shown second: the length sweep's

@@ -157,7 +157,7 @@ def test_values_are_what_the_solver_reported(tool, tmp_path):
 # The fixture's run whose id revision 2 of the Hamilton-Jacobi front changed (the cosine
 # under auto), and then revisions 5 and 6 of auto (on kt: its assumed order; its time
 # check and integrator): (its id in the fixture, its id now).
-REVISED = ("r873cd85b3a56", "r484f083b0cce")
+REVISED = ("r873cd85b3a56", "r1bdf2b647583")
 
 
 @pytest.mark.parametrize("version", [1, 2, 3])
