@@ -35,10 +35,16 @@ BDF_TOLERANCES = [(1e-6, 1e-6), (1e-6, 1e-9), (1e-7, 1e-10), (1e-10, 1e-13)]
 EULER_DT = 1e-5  # bdf-cosine-euler.yaml's forced step
 
 
+# hamilton_jacobi.rs's INFLECTION_BOUND (revision 3 of the front), per mm.
+INFLECTION_BOUND = 2.0
+
+
 def smaller(a, b):
     """The smaller in magnitude, chosen smoothly, as hamilton_jacobi.rs's `smaller`
-    (revision 2 of the front: van Albada's average, 0 where both are 0)."""
-    a2, b2 = a * a, b * b
+    (van Albada's average, regularised by eps = (INFLECTION_BOUND DS)^2 as in revision 3
+    of the front, 0 where both are 0)."""
+    eps = (INFLECTION_BOUND * DS) ** 2
+    a2, b2 = a * a + eps, b * b + eps
     total = a2 + b2
     return np.where(total == 0.0, 0.0, (b2 * a + a2 * b) / np.where(total == 0.0, 1.0, total))
 

@@ -867,7 +867,7 @@ pub const CURVE_REVISION: &str =
 /// [`auto_on_hamilton_jacobi`]). Absent from the ids of its first version (ENO's choice of second
 /// difference, which flipped with round-off at inflections), so those keep theirs.
 pub const HAMILTON_JACOBI_REVISION: &str =
-    "2: one-sided second differences chosen smoothly (van Albada), not by ENO's flip";
+    "3: one-sided second differences chosen smoothly (van Albada), averaged below 2 cell widths of slope change (an inflection)";
 
 /// Id entries that are no manifest key: the resolved output times, and revisions of a
 /// method whose numbers changed.

@@ -31,7 +31,7 @@
 
 use super::boundary::{fill_ghosts, pad, Ends, Parity, GHOSTS};
 use super::driver::{Discretisation, Driver, Part, PhysicsParts, Speeds};
-use super::hamilton_jacobi::{godunov_slope, half_corrections};
+use super::hamilton_jacobi::{eno_regularisation, godunov_slope, half_corrections};
 use super::imex::Matrix;
 use super::integrators::Integrator;
 use super::kt::{max_of, unit_kf, Secretion};
@@ -173,7 +173,11 @@ impl Geometry {
             *g = p.metric(0.5 * (a + b), s);
         }
         // Each ENO2 correction serves the cells on both sides of its face: computed once.
-        half_corrections(&self.face_slope, &mut self.correction);
+        half_corrections(
+            &self.face_slope,
+            eno_regularisation(inv_ds),
+            &mut self.correction,
+        );
         let (d1, d2) = (&self.face_slope[1..n + 1], &self.face_slope[2..n + 2]);
         let (h_l, h_r) = (&self.correction[..n], &self.correction[1..n + 1]);
         for (i, (g, &r)) in self.cell_g.iter_mut().zip(r).enumerate() {
@@ -546,13 +550,13 @@ impl<P: Parameterisation> Discretisation for KtHjSystem<P> {
 mod tests {
     use super::*;
     use crate::model::{Cartesian, Polar};
-    use crate::numerics::hamilton_jacobi::eno2_slopes;
+    use crate::numerics::hamilton_jacobi::{eno2_slopes, eno_regularisation};
 
     /// A cell's metric at the Godunov slope of its ENO2 one-sided slopes, from the face
     /// slopes `d` of faces `i − 1 ..= i + 2` around it (`eno2_slopes`).
     #[inline(always)]
-    fn upwind_metric<P: Parameterisation>(p: &P, r: f64, d: [f64; 4]) -> f64 {
-        let (minus, plus) = eno2_slopes(d);
+    fn upwind_metric<P: Parameterisation>(p: &P, r: f64, d: [f64; 4], inv_ds: f64) -> f64 {
+        let (minus, plus) = eno2_slopes(d, eno_regularisation(inv_ds));
         upwind_metric_from(p, r, minus, plus)
     }
 
@@ -580,7 +584,7 @@ mod tests {
         let face = |k: isize| (at(k) - at(k - 1)) * inv_ds;
         let d = [face(i - 1), face(i), face(i + 1), face(i + 2)];
         let steeper = if d[1].abs() > d[2].abs() { d[1] } else { d[2] };
-        (steeper, upwind_metric(p, at(i), d))
+        (steeper, upwind_metric(p, at(i), d, inv_ds))
     }
 
     fn check<P: Parameterisation>(p: P, base: f64) -> usize {

@@ -1228,19 +1228,18 @@ mod tests {
     /// Where space and time from the grid below exceed the tolerance, the accepted grid
     /// is solved at half the step once, and where that leaves time within half the
     /// tolerance the ladder goes on, the half-step solve then being the next grid's check
-    /// from below (no solve of its own): the length sweep's cosine at D = 1e-5 over 100
-    /// days on an IMEX-SSP2 ladder accepts 2112 cells with space 8.57e-4 mm, takes time
-    /// 2.93e-4 from 2112 cells at safety 0.4, and meets the tolerance on 4224 cells at
-    /// the ladder's step (against the 16896-cell reference at safety 0.1, daily outputs:
-    /// true error 2.1e-4 mm, estimate 6.8e-4; revision 5's ladder, `make length-grids`,
-    /// 2026-12-25). Since revision 6 `auto` solves that scene with SSP-RK3, whose time
-    /// check there is within the tolerance with the space estimate (no ladder of the
-    /// paper's manifests goes on any more), so the IMEX-SSP2 ladder is started here by
-    /// hand.
+    /// from below (no solve of its own): the length sweep's cosine at D = 4e-5 over 100
+    /// days on an IMEX-SSP2 ladder accepts 1056 cells, whose time from 1056 cells at
+    /// safety 0.4 takes space and time over the tolerance, and meets it on 2112 cells at
+    /// the ladder's step. (On revision 2 of the front and revision 5 of `auto`, the same
+    /// at D = 1e-5 from 2112 to 4224 cells.) Since revision 6 `auto` solves that scene
+    /// with SSP-RK3, whose time check there is within the tolerance with the space
+    /// estimate (no ladder of the paper's manifests goes on any more), so the IMEX-SSP2
+    /// ladder is started here by hand.
     #[test]
     fn an_imex_ladder_goes_on_from_a_same_grid_check_and_reuses_it() {
         let text = "geometry: {shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}\n\
-                    physics: {diffusivity: 1e-5, depletion_rate: 0}\n\
+                    physics: {diffusivity: 4e-5, depletion_rate: 0}\n\
                     numerics: {scheme: auto, tolerance: 1e-3}\n\
                     time: {end: 100, output_interval: 1}\n";
         let manifest = crate::experiment::parse_manifest(text, "scene.yaml").expect("scene");
@@ -1253,17 +1252,17 @@ mod tests {
         let info = rec.auto.clone().expect("auto info");
         println!("{} | {}\n{}", info.choice, info.ladder, info.reason);
         assert!(info.met, "{}", info.reason);
-        assert_eq!((rec.numerics.cells, rec.numerics.safety), (4224, 0.8));
+        assert_eq!((rec.numerics.cells, rec.numerics.safety), (2112, 0.8));
         assert!(
-            info.reason.contains("at 2112 cells space")
+            info.reason.contains("at 1056 cells space")
                 && info.reason.contains("so the grid goes on")
-                && info.reason.contains("on 2112 cells at safety 0.4")
+                && info.reason.contains("on 1056 cells at safety 0.4")
                 && info.reason.contains("solved by the check there"),
             "{}",
             info.reason
         );
         // The ladder lists the grid solves only; the time checks are in the reason.
-        assert_eq!(info.ladder.split(' ').count(), 6, "{}", info.ladder);
+        assert_eq!(info.ladder.split(' ').count(), 5, "{}", info.ladder);
     }
 
     fn scene(geometry: &str) -> RunSpec {

@@ -154,10 +154,10 @@ def test_values_are_what_the_solver_reported(tool, tmp_path):
     np.testing.assert_allclose(ds["kappa"], -1 / np.hypot(ds["x"], ds["y"]), rtol=1e-9)
 
 
-# The fixture's run whose id revision 2 of the Hamilton-Jacobi front changed (the cosine
-# under auto), and then revisions 5 and 6 of auto (on kt: its assumed order; its time
+# The fixture's run whose id revisions 2 and 3 of the Hamilton-Jacobi front changed (the
+# cosine under auto), and revisions 5 and 6 of auto (on kt: its assumed order; its time
 # check and integrator): (its id in the fixture, its id now).
-REVISED = ("r873cd85b3a56", "r1bdf2b647583")
+REVISED = ("r873cd85b3a56", "r580fefe861fa")
 
 
 @pytest.mark.parametrize("version", [1, 2, 3])
