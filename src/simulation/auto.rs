@@ -1265,6 +1265,56 @@ mod tests {
         assert_eq!(info.ladder.split(' ').count(), 5, "{}", info.ladder);
     }
 
+    /// Largest |r − r_ref| over the outputs and `rec`'s cells, `reference` (whose cells
+    /// nest in them) averaged over each.
+    fn true_error(rec: &RunRecord, reference: &RunRecord) -> f64 {
+        let mut worst = 0.0f64;
+        for (a, b) in rec.snapshots.iter().zip(&reference.snapshots) {
+            let k = b.r.len() / a.r.len();
+            for (i, r) in a.r.iter().enumerate() {
+                let mean = b.r[i * k..(i + 1) * k].iter().sum::<f64>() / k as f64;
+                worst = worst.max((r - mean).abs());
+            }
+        }
+        worst
+    }
+
+    /// An IMEX-SSP2 ladder's estimate covers the time error of its step, which at
+    /// D = 1e-5 moves the cosine's interface at the 1e-4 mm level as the step halves
+    /// (`tests/auto.rs` checks the same on the ladder `auto` now solves there, SSP-RK3's,
+    /// whose time error is 1e-5 mm): started here by hand on IMEX-SSP2, against a
+    /// reference on 8448 cells at an eighth of the step.
+    #[test]
+    fn an_imex_ladders_estimate_covers_its_time_error() {
+        let text = "geometry: {shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}\n\
+                    physics: {diffusivity: 1e-5, depletion_rate: 0}\n\
+                    numerics: {scheme: auto, tolerance: 1e-3}\n\
+                    time: {end: 10, output_interval: 2}\n";
+        let manifest = crate::experiment::parse_manifest(text, "scene.yaml").expect("scene");
+        let spec = &manifest.runs[0].spec;
+        let mut start = Start::of(spec, 1e-3);
+        start.spec.numerics.integrator = Integrator::ImexSsp2;
+        (start.first_choice, start.fallback) = (Integrator::ImexSsp2, Some(Integrator::SspRk3));
+        let mut fine = start.spec.clone();
+        (fine.numerics.cells, fine.numerics.safety) = (8448, 0.1);
+        let cancel = AtomicBool::new(false);
+        let reference = solve(&fine, &cancel).expect("not cancelled");
+        let rec = climb_from(start, 1e-3, 0.0, &cancel).expect("not cancelled");
+        let info = rec.auto.clone().expect("auto info");
+        let err = true_error(&rec, &reference);
+        println!(
+            "{} est {:.2e} true {err:.2e}; {}",
+            info.choice, info.error_estimate, info.reason
+        );
+        assert_eq!(rec.numerics.integrator, Integrator::ImexSsp2);
+        assert!(info.met && info.reason.contains("time: max |r(dt) - r(dt/2)|"));
+        assert!(rec.numerics.cells * 4 <= 8448);
+        assert!(
+            err <= info.error_estimate,
+            "true {err:.2e} above the estimate"
+        );
+    }
+
     fn scene(geometry: &str) -> RunSpec {
         let text = format!(
             "geometry: {geometry}\nphysics: {{diffusivity: 1e-5, depletion_rate: 0}}\n\
