@@ -641,6 +641,14 @@ pub(crate) fn kinked_kt(spec: &RunSpec) -> bool {
     runs_kt(spec) && !uniform(spec)
 }
 
+/// The integrator a `kt` ladder on `integrator` falls back to on a failing grid.
+fn other(integrator: Integrator) -> Integrator {
+    match integrator {
+        Integrator::SspRk3 => Integrator::ImexSsp2,
+        _ => Integrator::SspRk3,
+    }
+}
+
 /// Why the Hamilton–Jacobi front and MC, as the reasons say.
 const HJ_MC: &str = "; Hamilton-Jacobi front: second order at kinks; MC limiter";
 
@@ -709,10 +717,7 @@ fn start(spec: &RunSpec, tolerance: f64) -> Start {
         }
     }
     let first_choice = s.numerics.integrator;
-    let fallback = (!uniform).then_some(match first_choice {
-        Integrator::SspRk3 => Integrator::ImexSsp2,
-        _ => Integrator::SspRk3,
-    });
+    let fallback = (!uniform).then_some(other(first_choice));
     Start {
         spec: s,
         first_choice,
@@ -994,7 +999,7 @@ fn time_check(
         // scaled by the ratio, which covers every time order of 1 or more.
         let longer = (half.status.steps as f64 / accepted.status.steps as f64).max(1.0);
         let ratio = half.status.steps as f64 / coarse.status.steps as f64;
-        let diff = compare.same_grid(coarse, &half) * longer / rule.halving(ratio);
+        let diff = compare.same_grid(coarse, &half) * longer / rule.divisor(ratio);
         let found = format!(
             "time: {} = {diff:.2e} on {} {} at safety {} (whose dt/2 \
              is this grid's dt{})",
@@ -1076,7 +1081,7 @@ impl StepRatio {
     }
 
     /// What the difference is divided by at a ratio `k` of the steps.
-    fn halving(self, k: f64) -> f64 {
+    fn divisor(self, k: f64) -> f64 {
         match self {
             StepRatio::Halved => 1.0,
             StepRatio::Scaled => (k - 1.0).min(1.0),
@@ -1242,12 +1247,9 @@ mod tests {
                     physics: {diffusivity: 4e-5, depletion_rate: 0}\n\
                     numerics: {scheme: auto, tolerance: 1e-3}\n\
                     time: {end: 100, output_interval: 1}\n";
-        let manifest = crate::experiment::parse_manifest(text, "scene.yaml").expect("scene");
-        let spec = &manifest.runs[0].spec;
-        let mut start = Start::of(spec, 1e-3);
-        assert_eq!(start.spec.numerics.integrator, Integrator::SspRk3);
-        start.spec.numerics.integrator = Integrator::ImexSsp2;
-        (start.first_choice, start.fallback) = (Integrator::ImexSsp2, Some(Integrator::SspRk3));
+        let spec = spec_of(text);
+        assert_eq!(Start::of(&spec, 1e-3).first_choice, Integrator::SspRk3);
+        let start = started_on(&spec, Integrator::ImexSsp2);
         let rec = climb_from(start, 1e-3, 0.0, &AtomicBool::new(false)).expect("not cancelled");
         let info = rec.auto.clone().expect("auto info");
         println!("{} | {}\n{}", info.choice, info.ladder, info.reason);
@@ -1290,11 +1292,7 @@ mod tests {
                     physics: {diffusivity: 1e-5, depletion_rate: 0}\n\
                     numerics: {scheme: auto, tolerance: 1e-3}\n\
                     time: {end: 10, output_interval: 2}\n";
-        let manifest = crate::experiment::parse_manifest(text, "scene.yaml").expect("scene");
-        let spec = &manifest.runs[0].spec;
-        let mut start = Start::of(spec, 1e-3);
-        start.spec.numerics.integrator = Integrator::ImexSsp2;
-        (start.first_choice, start.fallback) = (Integrator::ImexSsp2, Some(Integrator::SspRk3));
+        let start = started_on(&spec_of(text), Integrator::ImexSsp2);
         let mut fine = start.spec.clone();
         (fine.numerics.cells, fine.numerics.safety) = (8448, 0.1);
         let cancel = AtomicBool::new(false);
@@ -1315,13 +1313,26 @@ mod tests {
         );
     }
 
+    /// The one run of a scene's text.
+    fn spec_of(text: &str) -> RunSpec {
+        let manifest = crate::experiment::parse_manifest(text, "scene.yaml").expect("scene");
+        manifest.runs[0].spec.clone()
+    }
+
+    /// `spec`'s ladder at 1e-3 mm started by hand on `integrator`, falling back to the
+    /// other as `start` would have it.
+    fn started_on(spec: &RunSpec, integrator: Integrator) -> Start {
+        let mut start = Start::of(spec, 1e-3);
+        start.spec.numerics.integrator = integrator;
+        (start.first_choice, start.fallback) = (integrator, Some(other(integrator)));
+        start
+    }
+
     fn scene(geometry: &str) -> RunSpec {
-        let text = format!(
+        spec_of(&format!(
             "geometry: {geometry}\nphysics: {{diffusivity: 1e-5, depletion_rate: 0}}\n\
              numerics: {{scheme: auto, tolerance: 1e-3}}\ntime: {{end: 1, output_interval: 1}}\n"
-        );
-        let manifest = crate::experiment::parse_manifest(&text, "scene.yaml").expect("scene");
-        manifest.runs[0].spec.clone()
+        ))
     }
 
     /// Which rule accepts a difference `diff` after `prev_diff` (none: the ladder's first
@@ -1383,8 +1394,8 @@ mod tests {
         let (scaled, halved) = (StepRatio::of(&cosine), StepRatio::of(&circle));
         assert_eq!((scaled.min_ratio(), halved.min_ratio()), (1.5, 1.8));
         for (k, divisor) in [(1.5, 0.5), (1.8, 0.8), (2.0, 1.0), (2.5, 1.0)] {
-            assert!((scaled.halving(k) - divisor).abs() < 1e-12, "{k}");
-            assert_eq!(halved.halving(k), 1.0);
+            assert!((scaled.divisor(k) - divisor).abs() < 1e-12, "{k}");
+            assert_eq!(halved.divisor(k), 1.0);
         }
     }
 
@@ -1398,12 +1409,9 @@ mod tests {
                     physics: {diffusivity: 0.005, depletion_rate: 0}\n\
                     numerics: {scheme: auto, tolerance: 1e-3}\n\
                     time: {end: 26, output_interval: 13}\n";
-        let manifest = crate::experiment::parse_manifest(text, "scene.yaml").expect("scene");
-        let mut spec = manifest.runs[0].spec.clone();
+        let mut spec = spec_of(text);
         spec.numerics.cells = 32;
-        let mut start = Start::of(&spec, 1e-3);
-        start.spec.numerics.integrator = Integrator::SspRk3;
-        (start.first_choice, start.fallback) = (Integrator::SspRk3, Some(Integrator::ImexSsp2));
+        let start = started_on(&spec, Integrator::SspRk3);
         let rec = climb_from(start, 1e-3, 0.0, &AtomicBool::new(false)).expect("not cancelled");
         let info = rec.auto.clone().expect("auto info");
         println!("{}\n{}", info.ladder, info.reason);
