@@ -82,7 +82,7 @@ fit-real: build $(VENV)/.installed
 	$(VENV)/bin/python scripts/splice_results.py results/fit-real.md
 
 # Recovery and coverage of that analysis on synthetic data made on the same 41 outlines
-# (tests/fit_real_coverage.rs: 20 seeded replicates, about an hour on two cores):
+# (tests/fit_real_coverage.rs: 20 seeded replicates, 33 min on two cores on 2026-12-25, an hour before):
 # results/fit-real-coverage.md, spliced into docs/fitting.md.
 fit-real-coverage: build
 	$(CARGO) test --release --locked --test fit_real_coverage -- --ignored --nocapture
