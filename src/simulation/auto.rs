@@ -1243,11 +1243,7 @@ mod tests {
     /// ladder is started here by hand.
     #[test]
     fn an_imex_ladder_goes_on_from_a_same_grid_check_and_reuses_it() {
-        let text = "geometry: {shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}\n\
-                    physics: {diffusivity: 4e-5, depletion_rate: 0}\n\
-                    numerics: {scheme: auto, tolerance: 1e-3}\n\
-                    time: {end: 100, output_interval: 1}\n";
-        let spec = spec_of(text);
+        let spec = auto_scene(COSINE, 4e-5, 100.0, 1.0);
         assert_eq!(Start::of(&spec, 1e-3).first_choice, Integrator::SspRk3);
         let start = started_on(&spec, Integrator::ImexSsp2);
         let rec = climb_from(start, 1e-3, 0.0, &AtomicBool::new(false)).expect("not cancelled");
@@ -1288,11 +1284,7 @@ mod tests {
     /// reference on 8448 cells at an eighth of the step.
     #[test]
     fn an_imex_ladders_estimate_covers_its_time_error() {
-        let text = "geometry: {shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}\n\
-                    physics: {diffusivity: 1e-5, depletion_rate: 0}\n\
-                    numerics: {scheme: auto, tolerance: 1e-3}\n\
-                    time: {end: 10, output_interval: 2}\n";
-        let start = started_on(&spec_of(text), Integrator::ImexSsp2);
+        let start = started_on(&auto_scene(COSINE, 1e-5, 10.0, 2.0), Integrator::ImexSsp2);
         let mut fine = start.spec.clone();
         (fine.numerics.cells, fine.numerics.safety) = (8448, 0.1);
         let cancel = AtomicBool::new(false);
@@ -1319,6 +1311,19 @@ mod tests {
         manifest.runs[0].spec.clone()
     }
 
+    /// The length sweep's cosine trench.
+    const COSINE: &str = "{shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}";
+
+    /// `geometry` at diffusivity `d` under `auto` at 1e-3 mm, to `end` days with outputs
+    /// every `every`.
+    fn auto_scene(geometry: &str, d: f64, end: f64, every: f64) -> RunSpec {
+        spec_of(&format!(
+            "geometry: {geometry}\nphysics: {{diffusivity: {d:e}, depletion_rate: 0}}\n\
+             numerics: {{scheme: auto, tolerance: 1e-3}}\n\
+             time: {{end: {end}, output_interval: {every}}}\n"
+        ))
+    }
+
     /// `spec`'s ladder at 1e-3 mm started by hand on `integrator`, falling back to the
     /// other as `start` would have it.
     fn started_on(spec: &RunSpec, integrator: Integrator) -> Start {
@@ -1329,10 +1334,7 @@ mod tests {
     }
 
     fn scene(geometry: &str) -> RunSpec {
-        spec_of(&format!(
-            "geometry: {geometry}\nphysics: {{diffusivity: 1e-5, depletion_rate: 0}}\n\
-             numerics: {{scheme: auto, tolerance: 1e-3}}\ntime: {{end: 1, output_interval: 1}}\n"
-        ))
+        auto_scene(geometry, 1e-5, 1.0, 1.0)
     }
 
     /// Which rule accepts a difference `diff` after `prev_diff` (none: the ladder's first
@@ -1361,7 +1363,7 @@ mod tests {
     /// 2112 cells, the orders 0.75 then 1.05.
     #[test]
     fn a_first_order_bound_is_accepted_within_the_tolerance() {
-        let cosine = scene("{shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}");
+        let cosine = scene(COSINE);
         let first = Some("first order");
         assert_eq!(rule(&cosine, Some(1.400e-3), Some(0.75), 6.739e-4), first);
         // Above the tolerance: not accepted.
@@ -1389,7 +1391,7 @@ mod tests {
     /// 1.8 on, taken as it is.
     #[test]
     fn the_time_check_reads_its_step_ratio() {
-        let cosine = scene("{shape: cosine, mean: 2.0, amplitude: 0.5, wavenumber: 3}");
+        let cosine = scene(COSINE);
         let circle = scene("{shape: circle, radius: 1.0}");
         let (scaled, halved) = (StepRatio::of(&cosine), StepRatio::of(&circle));
         assert_eq!((scaled.min_ratio(), halved.min_ratio()), (1.5, 1.8));
@@ -1405,11 +1407,7 @@ mod tests {
     /// SSP-RK3 by hand.
     #[test]
     fn an_explicit_ladder_falls_back_to_imex_on_a_failing_grid() {
-        let text = "geometry: {shape: triangle, perimeter: 9}\n\
-                    physics: {diffusivity: 0.005, depletion_rate: 0}\n\
-                    numerics: {scheme: auto, tolerance: 1e-3}\n\
-                    time: {end: 26, output_interval: 13}\n";
-        let mut spec = spec_of(text);
+        let mut spec = auto_scene("{shape: triangle, perimeter: 9}", 0.005, 26.0, 13.0);
         spec.numerics.cells = 32;
         let start = started_on(&spec, Integrator::SspRk3);
         let rec = climb_from(start, 1e-3, 0.0, &AtomicBool::new(false)).expect("not cancelled");
